@@ -1,0 +1,13 @@
+%*! noise(Trk)
+Belief: track Trk is a faulty detection (a false positive of the detector); it explains its
+own start and end and is dropped from the corrected tracks.
+*%
+candidate(noise(Trk)) :- track(Trk).
+explains(noise(Trk),start,Trk) :- candidate(noise(Trk)).
+explains(noise(Trk),end,Trk)   :- candidate(noise(Trk)).
+noise(Trk) :- happens(noise(Trk)).
+
+% Since noise(Trk) explains both ends of Trk, the core's "never explained twice" rule already
+% keeps a false detection from being linked to anything.
+
+#show noise/1.

@@ -1,0 +1,49 @@
+% Hypothesis generation: the plugin interface every event and belief module uses.
+%
+% A module registers, for each hypothesis term E it proposes:
+%   candidate(E).               E may be abduced
+%   explains(E,Side,Trk).       if E happens, it explains the start or end (Side) of Trk
+%   links(E,Trk1,Trk2).         (optional) E makes Trk2 the continuation of Trk1
+%   kind(E,K).                  (optional) E is of event type K, charged weight(K,W)
+%   cost(E,Component,W).        (optional) E costs W (integer) when it happens
+% The core chooses which candidates happen, such that every start and end that needs it has
+% exactly one explanation and no start or end has two.
+
+%*! candidate(E)
+Hypothesis term E (e.g. enters(left,3,17)) may be part of the explanation.
+*%
+%*! explains(E,Side,Trk)
+If E happens, it explains the start (Side=start) or the end (Side=end) of track Trk.
+*%
+%*! links(E,Trk1,Trk2)
+If E happens, Trk2 continues Trk1 as the same object.
+*%
+%*! cost(E,Component,W)
+If E happens it costs W; Component names the part (event, gap, velocity, size, noise...).
+*%
+#defined candidate/1.
+#defined explains/3.
+#defined links/3.
+#defined cost/3.
+
+%*! happens(E)
+The abduced hypothesis E is part of the explanation.
+*%
+{ happens(E) } :- candidate(E).
+
+% Object persistence: whatever needs a cause has exactly one.
+:- needs(Trk,S), not 1 { happens(E) : explains(E,S,Trk) } 1, not relaxed.
+%*! relaxed
+Set only when vxp diagnoses an unsatisfiable program (persistence becomes a preference).
+*%
+#defined relaxed/0.
+% No start or end is explained twice (so a track has at most one predecessor and successor).
+:- track(Trk), side(S), 2 { happens(E) : explains(E,S,Trk) }.
+
+%*! unexplained(Trk,Side)
+Diagnostic only: no candidate could explain this needed start or end.
+*%
+unexplained(Trk,S) :- needs(Trk,S), not explains(_,S,Trk).
+
+% Preference: the explanation with the least total cost.
+:~ happens(E), cost(E,C,W). [W@1,E,C]

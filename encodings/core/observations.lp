@@ -1,0 +1,71 @@
+% Observations (VO): the facts vxp generates from the tracker's tracklets.
+% All coordinates are integer pixels; confidences are ranks in 0..1000.
+
+%*! track(Trk)
+Trk is a tracklet of the tracker (an integer id).
+*%
+%*! track_class(Trk,Cls)
+Trk is a track of object class Cls (a constant such as person or face).
+*%
+%*! track_start(Trk,T)
+T is the first observed frame of Trk.
+*%
+%*! track_end(Trk,T)
+T is the last observed frame of Trk.
+*%
+%*! track_len(Trk,N)
+Trk holds N observed (detected) frames.
+*%
+%*! track_conf(Trk,C)
+C is the mean detection confidence of Trk as a rank in the sequence, 0..1000.
+*%
+%*! box(Trk,T,X1,Y1,X2,Y2)
+The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
+frames that events look at (track starts and ends, and candidate occluders there).
+*%
+%*! velocity(Trk,Side,VX,VY)
+Velocity of Trk's box centre at its start or end (Side), in pixels per 100 frames, estimated
+by the tracker's Kalman filter / a fit over the first or last frames.
+*%
+%*! height(Trk,Side,H)
+Box height of Trk at its start or end (Side) in pixels.
+*%
+%*! link_candidate(Trk1,Trk2)
+Trk2 may continue Trk1: same class, Trk1 ends before Trk2 starts, within the maximum gap and
+the motion gate (pre-gated in Python, the ASP modules decide).
+*%
+%*! occluder_candidate(Trk1,Trk2,Trk3)
+Trk3 spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at the gap's ends.
+*%
+%*! frame_size(W,H)
+The image is W x H pixels.
+*%
+%*! video(T0,T1)
+The video runs from frame T0 to frame T1.
+*%
+#defined track/1.
+#defined track_class/2.
+#defined track_start/2.
+#defined track_end/2.
+#defined track_len/2.
+#defined track_conf/2.
+#defined box/6.
+#defined velocity/4.
+#defined height/3.
+#defined link_candidate/2.
+#defined occluder_candidate/3.
+#defined frame_size/2.
+#defined video/2.
+
+side(start;end).
+
+%*! needs(Trk,Side)
+The start or end (Side) of Trk must be explained: starts after the first frame and ends before
+the last frame of the video (object persistence).
+*%
+needs(Trk,start) :- track_start(Trk,T), video(T0,_), T > T0.
+needs(Trk,end)   :- track_end(Trk,T),   video(_,T1), T < T1.
+
+%*! at(Trk,T)
+Region term: the box of Trk at frame T (see space/).
+*%

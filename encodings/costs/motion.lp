@@ -1,0 +1,28 @@
+% Motion costs of a link, under a constant-velocity model: how much the end velocity of Trk1,
+% the velocity implied across the gap and the start velocity of Trk2 differ, and how much the
+% box height changes. Both are relative to the box height, so they mean the same near and far.
+
+#const cost_velocity = 10.  % per box height per 100 frames of velocity change
+#const cost_size = 10.      % per 100 % change of box height
+
+%*! gap_velocity(E,VX,VY)
+The velocity (pixels per 100 frames) that linking hypothesis E implies across its gap, from
+the end box of Trk1 to the start box of Trk2.
+*%
+gap_velocity(E,VX,VY) :- links(E,A,B), track_end(A,T1), track_start(B,T2),
+    box(A,T1,AX1,AY1,AX2,AY2), box(B,T2,BX1,BY1,BX2,BY2),
+    VX = 50*((BX1+BX2)-(AX1+AX2))/(T2-T1), VY = 50*((BY1+BY2)-(AY1+AY2))/(T2-T1).
+
+%*! link_height(E,H)
+The mean box height of the two tracks that E links, where they meet the gap.
+*%
+link_height(E,(HA+HB)/2) :- links(E,A,B), height(A,end,HA), height(B,start,HB).
+
+% velocity change on each side of the gap; a side whose tracklet is too short to have a
+% velocity estimate adds nothing
+dv(E,end,  |VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,A,_), velocity(A,end,VX,VY).
+dv(E,start,|VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,_,B), velocity(B,start,VX,VY).
+cost(E,velocity(S),W) :- dv(E,S,D), link_height(E,H), H > 0, W = cost_velocity*D/H, W > 0.
+
+cost(E,size,W) :- links(E,A,B), height(A,end,HA), height(B,start,HB),
+    W = cost_size*2*|HA-HB|/(HA+HB), W > 0.

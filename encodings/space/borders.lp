@@ -1,0 +1,24 @@
+% Border regions of the frame: a strip of border_margin per mille of the image width (left,
+% right) or height (top, bottom) along each edge, reaching far outside the image so that boxes
+% cut by the edge overlap it.
+
+#const border_margin = 20.
+
+%*! border(B)
+B in {left,right,top,bottom} is a border of the frame; border(B) is also the region term.
+*%
+border(left;right;top;bottom).
+region(border(left),  -1000000,-1000000, MX,      1000000) :- frame_size(W,H), MX = W*border_margin/1000 + 1.
+region(border(right), W-MX,    -1000000, 1000000, 1000000) :- frame_size(W,H), MX = W*border_margin/1000 + 1.
+region(border(top),   -1000000,-1000000, 1000000, MY)      :- frame_size(W,H), MY = H*border_margin/1000 + 1.
+region(border(bottom),-1000000, H-MY,    1000000, 1000000) :- frame_size(W,H), MY = H*border_margin/1000 + 1.
+
+%*! at_border(Trk,T,B)
+The box of Trk at frame T overlaps border B.
+*%
+#defined border_query/2.
+%*! border_query(Trk,T)
+Some module needs to know which borders the box of Trk at T overlaps.
+*%
+rcc_query(at(Trk,T),border(B)) :- border_query(Trk,T), border(B).
+at_border(Trk,T,B) :- border_query(Trk,T), border(B), overlaps(at(Trk,T),border(B)).

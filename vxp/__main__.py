@@ -1,0 +1,3 @@
+from vxp.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,202 @@
+"""Stage 4: Σ_abd, abduction with clingo.
+
+Assembles a domain's encoding modules with the observation facts, grounds, optimises and
+enumerates the optimal models (optN semantics: only models with proven optimality are
+counted, up to a cap). A time limit cancels the search and keeps the best model so far,
+flagged as not proven optimal. An unsatisfiable program is diagnosed: the persistence
+constraint is relaxed (``#program relax``) to name the starts and ends nothing could explain.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import clingo
+
+from vxp.errors import VxpError
+
+
+@dataclass
+class SolverConfig:
+    """Solver settings (domain YAML ``solver:``)."""
+
+    time_limit: float = 60.0  #: seconds; then the best model so far is used
+    max_models: int = 20  #: cap on enumerated optimal models (0: all)
+    threads: int = 1  #: clingo parallel mode (1: deterministic)
+    #: clasp's optimisation strategy; core-guided "usc" proved the optimum of the bundled
+    #: TUD-Campus scene in 0.01 s where branch-and-bound ("bb") took 5.2 s
+    opt_strategy: str = "usc"
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SolverConfig":
+        unknown = set(d) - {f.name for f in fields(cls)}
+        if unknown:
+            raise KeyError(sorted(unknown)[0])
+        return cls(**d)
+
+
+@dataclass
+class Model:
+    atoms: list[str]
+    symbols: list[clingo.Symbol]
+    cost: list[int]
+    number: int
+
+
+@dataclass
+class SolveResult:
+    """What the solver found: the optimal models (up to the cap) and how long it took."""
+
+    models: list[Model]
+    optimal_models: int
+    proven_optimal: bool
+    capped: bool
+    satisfiable: bool
+    timing: dict[str, float]
+    stats: dict = field(default_factory=dict)
+    unexplained: list[tuple[int, str]] = field(default_factory=list)
+
+    @property
+    def best(self) -> Model | None:
+        return self.models[0] if self.models else None
+
+
+class _Log:
+    """Collects clingo's messages so that errors can name file and line."""
+
+    def __init__(self):
+        self.messages: list[str] = []
+
+    def __call__(self, code, message):
+        if code in (clingo.MessageCode.RuntimeError, clingo.MessageCode.OperationUndefined) \
+                or "error" in message:
+            self.messages.append(message.strip())
+
+
+def _control(args: list[str], log: _Log) -> clingo.Control:
+    try:
+        return clingo.Control(args, logger=log, message_limit=100)
+    except RuntimeError as e:
+        raise VxpError(f"bad clingo option: {e}") from None
+
+
+def _load(ctl: clingo.Control, modules: list[Path], facts: str, log: _Log) -> None:
+    try:
+        for m in modules:
+            ctl.load(str(m))
+        ctl.add("base", [], facts)
+    except RuntimeError:
+        msg = log.messages[0] if log.messages else "syntax error in an encoding"
+        raise VxpError(f"encoding error: {msg.splitlines()[0]}") from None
+
+
+def _ground(ctl: clingo.Control, parts, log: _Log) -> None:
+    try:
+        ctl.ground(parts)
+    except RuntimeError:
+        msg = log.messages[0] if log.messages else "grounding failed"
+        raise VxpError(f"grounding error: {msg.splitlines()[0]}") from None
+
+
+RELAX = """
+#program relax.
+relaxed.
+%*! violated(Trk,Side)
+Diagnosis only: the start or end of Trk that no hypothesis explains.
+*%
+violated(Trk,S) :- needs(Trk,S), not 1 { happens(E) : explains(E,S,Trk) } 1.
+:~ violated(Trk,S). [1@100,Trk,S]
+#show violated/2.
+"""
+
+
+def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = None,
+          config: SolverConfig | None = None, clingo_args: list[str] | None = None) -> SolveResult:
+    """Ground and solve; enumerate optimal models up to ``config.max_models``."""
+    cfg = config or SolverConfig()
+    args = ["--opt-mode=optN", "0", f"--parallel-mode={cfg.threads}",
+            f"--opt-strategy={cfg.opt_strategy}"]
+    for k, v in (constants or {}).items():
+        args += ["-c", f"{k}={v}"]
+    args += list(clingo_args or [])
+    log = _Log()
+    t0 = time.perf_counter()
+    ctl = _control(args, log)
+    _load(ctl, modules, facts, log)
+    _ground(ctl, [("base", [])], log)
+    t_ground = time.perf_counter() - t0
+
+    models: list[Model] = []
+    seen_first: list[float] = []
+    t_opt: list[float] = []
+    best_so_far: list[Model] = []
+
+    def on_model(m: clingo.Model) -> bool:
+        now = time.perf_counter() - t0
+        if not seen_first:
+            seen_first.append(now)
+        syms = list(m.symbols(shown=True))
+        model = Model(sorted(str(s) for s in syms), syms, list(m.cost), m.number)
+        if m.optimality_proven:
+            if not t_opt:
+                t_opt.append(now)
+            models.append(model)
+            if cfg.max_models and len(models) >= cfg.max_models:
+                return False
+        else:
+            best_so_far[:] = [model]
+        return True
+
+    with ctl.solve(on_model=on_model, async_=True) as handle:
+        finished = handle.wait(cfg.time_limit)
+        if not finished:
+            handle.cancel()
+        res = handle.get()
+    t_total = time.perf_counter() - t0
+    capped = bool(cfg.max_models) and len(models) >= cfg.max_models
+    stats = ctl.statistics
+    summary = stats.get("summary", {}) if isinstance(stats, dict) else {}
+    proven = bool(models)
+    if not models and best_so_far:
+        models = best_so_far
+    timing = {"ground": t_ground, "first_model": seen_first[0] if seen_first else None,
+              "optimum": t_opt[0] if t_opt else None,
+              "last_model": (t_total if not capped else None), "total": t_total}
+    out = SolveResult(models=models, optimal_models=len(models) if proven else 0,
+                      proven_optimal=proven, capped=capped,
+                      satisfiable=bool(models) or not res.unsatisfiable, timing=timing,
+                      stats={"rules": int(stats["problem"]["lpStep"]["rules"]),
+                             "atoms": int(stats["problem"]["lpStep"]["atoms"]),
+                             "choices": int(stats["solving"]["solvers"]["choices"]),
+                             "conflicts": int(stats["solving"]["solvers"]["conflicts"]),
+                             "models_reported": int(summary.get("models", {}).get("enumerated", 0))
+                             if summary else 0})
+    if res.unsatisfiable:
+        out.satisfiable = False
+        out.unexplained = diagnose(modules, facts, constants, clingo_args)
+    return out
+
+
+def diagnose(modules: list[Path], facts: str, constants: dict[str, int] | None,
+             clingo_args: list[str] | None = None) -> list[tuple[int, str]]:
+    """Which starts and ends cannot be explained: solve again with persistence relaxed."""
+    args = []
+    for k, v in (constants or {}).items():
+        args += ["-c", f"{k}={v}"]
+    log = _Log()
+    ctl = _control(args + list(clingo_args or []), log)
+    _load(ctl, modules, facts + RELAX, log)
+    _ground(ctl, [("base", []), ("relax", [])], log)
+    found: list[tuple[int, str]] = []
+
+    def on_model(m):
+        found[:] = [(s.arguments[0].number, s.arguments[1].name) for s in m.symbols(shown=True)
+                    if s.name == "violated" and len(s.arguments) == 2]
+
+    with ctl.solve(on_model=on_model, async_=True) as h:
+        if not h.wait(30):
+            h.cancel()
+        h.get()
+    return sorted(found)

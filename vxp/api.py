@@ -1,0 +1,125 @@
+"""The library API: the pipeline end to end, for notebooks and the CLI.
+
+    seq = read_sequence("data/Venice-2")
+    run = solve_sequence(seq, get_domain("pedestrians"))
+    run.explanation.narrative(); run.corrected  # Boxes in MOTChallenge terms
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from vxp.abduction import SolveResult, SolverConfig, solve
+from vxp.correction import correct
+from vxp.domains import Domain
+from vxp.errors import VxpError
+from vxp.explanation import Explanation
+from vxp.facts import FactConfig, Facts, make_facts
+from vxp.observations import Boxes, Sequence
+from vxp.tracking import Tracker, TrackerConfig, Tracklet, rank_confidence, tracklets_to_boxes
+
+
+def tracker_config(domain: Domain | None, overrides: dict | None = None) -> TrackerConfig:
+    d = dict(domain.tracker) if domain else {}
+    d.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    return TrackerConfig.from_dict(d)
+
+
+def track_sequence(seq: Sequence, config: TrackerConfig) -> list[Tracklet]:
+    """Σ_trk on one sequence."""
+    return Tracker(config).run(seq.dets)
+
+
+@dataclass
+class Run:
+    """Everything one solve produced, stage by stage."""
+
+    sequence: Sequence
+    domain: Domain
+    tracklets: list[Tracklet]
+    facts: Facts
+    result: SolveResult
+    explanation: Explanation
+    corrected: Boxes
+    timing: dict = field(default_factory=dict)
+
+
+def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
+                score: np.ndarray) -> dict:
+    """Where every input detection went: kept, noise, filtered or unmatched."""
+    n = len(seq.dets)
+    used = np.zeros(n, bool)
+    in_noise = np.zeros(n, bool)
+    for t in tracklets:
+        d = t.det_index[t.det_index >= 0]
+        (in_noise if t.id in noise else used)[d] = True
+    below = (score < cfg.min_conf) & ~used & ~in_noise
+    rest = ~(used | in_noise | below)
+    return {"detections": n, "in_tracks": int(used.sum()), "noise": int(in_noise.sum()),
+            "filtered_below_threshold": int(below.sum()),
+            "unassociated": int(rest.sum()),
+            "unassociated_lines": seq.dets.line[rest].tolist()[:1000]}
+
+
+def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
+                   solver_overrides: dict | None = None, clingo_args: list[str] | None = None,
+                   constants: dict[str, int] | None = None) -> Run:
+    """Track, generate facts, abduce, and correct one sequence."""
+    timing = {}
+    t0 = time.perf_counter()
+    tcfg = tracker_config(domain, tracker_overrides)
+    tcfg.keep_tentative = True  # short tracklets are for the abduction to judge (noise or not)
+    tracker = Tracker(tcfg)
+    tracklets = tracker.run(seq.dets)
+    timing["track"] = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    fcfg = FactConfig.from_dict(domain.facts)
+    ranks = rank_confidence(seq.dets.conf)
+    facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids)
+    timing["facts"] = time.perf_counter() - t1
+    scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
+    consts = {**domain.constants, **(constants or {})}
+    result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
+    timing["solve"] = result.timing["total"]
+    if not result.satisfiable:
+        where = ", ".join(f"{s} of track {t}" for t, s in result.unexplained[:20])
+        raise VxpError("no explanation exists: the encodings forbid every explanation"
+                       + (f"; nothing can explain the {where}" if where else
+                          " (even with persistence relaxed)"))
+    best = result.best
+    t2 = time.perf_counter()
+    links = [(s.arguments[0].number, s.arguments[1].number) for s in best.symbols
+             if s.name == "same_object" and len(s.arguments) == 2]
+    noise = {s.arguments[0].number for s in best.symbols if s.name == "noise" and len(s.arguments) == 1}
+    corrected, objects = correct(tracklets, links, noise)
+    timing["correct"] = time.perf_counter() - t2
+    timing["total"] = time.perf_counter() - t0
+    tracks = [{"id": t.id, "start": t.start, "end": t.end, "observed": int(t.observed.sum()),
+               "conf": int(round(1000 * float(ranks[t.det_index[t.observed]].mean())))
+               if t.observed.any() else 0} for t in tracklets]
+    expl = Explanation.from_model(
+        best.symbols, [m.atoms for m in result.models[1:]],
+        objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end} for o in objects],
+        optimal_models=result.optimal_models, proven_optimal=result.proven_optimal,
+        models_capped=result.capped, cost=best.cost,
+        timing={"ground": result.timing["ground"], "first_model": result.timing["first_model"],
+                "optimum": result.timing["optimum"], "last_model": result.timing["last_model"],
+                **timing},
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, tracker.scores(seq.dets)),
+        sequence=seq.name, domain=domain.name)
+    return Run(seq, domain, tracklets, facts, result, expl, corrected, timing)
+
+
+def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
+    """Result rows of the tracker alone (confirmed tracks, observed and bridged frames)."""
+    return tracklets_to_boxes(track_sequence(seq, config))
+
+
+def default_example(domain: Domain) -> Path:
+    if domain.example is None:
+        raise VxpError(f"domain '{domain.name}' ships no example scene; give a SEQ_DIR")
+    return domain.example

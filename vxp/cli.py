@@ -1,0 +1,216 @@
+"""The ``vxp`` command line: a thin layer over :mod:`vxp.api`.
+
+Input problems are one line on stderr (``file:line: what is wrong``) and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from vxp import __version__
+from vxp.errors import VxpError, atomic_write
+
+log = logging.getLogger("vxp")
+
+TRACKER_FLAGS = {  # CLI overrides of the domain's tracker parameters
+    "min_conf": (float, "minimum confidence that starts and continues tracks"),
+    "low_conf": (float, "detections from here to --min-conf only continue tracks"),
+    "confidence": (str, "threshold scale: raw, or rank (per-sequence rank in 0..1)"),
+    "cost": (str, "assignment cost: iou or centre"),
+    "gate": (float, "maximum assignment cost"),
+    "hits_to_confirm": (int, "matched frames before a track is confirmed"),
+    "max_lost": (int, "frames a lost track survives"),
+}
+
+
+def _add_tracker_flags(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("tracker (override the domain's tracker: section)")
+    for name, (typ, help_) in TRACKER_FLAGS.items():
+        g.add_argument("--" + name.replace("_", "-"), dest=name, type=typ, help=help_)
+
+
+def _tracker_overrides(args) -> dict:
+    return {k: getattr(args, k) for k in TRACKER_FLAGS if getattr(args, k) is not None}
+
+
+def _add_domain_flags(p: argparse.ArgumentParser, default: str | None = "pedestrians") -> None:
+    p.add_argument("--domain", default=default, help=f"domain to use (default: {default})")
+    p.add_argument("--domain-path", action="append", default=[], metavar="DIR",
+                   help="extra folder holding domains (repeatable; also VXP_DOMAIN_PATH)")
+
+
+def cmd_track(args) -> int:
+    from vxp.api import track_only, tracker_config
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence, write_results
+
+    domain = get_domain(args.domain, args.domain_path)
+    seq = read_sequence(args.seq, args.det, with_gt=False)
+    cfg = tracker_config(domain, _tracker_overrides(args))
+    rows = track_only(seq, cfg)
+    write_results(args.out, rows)
+    log.info("%s: %d boxes in %d tracks -> %s", seq.name, len(rows), len(set(rows.ids.tolist())), args.out)
+    return 0
+
+
+def cmd_eval(args) -> int:
+    from vxp.observations import read_detections, read_sequence
+    from vxp.scoring import evaluate, format_table
+
+    root, res = Path(args.data_root), Path(args.results)
+    names = args.seqs or sorted(p.stem for p in res.glob("*.txt"))
+    if not names:
+        raise VxpError("no result files (SEQ.txt) found", res)
+    rows = []
+    for name in names:
+        seq = read_sequence(root / name, args.det, with_gt=True) if (root / name).is_dir() else None
+        if seq is None:
+            raise VxpError(f"no sequence folder {name} under the data root", root)
+        if seq.gt is None:
+            raise VxpError("no ground truth (gt/gt.txt)", root / name)
+        pred = read_detections(res / f"{name}.txt")
+        rows.append((name, seq.gt, pred, seq.info.length))
+    per, combined = evaluate(rows)
+    if args.json:
+        print(json.dumps({"sequences": {s.name: s.values for s in per}, "combined": combined.values},
+                         indent=1))
+    else:
+        print(format_table(per + ([combined] if len(per) > 1 else [])))
+    return 0
+
+
+def cmd_solve(args) -> int:
+    from vxp.api import default_example, solve_sequence
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence, write_results
+
+    domain = get_domain(args.domain, args.domain_path)
+    seq_dir = Path(args.seq) if args.seq else default_example(domain)
+    seq = read_sequence(seq_dir, args.det, with_gt=False)
+    solver = {}
+    if args.time_limit is not None:
+        solver["time_limit"] = args.time_limit
+    if args.max_models is not None:
+        solver["max_models"] = args.max_models
+    consts = dict(_const(c) for c in args.const)
+    run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts)
+    expl = run.explanation
+    if not expl.proven_optimal:
+        log.warning("solver stopped at its time limit: the explanation is the best found, "
+                    "not proven optimal")
+    if args.out:
+        write_results(args.out, run.corrected)
+    if args.explanation:
+        with atomic_write(args.explanation) as fh:
+            fh.write(expl.to_json())
+    if args.format == "json":
+        print(expl.to_json())
+    else:
+        print(f"{seq.name}: domain {domain.name}, {len(run.tracklets)} tracklets, "
+              f"{len(expl.objects)} objects")
+        for line in expl.narrative():
+            print("  " + line)
+        print()
+        print(expl.summary())
+    return 0
+
+
+def _const(text: str) -> tuple[str, int]:
+    name, _, value = text.partition("=")
+    try:
+        return name.strip(), int(value)
+    except ValueError:
+        raise VxpError(f"--const {text!r}: expected NAME=INTEGER") from None
+
+
+def cmd_domains(args) -> int:
+    from vxp.domains import discover, load_domain
+
+    for name, (folder, origin) in sorted(discover(args.domain_path).items()):
+        try:
+            d = load_domain(folder, origin)
+            desc = d.description
+        except VxpError as e:
+            desc = f"(invalid: {e})"
+        print(f"{name:14s} {origin:16s} {desc}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
+                                "by detection, then abduction of events and beliefs with ASP.")
+    p.add_argument("--version", action="version", version=f"vxp {__version__}")
+    p.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
+    p.add_argument("-v", "--verbose", action="store_true", help="more detail on stderr")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+
+    t = sub.add_parser("track", help="track detections (Σ_trk) and write MOTChallenge results")
+    t.add_argument("seq", metavar="SEQ_DIR", help="MOTChallenge sequence folder")
+    t.add_argument("--out", required=True, metavar="RESULT.txt")
+    t.add_argument("--det", default="det/det.txt", metavar="REL_PATH",
+                   help="detections, relative to SEQ_DIR (default det/det.txt)")
+    _add_domain_flags(t)
+    _add_tracker_flags(t)
+    t.set_defaults(func=cmd_track)
+
+    s = sub.add_parser("solve", help="track, abduce the explanation (Σ_abd), write corrected tracks")
+    s.add_argument("seq", metavar="SEQ_DIR", nargs="?",
+                   help="MOTChallenge sequence folder (default: the domain's bundled example)")
+    s.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    s.add_argument("--out", metavar="RESULT.txt", help="corrected tracks (MOTChallenge format)")
+    s.add_argument("--explanation", metavar="EXPL.json", help="the explanation as JSON")
+    s.add_argument("--format", choices=("text", "json"), default="text",
+                   help="what to print on stdout (default: readable text)")
+    s.add_argument("--time-limit", type=float, help="solver time limit in seconds")
+    s.add_argument("--max-models", type=int, help="cap on enumerated optimal models (0: all)")
+    s.add_argument("--const", action="append", default=[], metavar="NAME=INT",
+                   help="override an encoding constant (repeatable)")
+    _add_domain_flags(s)
+    _add_tracker_flags(s)
+    s.set_defaults(func=cmd_solve)
+
+    e = sub.add_parser("eval", help="score results with TrackEval (HOTA, CLEAR MOT, IDF1)")
+    e.add_argument("data_root", metavar="DATA_ROOT", help="folder of sequence folders with gt/gt.txt")
+    e.add_argument("results", metavar="RESULTS_DIR", help="folder of SEQ.txt result files")
+    e.add_argument("seqs", metavar="SEQ", nargs="*", help="sequences (default: every SEQ.txt)")
+    e.add_argument("--json", action="store_true", help="print JSON")
+    e.add_argument("--det", default="det/det.txt", help=argparse.SUPPRESS)
+    e.set_defaults(func=cmd_eval)
+
+    d = sub.add_parser("domains", help="list the domains found, with description and origin")
+    d.add_argument("--domain-path", action="append", default=[], metavar="DIR")
+    d.set_defaults(func=cmd_domains)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    clingo_args: list[str] = []
+    if "--" in argv:  # everything after -- goes to clingo
+        i = argv.index("--")
+        argv, clingo_args = argv[:i], argv[i + 1:]
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    args.clingo_args = clingo_args
+    logging.basicConfig(format="vxp: %(levelname)s: %(message)s", stream=sys.stderr,
+                        level=logging.ERROR if args.quiet else
+                        logging.DEBUG if args.verbose else logging.WARNING)
+    for noisy in ("matplotlib", "PIL"):
+        logging.getLogger(noisy).setLevel(logging.WARNING)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return args.func(args)
+    except VxpError as e:
+        print(f"vxp: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vxp: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0

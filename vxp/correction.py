@@ -1,0 +1,87 @@
+"""Stage 6: MT_VXP, corrected tracks grounded in the explanation.
+
+``same_object`` chains become one identity, the frames between two linked tracks are filled
+by linear interpolation, and tracks believed to be ``noise`` are dropped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vxp.observations import Boxes
+from vxp.tracking import Tracklet
+
+
+@dataclass
+class CorrectedObject:
+    """One object of the explanation: its chain of tracks, in time order."""
+
+    id: int
+    tracks: list[int]
+    start: int
+    end: int
+
+
+def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
+                       noise: set[int], starts: dict[int, int]) -> list[CorrectedObject]:
+    """Maximal same_object chains over non-noise tracks, numbered by first frame (stable ids)."""
+    succ = dict(links)
+    has_pred = {b for _, b in links}
+    chains = []
+    for t in track_ids:
+        if t in noise or t in has_pred:
+            continue
+        chain = [t]
+        while chain[-1] in succ:
+            chain.append(succ[chain[-1]])
+        chains.append(chain)
+    chains.sort(key=lambda c: (starts[c[0]], c[0]))
+    return [CorrectedObject(i, c, starts[c[0]], 0) for i, c in enumerate(chains, 1)]
+
+
+def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int]
+            ) -> tuple[Boxes, list[CorrectedObject]]:
+    """Corrected result rows (ids = object ids) and the objects.
+
+    ``Boxes.extra['interpolated']`` marks boxes that no detection supports (filled gaps and
+    the tracker's own bridged frames); ``extra['track']`` names the source track (0 in gaps).
+    """
+    by_id = {t.id: t for t in tracklets}
+    objects = objects_from_links([t.id for t in tracklets], links, noise,
+                                 {t.id: t.start for t in tracklets})
+    frames, ids, boxes, conf, interp, src, cls = [], [], [], [], [], [], []
+    for obj in objects:
+        prev = None
+        for tid in obj.tracks:
+            t = by_id[tid]
+            if prev is not None:
+                gap = np.arange(prev.end + 1, t.start)
+                if len(gap):
+                    w = ((gap - prev.end) / (t.start - prev.end))[:, None]
+                    boxes.append((1 - w) * prev.boxes[-1] + w * t.boxes[0])
+                    frames.append(gap)
+                    conf.append(np.zeros(len(gap)))
+                    interp.append(np.ones(len(gap), bool))
+                    src.append(np.zeros(len(gap), np.int64))
+                    ids.append(np.full(len(gap), obj.id))
+                    cls.append(np.full(len(gap), t.cls))
+            frames.append(t.frames)
+            boxes.append(t.boxes)
+            conf.append(t.conf)
+            interp.append(~t.observed)
+            src.append(np.full(len(t), tid))
+            ids.append(np.full(len(t), obj.id))
+            cls.append(np.full(len(t), t.cls))
+            prev = t
+        obj.end = prev.end
+    if not frames:
+        b = Boxes.empty()
+        b.extra = {"interpolated": np.zeros(0, bool), "track": np.zeros(0, np.int64)}
+        return b, objects
+    f = np.concatenate(frames).astype(np.int64)
+    out = Boxes(f, np.concatenate(ids).astype(np.int64), np.concatenate(boxes).reshape(-1, 4),
+                np.concatenate(conf), np.concatenate(cls).astype(np.int64), np.full(len(f), -1, np.int64),
+                extra={"interpolated": np.concatenate(interp), "track": np.concatenate(src)})
+    return out, objects

@@ -1,0 +1,146 @@
+"""Stage 5: the explanation, read back from the chosen optimal model.
+
+Shown atoms keep clingo's spelling (``"occludes(4,9,2,118,131)"``); atoms with a schema class
+in :mod:`vxp.schema` are also given as structured records. :meth:`Explanation.narrative`
+tells it in time order for people.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+
+import clingo
+
+from vxp import schema
+
+EVENT_TYPES = ("enters", "exits", "occludes", "missing_det", "appears", "vanishes")
+BELIEF_TYPES = ("same_object", "noise", "belongs_to")
+
+
+def _value(sym: clingo.Symbol):
+    if sym.type == clingo.SymbolType.Number:
+        return sym.number
+    if sym.type == clingo.SymbolType.String:
+        return sym.string
+    return str(sym)
+
+
+def record(sym: clingo.Symbol) -> dict:
+    """A shown atom as a record: ``{"type": name, field: value, ...}``."""
+    cls = schema.OUTPUTS.get((sym.name, len(sym.arguments)))
+    if cls is not None:
+        names = [f.name for f in cls.meta]
+    else:
+        names = [f"arg{i + 1}" for i in range(len(sym.arguments))]
+    rec = {"type": sym.name}
+    rec.update({n: _value(a) for n, a in zip(names, sym.arguments)})
+    return rec
+
+
+def _frames(rec: dict) -> tuple[int, int] | None:
+    if "t1" in rec:
+        return rec["t1"], rec["t2"]
+    if "t" in rec:
+        return rec["t"], rec["t"]
+    return None
+
+
+@dataclass
+class Explanation:
+    """The explanation of one video: the optimal model's atoms and what they mean."""
+
+    atoms: list[str]
+    events: list[dict]
+    beliefs: list[dict]
+    objects: list[dict]
+    optimal_models: int
+    proven_optimal: bool
+    models_capped: bool
+    cost: list[int]
+    timing: dict
+    alternatives: list[dict] = field(default_factory=list)
+    tracks: list[dict] = field(default_factory=list)
+    accounting: dict = field(default_factory=dict)
+    sequence: str = ""
+    domain: str = ""
+
+    @classmethod
+    def from_model(cls, symbols: list[clingo.Symbol], others: list[list[str]], **kw) -> "Explanation":
+        atoms = sorted(str(s) for s in symbols)
+        recs = [record(s) for s in sorted(symbols)]
+        events = [r for r in recs if r["type"] not in BELIEF_TYPES]
+        beliefs = [r for r in recs if r["type"] in BELIEF_TYPES]
+        events.sort(key=lambda r: ((_frames(r) or (0, 0))[0], r["type"]))
+        base = set(atoms)
+        alts = [{"added": sorted(set(o) - base), "removed": sorted(base - set(o))} for o in others]
+        return cls(atoms=atoms, events=events, beliefs=beliefs, alternatives=alts, **kw)
+
+    def of_type(self, name: str) -> list[dict]:
+        return [r for r in self.events + self.beliefs if r["type"] == name]
+
+    def counts(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for r in self.events + self.beliefs:
+            out[r["type"]] = out.get(r["type"], 0) + 1
+        return dict(sorted(out.items()))
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=1)
+
+    # ------------------------------------------------------------------ for people
+
+    def narrative(self) -> list[str]:
+        """One sentence per event or belief, in time order."""
+        obj_of = {t: o["id"] for o in self.objects for t in o["tracks"]}
+        info = {t["id"]: t for t in self.tracks}
+
+        def who(trk: int) -> str:
+            o = obj_of.get(trk)
+            if o is None:
+                return f"track {trk}"
+            tracks = next(x["tracks"] for x in self.objects if x["id"] == o)
+            if len(tracks) > 1:
+                return f"object {o} (tracks {', '.join(map(str, tracks))})"
+            return f"object {o} (track {trk})"
+
+        lines = []
+        for r in self.events:
+            k = r["type"]
+            if k == "enters":
+                s = f"{who(r['trk'])} enters from the {r['border']} at frame {r['t']}"
+            elif k == "exits":
+                s = f"{who(r['trk'])} exits to the {r['border']} at frame {r['t']}"
+            elif k == "occludes":
+                s = (f"{who(r['trk1'])} is occluded by {who(r['trk3'])} from frame {r['t1']} to "
+                     f"{r['t2']}")
+            elif k == "missing_det":
+                s = f"{who(r['trk1'])} is missed by the detector from frame {r['t1']} to {r['t2']}"
+            elif k == "appears":
+                s = f"{who(r['trk'])} is first detected at frame {r['t']}, away from the borders"
+            elif k == "vanishes":
+                s = f"{who(r['trk'])} is last detected at frame {r['t']}, away from the borders"
+            else:
+                args = ", ".join(f"{a}={v}" for a, v in r.items() if a != "type")
+                s = f"{k}: {args}"
+            lines.append(s)
+        for r in self.beliefs:
+            if r["type"] == "noise":
+                t = info.get(r["trk"], {})
+                lines.append(f"track {r['trk']} ({t.get('observed', '?')} frames, confidence rank "
+                             f"{t.get('conf', '?')}) is a false detection")
+        return lines
+
+    def summary(self) -> str:
+        c = self.counts()
+        rows = [("events and beliefs", ", ".join(f"{k} {v}" for k, v in c.items()) or "none"),
+                ("objects", str(len(self.objects))),
+                ("optimal models", f"{self.optimal_models}{' (capped)' if self.models_capped else ''}"
+                                   f"{'' if self.proven_optimal else ' (not proven optimal)'}"),
+                ("cost", str(self.cost)),
+                ("timing", ", ".join(f"{k} {v:.3f}s" for k, v in self.timing.items() if v is not None))]
+        w = max(len(k) for k, _ in rows)
+        return "\n".join(f"{k.ljust(w)}  {v}" for k, v in rows)

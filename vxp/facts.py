@@ -1,0 +1,187 @@
+"""Stage 3: tracklets become observation facts (the schema in :mod:`vxp.schema`).
+
+Heavy geometry stays here, in numpy: velocity fits, gating of candidate links and occluders,
+integer boxes. The encodings get only what their preconditions look at: each track's box at
+its start and end, and each candidate occluder's box at the two ends of the gap it may cover.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from vxp import schema
+from vxp.observations import SeqInfo
+from vxp.tracking import Tracklet
+
+
+@dataclass
+class FactConfig:
+    """How candidate hypotheses are pre-gated (domain YAML ``facts:``)."""
+
+    max_gap: int = 60  #: longest gap (frames) a link may bridge
+    link_gate: float = 1.5  #: max distance of the extrapolated end to the start, in box heights
+    link_gate_growth: float = 0.05  #: the gate widens by this many heights per gap frame
+    max_height_ratio: float = 1.6  #: heights of linked tracks differ at most by this factor
+    velocity_frames: int = 10  #: observed frames used to fit start and end velocities
+    min_velocity_frames: int = 3  #: fewer observed frames: no velocity estimate
+    max_links_per_track: int = 8  #: keep only the best candidates per track end and start
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FactConfig":
+        unknown = set(d) - {f.name for f in fields(cls)}
+        if unknown:
+            raise KeyError(sorted(unknown)[0])
+        return cls(**d)
+
+
+@dataclass
+class TrackSummary:
+    """What the facts say about one tracklet, kept as arrays for gating."""
+
+    ids: np.ndarray
+    start: np.ndarray
+    end: np.ndarray
+    start_box: np.ndarray  # (n, 4) ltwh
+    end_box: np.ndarray
+    v_start: np.ndarray  # (n, 2) px/frame, nan if unknown
+    v_end: np.ndarray
+    cls: np.ndarray
+
+
+def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    """Least-squares velocity (px/frame) of centres over frames."""
+    f = frames - frames.mean()
+    denom = float((f * f).sum())
+    if denom == 0:
+        return np.array([np.nan, np.nan])
+    return (f[:, None] * (centres - centres.mean(axis=0))).sum(axis=0) / denom
+
+
+def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
+    n = len(tracklets)
+    start = np.array([t.start for t in tracklets], np.int64)
+    end = np.array([t.end for t in tracklets], np.int64)
+    sb = np.array([t.boxes[0] for t in tracklets]).reshape(n, 4)
+    eb = np.array([t.boxes[-1] for t in tracklets]).reshape(n, 4)
+    vs = np.full((n, 2), np.nan)
+    ve = np.full((n, 2), np.nan)
+    k = cfg.velocity_frames
+    for i, t in enumerate(tracklets):
+        obs = np.flatnonzero(t.observed)
+        if len(obs) < cfg.min_velocity_frames:
+            continue
+        c = t.boxes[:, :2] + t.boxes[:, 2:] / 2
+        first, last = obs[:k], obs[-k:]
+        vs[i] = _fit_velocity(t.frames[first].astype(float), c[first])
+        ve[i] = _fit_velocity(t.frames[last].astype(float), c[last])
+    ids = np.array([t.id for t in tracklets], np.int64)
+    cls = np.array([t.cls for t in tracklets], np.int64)
+    return TrackSummary(ids, start, end, sb, eb, vs, ve, cls)
+
+
+def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, float]]:
+    """Pairs (i, j) of track indices where j may continue i, with their gating distance."""
+    if len(s.ids) < 2:
+        return []
+    gap = s.start[None, :] - s.end[:, None]  # (i ends) -> (j starts)
+    ok = (gap >= 1) & (gap <= cfg.max_gap) & (s.cls[:, None] == s.cls[None, :])
+    he, hs = s.end_box[:, 3][:, None], s.start_box[:, 3][None, :]
+    ratio = np.maximum(he / hs, hs / he)
+    ok &= ratio <= cfg.max_height_ratio
+    ce = s.end_box[:, :2] + s.end_box[:, 2:] / 2
+    cs = s.start_box[:, :2] + s.start_box[:, 2:] / 2
+    v = np.nan_to_num(s.v_end)
+    pred = ce[:, None, :] + v[:, None, :] * gap[:, :, None]
+    dist = np.linalg.norm(pred - cs[None, :, :], axis=2) / ((he + hs) / 2)
+    ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
+    ii, jj = np.nonzero(ok)
+    d = dist[ii, jj]
+    # keep the best few per end and per start: bounded branching for the solver
+    keep = np.ones(len(ii), bool)
+    k = cfg.max_links_per_track
+    for idx in (ii, jj):
+        order = np.lexsort((d, idx))
+        rank = np.empty(len(order), np.int64)
+        sorted_idx = idx[order]
+        firsts = np.r_[0, np.flatnonzero(np.diff(sorted_idx)) + 1]
+        counts = np.diff(np.r_[firsts, len(order)])
+        rank[order] = np.arange(len(order)) - np.repeat(firsts, counts)
+        keep &= rank < k
+    return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
+
+
+def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
+    x1, y1 = int(round(b[0])), int(round(b[1]))
+    x2, y2 = max(int(round(b[0] + b[2])), x1 + 1), max(int(round(b[1] + b[3])), y1 + 1)
+    return x1, y1, x2, y2
+
+
+def _box_at(t: Tracklet, frame: int) -> np.ndarray | None:
+    i = frame - t.start
+    return t.boxes[i] if 0 <= i < len(t) else None
+
+
+def _meet(a: np.ndarray, b: np.ndarray) -> bool:
+    return (a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3])
+
+
+@dataclass
+class Facts:
+    """The generated program text and what Python needs to read the answer back."""
+
+    text: str
+    n_tracks: int
+    n_links: int
+    n_occluders: int
+
+
+def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
+               conf_rank: np.ndarray | None = None, class_names: dict[int, str] | None = None,
+               first_frame: int = 1, last_frame: int | None = None) -> Facts:
+    """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks."""
+    class_names = class_names or {1: "person", 2: "face"}
+    last_frame = info.length if last_frame is None else last_frame
+    out: list[str] = [f"{schema.FrameSize.meta.name}({info.width},{info.height}).",
+                      f"{schema.Video.meta.name}({first_frame},{last_frame})."]
+    s = summarise(tracklets, cfg)
+    boxes: set[tuple] = set()
+    for i, t in enumerate(tracklets):
+        obs = t.observed
+        n_obs = int(obs.sum())
+        if conf_rank is not None and n_obs:
+            c = int(round(1000 * float(conf_rank[t.det_index[obs]].mean())))
+        else:
+            c = 500
+        tid = t.id
+        out.append(f"track({tid}). track_class({tid},{class_names.get(t.cls, 'c' + str(t.cls))}). "
+                   f"track_start({tid},{t.start}). track_end({tid},{t.end}). "
+                   f"track_len({tid},{n_obs}). track_conf({tid},{c}).")
+        out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
+                   f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
+        for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
+            if np.isfinite(v).all():
+                out.append(f"velocity({tid},{side},{int(round(100 * v[0]))},{int(round(100 * v[1]))}).")
+        boxes.add((tid, t.start, *_ibox(t.boxes[0])))
+        boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
+    links = link_candidates(s, cfg)
+    n_occ = 0
+    # occluders: tracks that span the gap and meet both ends of it
+    for i, j, _ in links:
+        a, b = tracklets[i], tracklets[j]
+        out.append(f"link_candidate({a.id},{b.id}).")
+        t1, t2 = a.end, b.start
+        span = np.flatnonzero((s.start <= t1) & (s.end >= t2))
+        for k in span:
+            if k == i or k == j:
+                continue
+            c = tracklets[k]
+            c1, c2 = _box_at(c, t1), _box_at(c, t2)
+            if _meet(a.boxes[-1], c1) and _meet(b.boxes[0], c2):
+                out.append(f"occluder_candidate({a.id},{b.id},{c.id}).")
+                boxes.add((c.id, t1, *_ibox(c1)))
+                boxes.add((c.id, t2, *_ibox(c2)))
+                n_occ += 1
+    out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
+    return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ)

@@ -1,0 +1,213 @@
+"""The fact schema: clorm ``Predicate`` classes for every input fact and every shown atom.
+
+These classes are the contract between Python and the encodings. Observation facts are
+generated in bulk as text (see :mod:`vxp.facts`; the notes in ``asp-engineering.md`` measured
+clorm object creation as the bottleneck for 100k facts), but the text must unify with these
+classes, which the tests check.
+"""
+
+from __future__ import annotations
+
+from clorm import ConstantField, IntegerField, Predicate
+
+# ----------------------------------------------------------------------------- inputs
+
+
+class Track(Predicate):
+    trk = IntegerField
+
+    class Meta:
+        name = "track"
+
+
+class TrackClass(Predicate):
+    trk = IntegerField
+    cls = ConstantField
+
+    class Meta:
+        name = "track_class"
+
+
+class TrackStart(Predicate):
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "track_start"
+
+
+class TrackEnd(Predicate):
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "track_end"
+
+
+class TrackLen(Predicate):
+    trk = IntegerField
+    n = IntegerField
+
+    class Meta:
+        name = "track_len"
+
+
+class TrackConf(Predicate):
+    trk = IntegerField
+    c = IntegerField
+
+    class Meta:
+        name = "track_conf"
+
+
+class Box(Predicate):
+    trk = IntegerField
+    t = IntegerField
+    x1 = IntegerField
+    y1 = IntegerField
+    x2 = IntegerField
+    y2 = IntegerField
+
+    class Meta:
+        name = "box"
+
+
+class Velocity(Predicate):
+    trk = IntegerField
+    side = ConstantField
+    vx = IntegerField
+    vy = IntegerField
+
+    class Meta:
+        name = "velocity"
+
+
+class Height(Predicate):
+    trk = IntegerField
+    side = ConstantField
+    h = IntegerField
+
+    class Meta:
+        name = "height"
+
+
+class LinkCandidate(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "link_candidate"
+
+
+class OccluderCandidate(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+
+    class Meta:
+        name = "occluder_candidate"
+
+
+class FrameSize(Predicate):
+    w = IntegerField
+    h = IntegerField
+
+    class Meta:
+        name = "frame_size"
+
+
+class Video(Predicate):
+    t0 = IntegerField
+    t1 = IntegerField
+
+    class Meta:
+        name = "video"
+
+
+INPUTS = (Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
+          LinkCandidate, OccluderCandidate, FrameSize, Video)
+
+# ---------------------------------------------------------------------------- outputs
+
+
+class Enters(Predicate):
+    border = ConstantField
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "enters"
+
+
+class Exits(Predicate):
+    border = ConstantField
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "exits"
+
+
+class Occludes(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "occludes"
+
+
+class MissingDet(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "missing_det"
+
+
+class Appears(Predicate):
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "appears"
+
+
+class Vanishes(Predicate):
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "vanishes"
+
+
+class SameObject(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "same_object"
+
+
+class Noise(Predicate):
+    trk = IntegerField
+
+    class Meta:
+        name = "noise"
+
+
+class Unexplained(Predicate):
+    trk = IntegerField
+    side = ConstantField
+
+    class Meta:
+        name = "unexplained"
+
+
+#: Shown atoms vxp knows the meaning of, by (name, arity).
+OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
+           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Noise)}

@@ -1,0 +1,313 @@
+"""Stage 2: Σ_trk, tracking by detection.
+
+The paper's "min cost assignment and Kalman filters": one filterpy ``KalmanFilter`` per track
+with a constant-velocity model of the box centre and size, a cost between each track's
+prediction and each detection (IoU or size-normalised centre distance), and
+``scipy.optimize.linear_sum_assignment`` with gating. Tracks move through an explicit state
+machine (ByteTrack's, read for ideas)::
+
+    TENTATIVE --hits_to_confirm--> CONFIRMED <--matched-- LOST --max_lost--> REMOVED
+        \\--missed--> REMOVED                  --missed--> LOST
+
+Association runs in two rounds, as in ByteTrack: confident detections first against every
+live track, then the remaining uncertain detections (between ``low_conf`` and ``min_conf``)
+only to continue tracks that are already confirmed. Only confident detections start tracks.
+
+The output is a list of :class:`Tracklet` with, per frame, the box, the confidence and whether
+the box was observed or predicted (gap frames bridged by the filter).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+from scipy.optimize import linear_sum_assignment
+
+from vxp.observations import Boxes
+
+
+class State(enum.Enum):
+    TENTATIVE = "tentative"
+    CONFIRMED = "confirmed"
+    LOST = "lost"
+    REMOVED = "removed"
+
+
+@dataclass
+class TrackerConfig:
+    """Tracker parameters; domains set them in YAML (``tracker:``), the CLI can override."""
+
+    min_conf: float = 0.0  #: detections at or above this start and continue tracks
+    low_conf: float | None = None  #: detections in [low_conf, min_conf) only continue tracks
+    confidence: str = "raw"  #: "raw" or "rank" (thresholds on the per-sequence rank in 0..1)
+    cost: str = "iou"  #: "iou" (1 - IoU) or "centre" (centre distance / mean box height)
+    gate: float = 0.7  #: maximum assignment cost (IoU cost: 1 - minimum IoU)
+    low_gate: float = 0.5  #: gate for the second round (uncertain detections)
+    hits_to_confirm: int = 3  #: matched frames before a track is confirmed
+    max_lost: int = 30  #: frames a lost track survives without a detection
+    std_pos: float = 0.05  #: measurement noise, fraction of box height
+    std_vel: float = 0.00625  #: process noise on velocity, fraction of box height
+    keep_tentative: bool = False  #: also return tracks that were never confirmed
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "TrackerConfig":
+        names = {f.name for f in fields(cls)}
+        unknown = set(d) - names
+        if unknown:
+            raise KeyError(sorted(unknown)[0])
+        return cls(**d)
+
+
+@dataclass
+class Tracklet:
+    """One track of the tracker: per frame a box, a confidence, and observed or predicted."""
+
+    id: int
+    frames: np.ndarray  # int64 (n,), consecutive
+    boxes: np.ndarray  # float64 (n, 4) left, top, width, height
+    conf: np.ndarray  # float64 (n,), 0 where predicted
+    observed: np.ndarray  # bool (n,)
+    det_index: np.ndarray  # int64 (n,), row in the input Boxes, -1 where predicted
+    cls: int = 1
+    confirmed: bool = True
+
+    @property
+    def start(self) -> int:
+        return int(self.frames[0])
+
+    @property
+    def end(self) -> int:
+        return int(self.frames[-1])
+
+    def __len__(self) -> int:
+        return int(self.frames.shape[0])
+
+
+def tracklets_to_boxes(tracklets: list[Tracklet], observed_only: bool = False) -> Boxes:
+    """Flatten tracklets into result rows (for writing or scoring)."""
+    parts = [(t, t.observed if observed_only else np.ones(len(t), bool)) for t in tracklets]
+    if not parts:
+        return Boxes.empty()
+    frame = np.concatenate([t.frames[m] for t, m in parts])
+    ids = np.concatenate([np.full(int(m.sum()), t.id) for t, m in parts])
+    box = np.concatenate([t.boxes[m] for t, m in parts]).reshape(-1, 4)
+    conf = np.concatenate([t.conf[m] for t, m in parts])
+    cls = np.concatenate([np.full(int(m.sum()), t.cls) for t, m in parts])
+    return Boxes(frame.astype(np.int64), ids.astype(np.int64), box, conf, cls.astype(np.int64),
+                 np.full(len(frame), -1, np.int64))
+
+
+def rank_confidence(conf: np.ndarray) -> np.ndarray:
+    """Each confidence's rank in its sequence, in (0, 1]: a scale-free confidence.
+
+    ACF scores are unbounded, Faster R-CNN's lie in 0..1; thresholds on ranks mean the same
+    for both.
+    """
+    if len(conf) == 0:
+        return conf.astype(np.float64)
+    order = np.argsort(conf, kind="stable")
+    ranks = np.empty(len(conf))
+    ranks[order] = np.arange(1, len(conf) + 1) / len(conf)
+    # ties share their highest rank, so equal scores are treated equally
+    uniq, inv = np.unique(conf, return_inverse=True)
+    best = np.zeros(len(uniq))
+    np.maximum.at(best, inv, ranks)
+    return best[inv]
+
+
+def iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """IoU of every box in ``a`` (n,4 ltwh) with every box in ``b`` (m,4)."""
+    ax2, ay2 = a[:, 0] + a[:, 2], a[:, 1] + a[:, 3]
+    bx2, by2 = b[:, 0] + b[:, 2], b[:, 1] + b[:, 3]
+    iw = np.minimum(ax2[:, None], bx2[None]) - np.maximum(a[:, 0][:, None], b[:, 0][None])
+    ih = np.minimum(ay2[:, None], by2[None]) - np.maximum(a[:, 1][:, None], b[:, 1][None])
+    inter = np.clip(iw, 0, None) * np.clip(ih, 0, None)
+    union = (a[:, 2] * a[:, 3])[:, None] + (b[:, 2] * b[:, 3])[None] - inter
+    return inter / np.maximum(union, 1e-9)
+
+
+def centre_cost(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Centre distance divided by the mean height of the two boxes."""
+    ac = a[:, :2] + a[:, 2:] / 2
+    bc = b[:, :2] + b[:, 2:] / 2
+    d = np.linalg.norm(ac[:, None] - bc[None], axis=2)
+    return d / ((a[:, 3][:, None] + b[:, 3][None]) / 2)
+
+
+class _Track:
+    """A live track: its Kalman filter, state and history."""
+
+    __slots__ = ("id", "kf", "state", "hits", "lost", "frames", "boxes", "conf", "det", "cls",
+                 "cfg")
+
+    def __init__(self, tid: int, frame: int, box: np.ndarray, conf: float, det: int, cls: int,
+                 cfg: TrackerConfig):
+        self.id, self.cfg, self.cls = tid, cfg, cls
+        kf = KalmanFilter(dim_x=8, dim_z=4)
+        kf.F = np.eye(8)
+        kf.F[:4, 4:] = np.eye(4)  # constant velocity on (cx, cy, w, h)
+        kf.H = np.eye(4, 8)
+        z = _to_z(box)
+        kf.x[:4, 0] = z
+        h = box[3]
+        kf.P = np.diag(np.r_[np.full(4, (2 * cfg.std_pos * h) ** 2),
+                             np.full(4, (10 * cfg.std_vel * h) ** 2)])
+        self.kf = kf
+        self.state = State.TENTATIVE if cfg.hits_to_confirm > 1 else State.CONFIRMED
+        self.hits, self.lost = 1, 0
+        self.frames, self.boxes, self.conf, self.det = [frame], [box.copy()], [conf], [det]
+
+    def predict(self) -> np.ndarray:
+        h = max(self.kf.x[3, 0], 1.0)
+        q = np.r_[np.full(4, (self.cfg.std_pos * h) ** 2), np.full(4, (self.cfg.std_vel * h) ** 2)]
+        if self.kf.x[2, 0] + self.kf.x[6, 0] <= 1 or self.kf.x[3, 0] + self.kf.x[7, 0] <= 1:
+            self.kf.x[6:, 0] = 0  # never let the size shrink through zero
+        self.kf.predict(Q=np.diag(q))
+        return _to_box(self.kf.x[:4, 0])
+
+    def update(self, frame: int, box: np.ndarray, conf: float, det: int) -> None:
+        r = (self.cfg.std_pos * box[3]) ** 2
+        self.kf.update(_to_z(box), R=np.diag(np.full(4, r)))
+        # bridge a gap with the filter's predictions, marked as predicted
+        last = self.frames[-1]
+        if frame - last > 1:
+            a, b = self.boxes[-1], box
+            for k, f in enumerate(range(last + 1, frame), 1):
+                # linear between the anchors: the filter's forward-only predictions drift
+                w = k / (frame - last)
+                self.frames.append(f)
+                self.boxes.append((1 - w) * a + w * b)
+                self.conf.append(0.0)
+                self.det.append(-1)
+        self.frames.append(frame)
+        self.boxes.append(box.copy())
+        self.conf.append(conf)
+        self.det.append(det)
+        self.hits += 1
+        self.lost = 0
+        if self.state is State.LOST or (self.state is State.TENTATIVE
+                                        and self.hits >= self.cfg.hits_to_confirm):
+            self.state = State.CONFIRMED
+
+    def tracklet(self) -> Tracklet:
+        det = np.asarray(self.det, np.int64)
+        return Tracklet(self.id, np.asarray(self.frames, np.int64), np.asarray(self.boxes),
+                        np.asarray(self.conf, np.float64), det >= 0, det, self.cls,
+                        self.hits >= self.cfg.hits_to_confirm)
+
+
+def _to_z(box: np.ndarray) -> np.ndarray:
+    return np.array([box[0] + box[2] / 2, box[1] + box[3] / 2, box[2], box[3]])
+
+
+def _to_box(z: np.ndarray) -> np.ndarray:
+    w, h = max(z[2], 1.0), max(z[3], 1.0)
+    return np.array([z[0] - w / 2, z[1] - h / 2, w, h])
+
+
+def _match(cost: np.ndarray, gate: float) -> list[tuple[int, int]]:
+    if cost.size == 0:
+        return []
+    c = np.where(cost <= gate, cost, gate + 1e3)
+    rows, cols = linear_sum_assignment(c)
+    return [(r, k) for r, k in zip(rows, cols) if cost[r, k] <= gate]
+
+
+class Tracker:
+    """Online multi-object tracker; :meth:`run` tracks a whole detection table."""
+
+    def __init__(self, config: TrackerConfig | None = None):
+        self.cfg = config or TrackerConfig()
+        self._cost = {"iou": lambda a, b: 1.0 - iou_matrix(a, b), "centre": centre_cost}.get(
+            self.cfg.cost)
+        if self._cost is None:
+            raise ValueError(f"unknown tracker cost {self.cfg.cost!r}, expected 'iou' or 'centre'")
+
+    def scores(self, dets: Boxes) -> np.ndarray:
+        """The confidences the thresholds apply to (raw, or ranks in the sequence)."""
+        if self.cfg.confidence == "rank":
+            return rank_confidence(dets.conf)
+        if self.cfg.confidence != "raw":
+            raise ValueError(f"unknown confidence mode {self.cfg.confidence!r}")
+        return dets.conf
+
+    def run(self, dets: Boxes) -> list[Tracklet]:
+        """Track every class separately and return tracklets ordered by id."""
+        out: list[Tracklet] = []
+        score = self.scores(dets)
+        next_id = 1
+        for c in np.unique(dets.cls):
+            idx = np.flatnonzero(dets.cls == c)
+            tl, next_id = self._run_class(dets, idx, score, int(c), next_id)
+            out.extend(tl)
+        out.sort(key=lambda t: t.id)
+        for n, t in enumerate(out, 1):  # ids 1..n: dropped tentative tracks leave no holes
+            t.id = n
+        return out
+
+    def _run_class(self, dets: Boxes, idx: np.ndarray, score: np.ndarray, cls: int, next_id: int):
+        cfg = self.cfg
+        low = cfg.min_conf if cfg.low_conf is None else min(cfg.low_conf, cfg.min_conf)
+        idx = idx[score[idx] >= low]
+        frames = dets.frame[idx]
+        bounds = np.flatnonzero(np.diff(frames)) + 1
+        live: list[_Track] = []
+        done: list[_Track] = []
+        for chunk in np.split(idx, bounds) if len(idx) else []:
+            frame = int(dets.frame[chunk[0]])
+            boxes = dets.box[chunk]
+            high = score[chunk] >= cfg.min_conf
+            preds = np.array([t.predict() for t in live]).reshape(-1, 4)
+            # frames a track was not matched in since its last update
+            for t in live:
+                t.lost = frame - t.frames[-1] - 1
+            unmatched_t = list(range(len(live)))
+            hi = np.flatnonzero(high)
+            lo = np.flatnonzero(~high)
+            # round 1: confident detections against confirmed and lost tracks
+            est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE]
+            matched_d: set[int] = set()
+            for r, k in _match(self._cost(preds[est], boxes[hi]), cfg.gate):
+                t, d = live[est[r]], hi[k]
+                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+                unmatched_t.remove(est[r])
+                matched_d.add(d)
+            # round 2: uncertain detections only continue confirmed tracks seen last frame
+            est = [i for i in unmatched_t if live[i].state is State.CONFIRMED and live[i].lost == 0]
+            for r, k in _match(self._cost(preds[est], boxes[lo]), cfg.low_gate):
+                t, d = live[est[r]], lo[k]
+                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+                unmatched_t.remove(est[r])
+            # round 3: tentative tracks against the confident detections left
+            rest = [d for d in hi if d not in matched_d]
+            tent = [i for i in unmatched_t if live[i].state is State.TENTATIVE]
+            for r, k in _match(self._cost(preds[tent], boxes[rest]), cfg.gate):
+                t, d = live[tent[r]], rest[k]
+                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+                unmatched_t.remove(tent[r])
+                matched_d.add(d)
+            # unmatched tracks: tentative ones die, confirmed ones become lost
+            for i in unmatched_t:
+                t = live[i]
+                if t.state is State.TENTATIVE:
+                    t.state = State.REMOVED
+                else:
+                    t.state = State.LOST
+                    if frame - t.frames[-1] > cfg.max_lost:
+                        t.state = State.REMOVED
+            for d in hi:
+                if d not in matched_d:
+                    live.append(_Track(next_id, frame, boxes[d], float(dets.conf[chunk[d]]),
+                                       int(chunk[d]), cls, cfg))
+                    next_id += 1
+            done.extend(t for t in live if t.state is State.REMOVED)
+            live = [t for t in live if t.state is not State.REMOVED]
+        done.extend(live)
+        done.sort(key=lambda t: t.id)
+        out = [t.tracklet() for t in done]
+        if not cfg.keep_tentative:
+            out = [t for t in out if t.confirmed]
+        return out, next_id
