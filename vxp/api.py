@@ -116,7 +116,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
 
 def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
     """Result rows of the tracker alone (confirmed tracks, observed and bridged frames)."""
-    return tracklets_to_boxes(track_sequence(seq, config))
+    return tracklets_to_boxes(track_sequence(seq, config), observed_only=not config.write_bridged)
 
 
 def default_example(domain: Domain) -> Path:

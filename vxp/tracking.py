@@ -51,6 +51,7 @@ class TrackerConfig:
     std_pos: float = 0.05  #: measurement noise, fraction of box height
     std_vel: float = 0.00625  #: process noise on velocity, fraction of box height
     keep_tentative: bool = False  #: also return tracks that were never confirmed
+    write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
 
     @classmethod
     def from_dict(cls, d: dict) -> "TrackerConfig":
@@ -141,7 +142,7 @@ class _Track:
     """A live track: its Kalman filter, state and history."""
 
     __slots__ = ("id", "kf", "state", "hits", "lost", "frames", "boxes", "conf", "det", "cls",
-                 "cfg")
+                 "cfg", "kf_frame")
 
     def __init__(self, tid: int, frame: int, box: np.ndarray, conf: float, det: int, cls: int,
                  cfg: TrackerConfig):
@@ -156,16 +157,20 @@ class _Track:
         kf.P = np.diag(np.r_[np.full(4, (2 * cfg.std_pos * h) ** 2),
                              np.full(4, (10 * cfg.std_vel * h) ** 2)])
         self.kf = kf
+        self.kf_frame = frame  # the frame the filter's state refers to
         self.state = State.TENTATIVE if cfg.hits_to_confirm > 1 else State.CONFIRMED
         self.hits, self.lost = 1, 0
         self.frames, self.boxes, self.conf, self.det = [frame], [box.copy()], [conf], [det]
 
-    def predict(self) -> np.ndarray:
-        h = max(self.kf.x[3, 0], 1.0)
-        q = np.r_[np.full(4, (self.cfg.std_pos * h) ** 2), np.full(4, (self.cfg.std_vel * h) ** 2)]
-        if self.kf.x[2, 0] + self.kf.x[6, 0] <= 1 or self.kf.x[3, 0] + self.kf.x[7, 0] <= 1:
-            self.kf.x[6:, 0] = 0  # never let the size shrink through zero
-        self.kf.predict(Q=np.diag(q))
+    def predict(self, frame: int) -> np.ndarray:
+        """Advance the filter to ``frame`` (one step per frame, also across empty frames)."""
+        while self.kf_frame < frame:
+            h = max(self.kf.x[3, 0], 1.0)
+            q = np.r_[np.full(4, (self.cfg.std_pos * h) ** 2), np.full(4, (self.cfg.std_vel * h) ** 2)]
+            if self.kf.x[2, 0] + self.kf.x[6, 0] <= 1 or self.kf.x[3, 0] + self.kf.x[7, 0] <= 1:
+                self.kf.x[6:, 0] = 0  # never let the size shrink through zero
+            self.kf.predict(Q=np.diag(q))
+            self.kf_frame += 1
         return _to_box(self.kf.x[:4, 0])
 
     def update(self, frame: int, box: np.ndarray, conf: float, det: int) -> None:
@@ -260,10 +265,14 @@ class Tracker:
             frame = int(dets.frame[chunk[0]])
             boxes = dets.box[chunk]
             high = score[chunk] >= cfg.min_conf
-            preds = np.array([t.predict() for t in live]).reshape(-1, 4)
-            # frames a track was not matched in since its last update
+            # frames a track was not matched in since its last update; too many: removed
             for t in live:
                 t.lost = frame - t.frames[-1] - 1
+                if t.lost > cfg.max_lost:
+                    t.state = State.REMOVED
+            done.extend(t for t in live if t.state is State.REMOVED)
+            live = [t for t in live if t.state is not State.REMOVED]
+            preds = np.array([t.predict(frame) for t in live]).reshape(-1, 4)
             unmatched_t = list(range(len(live)))
             hi = np.flatnonzero(high)
             lo = np.flatnonzero(~high)
@@ -296,8 +305,6 @@ class Tracker:
                     t.state = State.REMOVED
                 else:
                     t.state = State.LOST
-                    if frame - t.frames[-1] > cfg.max_lost:
-                        t.state = State.REMOVED
             for d in hi:
                 if d not in matched_d:
                     live.append(_Track(next_id, frame, boxes[d], float(dets.conf[chunk[d]]),

@@ -1,0 +1,20 @@
+"""Shared helpers for the benchmarks: where the data is, how to skip without it."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("VXP_DATA", ROOT.parent / "shared" / "data"))
+MOT15 = DATA / "mot15"
+SEQS = ["Venice-2", "TUD-Campus", "TUD-Stadtmitte", "PETS09-S2L1", "KITTI-13"]
+RESULTS = ROOT / "benchmarks" / "results"
+
+
+def need(path: Path) -> None:
+    """Exit 0 with a note when a data folder is absent (benchmarks skip cleanly)."""
+    if not path.exists():
+        print(f"skipped: {path} not found (set VXP_DATA to the shared data folder)")
+        sys.exit(0)

@@ -1,0 +1,102 @@
+"""Σ_events, beliefs and costs on fixture scenes: each asserts on the optimal model(s) of the
+pedestrians domain's modules. The frame is 640x480, the video frames 1..100."""
+
+import pytest
+
+from vxp.testing import Fixture, track_facts
+
+SCENE = "frame_size(640,480). video(1,100).\n"
+
+
+@pytest.fixture(scope="module")
+def fx():
+    return Fixture.domain("pedestrians")
+
+
+def test_track_spanning_the_video_needs_no_explanation(fx):
+    facts = SCENE + track_facts(1, 1, 100, (300, 200, 340, 300), (300, 200, 340, 300))
+    [m] = fx.assert_optimal(facts, excludes=["noise(1)"], count=1)
+    assert m == frozenset(), m
+
+
+def test_isolated_short_low_confidence_track_is_noise(fx):
+    facts = SCENE + track_facts(1, 40, 42, (300, 200, 340, 300), (302, 200, 342, 300), conf=100)
+    fx.assert_optimal(facts, contains=["noise(1)"])
+
+
+def test_long_confident_track_in_the_middle_is_not_noise(fx):
+    facts = SCENE + track_facts(1, 10, 90, (300, 200, 340, 300), (302, 200, 342, 300), conf=900)
+    fx.assert_optimal(facts, contains=["appears(1,10)", "vanishes(1,90)"], excludes=["noise(1)"])
+
+
+def test_track_ending_on_the_border_exits(fx):
+    facts = SCENE + track_facts(1, 1, 40, (300, 200, 340, 300), (610, 200, 650, 300), v_end=(800, 0))
+    fx.assert_optimal(facts, contains=["exits(right,1,40)"], excludes=["noise(1)"])
+
+
+def test_track_starting_on_the_border_enters(fx):
+    facts = SCENE + track_facts(1, 30, 100, (-10, 200, 30, 300), (300, 200, 340, 300))
+    fx.assert_optimal(facts, contains=["enters(left,1,30)"])
+
+
+OCCLUSION = SCENE + (
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
+    + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(500, 0))
+    + track_facts(3, 1, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+    + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n"
+    + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
+
+
+def test_gap_while_overlapping_another_track_is_occlusion_not_missing_detection(fx):
+    fx.assert_optimal(OCCLUSION, contains=["occludes(1,2,3,40,50)", "same_object(1,2)"],
+                      excludes=["missing_det(1,2,40,50)"])
+
+
+def test_occlusion_needs_overlap_with_the_occluder(fx):
+    # the occluder box is far from both ends of the gap: occludes is impossible
+    facts = OCCLUSION.replace("box(3,40,330,190,380,310). box(3,50,330,190,380,310).",
+                              "box(3,40,10,10,40,60). box(3,50,10,10,40,60).")
+    fx.assert_optimal(facts, contains=["missing_det(1,2,40,50)"], excludes=["occludes(1,2,3,40,50)"])
+
+
+FRAGMENTS = SCENE + (
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
+    + track_facts(2, 46, 100, (330, 200, 370, 300), (600, 200, 620, 300), v_start=(500, 0))
+    + "link_candidate(1,2).\n")
+
+
+def test_fragments_with_consistent_velocity_are_the_same_object(fx):
+    fx.assert_optimal(FRAGMENTS, contains=["same_object(1,2)", "missing_det(1,2,40,46)"])
+
+
+def test_fragments_with_opposite_velocities_are_not_linked(fx):
+    facts = FRAGMENTS.replace("velocity(2,start,500,0)", "velocity(2,start,-2000,0)")
+    fx.assert_optimal(facts, excludes=["same_object(1,2)"])
+
+
+def test_link_overlapping_in_time_is_never_chosen(fx):
+    # track 2 starts before track 1 ends: a candidate given anyway must not be used
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
+        + track_facts(2, 35, 100, (290, 200, 330, 300), (600, 200, 620, 300), v_start=(500, 0))
+        + "link_candidate(1,2).\n")
+    for m in fx.optimal(facts):
+        assert "same_object(1,2)" not in m and not any(a.startswith("missing_det") for a in m), m
+
+
+def test_occlusion_gap_frames_are_cheaper_than_detector_misses(fx):
+    # the same link: its cost is lower when explained by occlusion
+    occ = fx.optimal(OCCLUSION)
+    miss = Fixture(fx.modules, fx.constants).optimal(OCCLUSION.replace("occluder_candidate(1,2,3).", ""))
+    assert occ and miss
+    from vxp.abduction import solve
+    c_occ = solve(fx.modules, OCCLUSION, fx.constants).best.cost[0]
+    c_miss = solve(fx.modules, OCCLUSION.replace("occluder_candidate(1,2,3).", ""), fx.constants).best.cost[0]
+    assert c_occ < c_miss, (c_occ, c_miss)
+
+
+def test_all_optimal_models_are_enumerated(fx):
+    # a box in the top-left corner touches two borders: two equally good explanations
+    facts = SCENE + track_facts(1, 1, 40, (300, 200, 340, 300), (-5, -5, 30, 60))
+    models = fx.assert_optimal(facts, count=2)
+    assert {a for m in models for a in m} >= {"exits(left,1,40)", "exits(top,1,40)"}

@@ -1,0 +1,85 @@
+"""The CLI end to end on the bundled example: help, version, track, eval, solve, domains."""
+
+import json
+import shutil
+
+from helpers import EXAMPLE, make_seq, vxp
+from vxp import __version__
+
+
+def test_help_and_version():
+    r = vxp("--help")
+    assert r.returncode == 0 and "track" in r.stdout and "solve" in r.stdout and "eval" in r.stdout
+    r = vxp("--version")
+    assert r.returncode == 0 and __version__ in r.stdout
+
+
+def test_track_then_eval(tmp_path):
+    res = tmp_path / "res"
+    r = vxp("track", EXAMPLE, "--out", res / "TUD-Campus.txt")
+    assert r.returncode == 0, r.stderr
+    lines = (res / "TUD-Campus.txt").read_text().splitlines()
+    assert lines and all(len(l.split(",")) == 10 for l in lines)
+    r = vxp("eval", EXAMPLE.parent, res, "--json")
+    assert r.returncode == 0, r.stderr
+    scores = json.loads(r.stdout)["sequences"]["TUD-Campus"]
+    assert 0 < scores["MOTA"] <= 100 and 0 < scores["IDF1"] <= 100
+    r = vxp("eval", EXAMPLE.parent, res)
+    assert "MOTA" in r.stdout and "TUD-Campus" in r.stdout
+
+
+def test_track_overrides_from_cli(tmp_path):
+    a, b = tmp_path / "a.txt", tmp_path / "b.txt"
+    assert vxp("track", EXAMPLE, "--out", a).returncode == 0
+    assert vxp("track", EXAMPLE, "--out", b, "--min-conf", "0.9").returncode == 0
+    assert len(b.read_text().splitlines()) < len(a.read_text().splitlines())
+
+
+def test_solve_bundled_example_writes_tracks_and_explanation(tmp_path):
+    out, expl = tmp_path / "r.txt", tmp_path / "e.json"
+    r = vxp("solve", "--domain", "pedestrians", "--out", out, "--explanation", expl)
+    assert r.returncode == 0, r.stderr
+    assert "TUD-Campus" in r.stdout and "optimal models" in r.stdout
+    e = json.loads(expl.read_text())
+    for key in ("atoms", "optimal_models", "proven_optimal", "cost", "timing", "events", "beliefs"):
+        assert key in e
+    assert e["proven_optimal"] is True and e["optimal_models"] >= 1
+    assert all(isinstance(c, int) for c in e["cost"])
+    assert {"ground", "first_model", "optimum", "total"} <= set(e["timing"])
+    assert out.read_text().strip()
+
+
+def test_solve_json_format_and_clingo_passthrough():
+    r = vxp("solve", "--format", "json", "--", "--seed=3")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["atoms"]
+    r = vxp("solve", "--", "--no-such-clingo-option")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_empty_and_one_frame_sequences(tmp_path):
+    empty = make_seq(tmp_path, [], name="empty")
+    r = vxp("solve", empty, "--out", tmp_path / "e.txt")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "e.txt").read_text() == ""
+    one = make_seq(tmp_path, ["1,-1,10,20,30,60,50,-1,-1,-1"], length=1, name="one")
+    r = vxp("solve", one, "--out", tmp_path / "o.txt")
+    assert r.returncode == 0, r.stderr
+    r = vxp("track", one, "--out", tmp_path / "t.txt")
+    assert r.returncode == 0, r.stderr
+
+
+def test_unknown_domain_lists_known_ones(tmp_path):
+    r = vxp("solve", "--domain", "nope")
+    assert r.returncode == 2 and "pedestrians" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_domains_lists_builtin():
+    r = vxp("domains")
+    assert r.returncode == 0 and "pedestrians" in r.stdout and "built-in" in r.stdout
+
+
+def test_runs_from_another_folder(tmp_path):
+    shutil.copytree(EXAMPLE, tmp_path / "seq")
+    r = vxp("solve", "seq", "--out", "r.txt", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr

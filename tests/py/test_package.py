@@ -1,0 +1,45 @@
+"""A built wheel carries encodings/, domains/ and examples/, and vxp runs from it anywhere."""
+
+import os
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+from helpers import ROOT
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory):
+    out = tmp_path_factory.mktemp("wheel")
+    r = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(out),
+                        str(ROOT)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.fail("building the wheel failed:\n" + r.stderr[-3000:])
+    [whl] = out.glob("vxp-*.whl")
+    return whl
+
+
+def test_wheel_contains_encodings_and_domains(wheel):
+    names = zipfile.ZipFile(wheel).namelist()
+    assert "vxp/encodings/core/hypotheses.lp" in names
+    assert "vxp/domains/pedestrians/domain.yaml" in names
+    assert "vxp/examples/TUD-Campus/det/det.txt" in names
+
+
+def test_installed_wheel_runs_from_another_folder(wheel, tmp_path):
+    target = tmp_path / "site"
+    r = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target",
+                        str(target), str(wheel)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    env = dict(os.environ, PYTHONPATH=str(target))
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    r = subprocess.run([sys.executable, "-c", "import vxp.domains as d; print(d.ENCODINGS)"],
+                       capture_output=True, text=True, cwd=work, env=env)
+    assert r.returncode == 0 and str(target) in r.stdout, r.stdout + r.stderr
+    r = subprocess.run([sys.executable, "-m", "vxp", "solve", "--out", "r.txt"], capture_output=True,
+                       text=True, cwd=work, env=env)
+    assert r.returncode == 0, r.stderr
+    assert (work / "r.txt").read_text().strip()

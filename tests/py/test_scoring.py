@@ -1,0 +1,60 @@
+"""Scoring with TrackEval's metric classes agrees with hand-computed small cases."""
+
+import numpy as np
+
+from vxp.observations import Boxes
+from vxp.scoring import evaluate
+
+
+def rows(data, gt=False, mot15=True):
+    a = np.array(data, float)
+    n = len(a)
+    b = Boxes(a[:, 0].astype(int), a[:, 1].astype(int), a[:, 2:6], np.ones(n),
+              a[:, 6].astype(int) if a.shape[1] > 6 else np.ones(n, int), np.arange(n))
+    if gt:
+        b.extra = {"consider": np.ones(n), "visibility": np.ones(n), "mot15": np.full(n, mot15)}
+    return b
+
+
+# two objects over 4 frames
+GT = rows([(f, i, 100 * i, 0, 50, 100) for f in range(1, 5) for i in (1, 2)], gt=True)
+
+
+def test_perfect_tracks():
+    _, c = evaluate([("s", GT, rows([(f, i + 10, 100 * i, 0, 50, 100) for f in range(1, 5)
+                                      for i in (1, 2)]), 4)])
+    assert c["MOTA"] == 100 and c["IDF1"] == 100 and c["IDSW"] == 0 and c["FP"] == 0
+    assert abs(c["HOTA"] - 100) < 1e-6
+
+
+def test_hand_computed_case():
+    # object 1: tracked by id 7 in frames 1-2, then by id 8 in frames 3-4 (one IDSW)
+    # object 2: missed in frame 4 (one FN); one false box in frame 1 (one FP)
+    pred = [(1, 7, 100, 0, 50, 100), (2, 7, 100, 0, 50, 100), (3, 8, 100, 0, 50, 100),
+            (4, 8, 100, 0, 50, 100), (1, 9, 200, 0, 50, 100), (2, 9, 200, 0, 50, 100),
+            (3, 9, 200, 0, 50, 100), (1, 5, 500, 300, 50, 100)]
+    _, c = evaluate([("s", GT, rows(pred), 4)])
+    # MOTA = 1 - (FN + FP + IDSW) / GT = 1 - (1 + 1 + 1) / 8
+    assert (c["FN"], c["FP"], c["IDSW"]) == (1, 1, 1)
+    assert abs(c["MOTA"] - 62.5) < 1e-9
+    # IDF1: best one-to-one id matching: 1<->7 (2 frames) or 1<->8 (2), 2<->9 (3)
+    # IDTP = 5, IDFP = 8 - 5 = 3, IDFN = 8 - 5 = 3 -> IDF1 = 2*5 / (2*5 + 3 + 3) = 0.625
+    assert abs(c["IDF1"] - 62.5) < 1e-9
+
+
+def test_distractor_matches_are_removed_for_mot16_ground_truth():
+    gt = rows([(1, 1, 0, 0, 50, 100, 1), (1, 2, 200, 0, 50, 100, 7)], gt=True, mot15=False)
+    pred = rows([(1, 1, 0, 0, 50, 100), (1, 2, 200, 0, 50, 100)])
+    _, c = evaluate([("s", gt, pred, 1)])
+    assert c["FP"] == 0 and c["MOTA"] == 100  # the box on the static person (class 7) is not FP
+    gt15 = rows([(1, 1, 0, 0, 50, 100), (1, 2, 200, 0, 50, 100)], gt=True, mot15=True)
+    _, c15 = evaluate([("s", gt15, rows([(1, 1, 0, 0, 50, 100)]), 1)])
+    assert c15["FN"] == 1
+
+
+def test_combined_sums_counts_over_sequences():
+    pred = rows([(f, i, 100 * i, 0, 50, 100) for f in range(1, 5) for i in (1, 2)])
+    half = rows([(f, 1, 100, 0, 50, 100) for f in range(1, 5)])
+    per, c = evaluate([("a", GT, pred, 4), ("b", GT, half, 4)])
+    assert per[0]["FN"] == 0 and per[1]["FN"] == 4 and c["FN"] == 4
+    assert abs(c["MOTA"] - 100 * (1 - 4 / 16)) < 1e-9

@@ -1,0 +1,90 @@
+"""Σ_trk behaviour on small synthetic scenes: a new object, a gap, a crossing; determinism."""
+
+import numpy as np
+
+from vxp.observations import Boxes, read_sequence
+from vxp.tracking import Tracker, TrackerConfig, rank_confidence
+
+from helpers import EXAMPLE
+
+
+def boxes(rows):
+    a = np.array(rows, float)
+    n = len(a)
+    return Boxes(a[:, 0].astype(int), np.full(n, -1), a[:, 1:5], a[:, 5], np.ones(n, int),
+                 np.arange(1, n + 1))
+
+
+CFG = TrackerConfig(min_conf=0.5, hits_to_confirm=2, max_lost=10)
+
+
+def walker(x0, vx, frames, y=100, conf=0.9, skip=()):
+    return [(f, x0 + vx * (f - 1), y, 40, 100, conf) for f in frames if f not in skip]
+
+
+def test_one_object_one_track_and_a_new_object_starts_a_track():
+    rows = walker(10, 5, range(1, 21)) + walker(400, -5, range(8, 21))
+    tl = Tracker(CFG).run(boxes(sorted(rows)))
+    assert len(tl) == 2
+    assert (tl[0].start, tl[0].end) == (1, 20) and (tl[1].start, tl[1].end) == (8, 20)
+    assert tl[0].observed.all()
+
+
+def test_gap_is_bridged_with_predicted_boxes():
+    rows = walker(10, 5, range(1, 31), skip=range(12, 17))
+    [t] = Tracker(CFG).run(boxes(rows))
+    assert (t.start, t.end) == (1, 30) and len(t) == 30
+    gap = (t.frames >= 12) & (t.frames <= 16)
+    assert not t.observed[gap].any() and t.observed[~gap].all()
+    assert np.allclose(t.boxes[gap, 0], 10 + 5 * (t.frames[gap] - 1), atol=1.0)
+    assert (t.det_index[gap] == -1).all() and (t.conf[gap] == 0).all()
+
+
+def test_gap_longer_than_max_lost_splits_the_track():
+    rows = walker(10, 5, range(1, 41), skip=range(12, 30))
+    tl = Tracker(CFG).run(boxes(rows))
+    assert len(tl) == 2 and tl[0].end == 11 and tl[1].start == 30
+
+
+def test_crossing_keeps_identities_under_constant_velocity():
+    a = walker(100, 6, range(1, 41), y=100)
+    b = walker(334, -6, range(1, 41), y=110)
+    tl = Tracker(CFG).run(boxes(sorted(a + b)))
+    assert len(tl) == 2
+    left = next(t for t in tl if t.boxes[0, 0] < 200)
+    assert left.boxes[-1, 0] > 300  # the one that started left ends right
+    assert left.observed.sum() >= 38
+
+
+def test_low_confidence_detections_continue_but_never_start_tracks():
+    rows = walker(10, 5, range(1, 21), conf=0.9)
+    rows = [(f, x, y, w, h, 0.2 if 8 <= f <= 12 else c) for f, x, y, w, h, c in rows]
+    rows += walker(400, 0, range(1, 21), conf=0.2)  # never confident
+    cfg = TrackerConfig(min_conf=0.5, low_conf=0.1, hits_to_confirm=2)
+    tl = Tracker(cfg).run(boxes(sorted(rows)))
+    assert len(tl) == 1 and tl[0].observed.all() and len(tl[0]) == 20
+
+
+def test_rank_confidence_is_scale_free():
+    c = np.array([3.0, -1.0, 50.0, 3.0])
+    assert np.allclose(rank_confidence(c), rank_confidence(c / 100))
+    assert rank_confidence(c).tolist() == [0.75, 0.25, 1.0, 0.75]
+
+
+def test_deterministic_ids_on_real_data():
+    seq = read_sequence(EXAMPLE)
+    cfg = TrackerConfig(confidence="rank", min_conf=0.3)
+    a = Tracker(cfg).run(seq.dets)
+    b = Tracker(cfg).run(seq.dets)
+    assert [(t.id, t.start, t.end) for t in a] == [(t.id, t.start, t.end) for t in b]
+    assert [t.id for t in a] == list(range(1, len(a) + 1))
+
+
+def test_centre_cost_tracks_too():
+    rows = walker(10, 5, range(1, 21))
+    tl = Tracker(TrackerConfig(min_conf=0.5, cost="centre", gate=0.5, hits_to_confirm=2)).run(boxes(rows))
+    assert len(tl) == 1 and len(tl[0]) == 20
+
+
+def test_no_detections_no_tracks():
+    assert Tracker(CFG).run(Boxes.empty()) == []
