@@ -20,7 +20,7 @@ from common import MOT15, RESULTS, SEQS, need
 
 from vxp.api import track_only
 from vxp.observations import read_sequence
-from vxp.scoring import evaluate
+from vxp.scoring import combine, evaluate_raw
 from vxp.tracking import TrackerConfig
 
 GRID = {
@@ -38,28 +38,28 @@ def main() -> None:
     det = sys.argv[1] if len(sys.argv) > 1 else "det/det.txt"
     seqs = {s: read_sequence(MOT15 / s, det) for s in SEQS}
     keys = list(GRID)
-    table = []
+    table = []  # (params, {seq: raw TrackEval results})
     t0 = time.time()
     for values in itertools.product(*GRID.values()):
         params = dict(zip(keys, values))
         cfg = TrackerConfig(confidence="rank", **params)
-        rows = [(s, q.gt, track_only(q, cfg), q.info.length) for s, q in seqs.items()]
-        per, _ = evaluate(rows)
-        table.append((params, rows, {p.name: p.values for p in per}))
+        table.append((params, {s: evaluate_raw(s, q.gt, track_only(q, cfg), q.info.length)
+                               for s, q in seqs.items()}))
     print(f"{len(table)} grid points in {time.time() - t0:.0f} s", file=sys.stderr)
 
-    def score(rows) -> tuple[float, dict]:
-        _, comb = evaluate(rows)
-        return comb["MOTA"] + comb["IDF1"], comb.values
+    def objective(raws: dict) -> float:
+        c = combine(raws)
+        return c["MOTA"] + c["IDF1"]
 
     folds = {}
     for held in SEQS:
-        best = max(table, key=lambda r: score([x for x in r[1] if x[0] != held])[0])
-        folds[held] = {"params": best[0], "held_out": best[2][held]}
-    best = max(table, key=lambda r: score(r[1])[0])
-    _, comb = score(best[1])
+        params, raws = max(table, key=lambda r: objective({k: v for k, v in r[1].items() if k != held}))
+        folds[held] = {"params": params, "held_out": combine({held: raws[held]}).values}
+    params, raws = max(table, key=lambda r: objective(r[1]))
+    comb = combine(raws).values
     out = {"det": det, "objective": "MOTA + IDF1, combined", "grid": GRID,
-           "best": {"params": best[0], "combined": comb, "per_sequence": best[2]},
+           "best": {"params": params, "combined": comb,
+                    "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},
            "cross_validation": folds}
     RESULTS.mkdir(exist_ok=True)
     name = "tune_tracker.json" if det == "det/det.txt" else "tune_tracker_" + det.split("/")[0] + ".json"

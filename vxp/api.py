@@ -72,15 +72,9 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     timing = {}
     t0 = time.perf_counter()
     tcfg = tracker_config(domain, tracker_overrides)
-    tcfg.keep_tentative = True  # short tracklets are for the abduction to judge (noise or not)
-    tracker = Tracker(tcfg)
-    tracklets = tracker.run(seq.dets)
-    timing["track"] = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    fcfg = FactConfig.from_dict(domain.facts)
+    tracklets, facts = prepare_facts(seq, domain, tracker_overrides)
     ranks = rank_confidence(seq.dets.conf)
-    facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids)
-    timing["facts"] = time.perf_counter() - t1
+    timing["track_and_facts"] = time.perf_counter() - t0
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
     result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
@@ -109,9 +103,29 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing={"ground": result.timing["ground"], "first_model": result.timing["first_model"],
                 "optimum": result.timing["optimum"], "last_model": result.timing["last_model"],
                 **timing},
-        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, tracker.scores(seq.dets)),
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets)),
         sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, result, expl, corrected, timing)
+
+
+def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
+    """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
+    tcfg = tracker_config(domain, tracker_overrides)
+    tcfg.keep_tentative = True
+    tracklets = Tracker(tcfg).run(seq.dets)
+    facts = make_facts(tracklets, seq.info, FactConfig.from_dict(domain.facts),
+                       rank_confidence(seq.dets.conf), domain.class_ids)
+    return tracklets, facts
+
+
+def query_sequence(seq: Sequence, domain: Domain, question: str, tracker_overrides: dict | None = None,
+                   constants: dict[str, int] | None = None):
+    """Answer an ASP question over the sequence's optimal explanations."""
+    from vxp.query import ask
+
+    _, facts = prepare_facts(seq, domain, tracker_overrides)
+    return ask(domain.modules, facts.text, question, {**domain.constants, **(constants or {})},
+               SolverConfig.from_dict(domain.solver))
 
 
 def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:

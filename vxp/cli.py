@@ -140,6 +140,33 @@ def cmd_domains(args) -> int:
     return 0
 
 
+def cmd_query(args) -> int:
+    from vxp.api import default_example, query_sequence
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence
+
+    domain = get_domain(args.domain, args.domain_path)
+    seq = read_sequence(Path(args.seq) if args.seq else default_example(domain), args.det,
+                        with_gt=False)
+    ans = query_sequence(seq, domain, args.question, _tracker_overrides(args))
+    if args.json:
+        print(json.dumps({"columns": ans.columns, "models": ans.models,
+                          "answers": [{"values": v, "holds_in": n} for v, n in ans.rows]}, indent=1))
+    else:
+        print(ans.table())
+    return 0
+
+
+def cmd_new_domain(args) -> int:
+    from vxp.scaffold import new_domain
+
+    folder = new_domain(args.name, args.path)
+    print(f"created {folder}: domain.yaml, {args.name}_event.lp, tests/test_{args.name}.py")
+    print(f"try: vxp solve --domain-path {args.path} --domain {args.name}")
+    print(f"     python -m pytest {folder / 'tests'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -180,6 +207,20 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true", help="print JSON")
     e.add_argument("--det", default="det/det.txt", help=argparse.SUPPRESS)
     e.set_defaults(func=cmd_eval)
+
+    q = sub.add_parser("query", help="ask an ASP question over the optimal explanations")
+    q.add_argument("seq", metavar="SEQ_DIR", nargs="?", help="sequence (default: the domain's example)")
+    q.add_argument("question", help="atom pattern, conjunction or rule, e.g. 'occludes(A,B,C,T1,T2)'")
+    q.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    q.add_argument("--json", action="store_true")
+    _add_domain_flags(q)
+    _add_tracker_flags(q)
+    q.set_defaults(func=cmd_query)
+
+    n = sub.add_parser("new-domain", help="scaffold a domain: YAML, one encoding, one fixture test")
+    n.add_argument("name")
+    n.add_argument("--path", required=True, metavar="DIR", help="folder to create the domain in")
+    n.set_defaults(func=cmd_new_domain)
 
     d = sub.add_parser("domains", help="list the domains found, with description and origin")
     d.add_argument("--domain-path", action="append", default=[], metavar="DIR")

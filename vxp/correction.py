@@ -26,7 +26,10 @@ class CorrectedObject:
 
 def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
                        noise: set[int], starts: dict[int, int]) -> list[CorrectedObject]:
-    """Maximal same_object chains over non-noise tracks, numbered by first frame (stable ids)."""
+    """Maximal same_object chains over non-noise tracks, in order of their first frame.
+
+    An object's id is the id of its first track: stable, and the same one the encodings use
+    (``object_of/2`` in ``beliefs/objects.lp``)."""
     succ = dict(links)
     has_pred = {b for _, b in links}
     chains = []
@@ -38,7 +41,7 @@ def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
             chain.append(succ[chain[-1]])
         chains.append(chain)
     chains.sort(key=lambda c: (starts[c[0]], c[0]))
-    return [CorrectedObject(i, c, starts[c[0]], 0) for i, c in enumerate(chains, 1)]
+    return [CorrectedObject(c[0], c, starts[c[0]], 0) for c in chains]
 
 
 def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int]

@@ -27,6 +27,9 @@ class FactConfig:
     velocity_frames: int = 10  #: observed frames used to fit start and end velocities
     min_velocity_frames: int = 3  #: fewer observed frames: no velocity estimate
     max_links_per_track: int = 8  #: keep only the best candidates per track end and start
+    co_visibility: bool = False  #: emit co_visible pairs with sampled boxes (complex events)
+    sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
+    pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
 
     @classmethod
     def from_dict(cls, d: dict) -> "FactConfig":
@@ -135,6 +138,7 @@ class Facts:
     n_tracks: int
     n_links: int
     n_occluders: int
+    n_pairs: int = 0
 
 
 def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
@@ -143,8 +147,10 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks."""
     class_names = class_names or {1: "person", 2: "face"}
     last_frame = info.length if last_frame is None else last_frame
+    fps = max(int(round(info.fps)), 1)
     out: list[str] = [f"{schema.FrameSize.meta.name}({info.width},{info.height}).",
-                      f"{schema.Video.meta.name}({first_frame},{last_frame})."]
+                      f"{schema.Video.meta.name}({first_frame},{last_frame}).",
+                      f"{schema.FrameRate.meta.name}({fps})."]
     s = summarise(tracklets, cfg)
     boxes: set[tuple] = set()
     for i, t in enumerate(tracklets):
@@ -162,7 +168,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
             if np.isfinite(v).all():
-                out.append(f"velocity({tid},{side},{int(round(100 * v[0]))},{int(round(100 * v[1]))}).")
+                out.append(f"velocity({tid},{side},{int(round(fps * v[0]))},{int(round(fps * v[1]))}).")
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
     links = link_candidates(s, cfg)
@@ -183,5 +189,39 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((c.id, t2, *_ibox(c2)))
                 n_occ += 1
+    n_pairs = 0
+    if cfg.co_visibility:
+        k = max(cfg.sample_every, 1)
+        out.append(f"sample_step({k}).")
+        for a, b, frames in co_visible_pairs(tracklets, s, cfg):
+            out.append(f"co_visible({a.id},{b.id}).")
+            n_pairs += 1
+            for t in (a, b):
+                for f in frames:
+                    out.append("sample(%d,%d)." % (t.id, f))
+                    boxes.add((t.id, int(f), *_ibox(t.boxes[f - t.start])))
     out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
-    return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ)
+    return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ, n_pairs)
+
+
+def co_visible_pairs(tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig):
+    """Pairs of tracks visible at once and close at some sampled frame, with those frames.
+
+    Samples lie on the global grid of multiples of ``sample_every``, so both tracks of a pair
+    (and all pairs) are sampled at the same frames."""
+    k = max(cfg.sample_every, 1)
+    n = len(tracklets)
+    for i in range(n):
+        a = tracklets[i]
+        for j in range(i + 1, n):
+            b = tracklets[j]
+            lo, hi = max(a.start, b.start), min(a.end, b.end)
+            first = -(-lo // k) * k
+            if first > hi:
+                continue
+            frames = np.arange(first, hi + 1, k)
+            ba, bb = a.boxes[frames - a.start], b.boxes[frames - b.start]
+            ca, cb = ba[:, :2] + ba[:, 2:] / 2, bb[:, :2] + bb[:, 2:] / 2
+            d = np.linalg.norm(ca - cb, axis=1) / np.maximum(ba[:, 3], bb[:, 3])
+            if (d <= cfg.pair_gate).any():
+                yield a, b, frames.tolist()

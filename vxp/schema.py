@@ -108,6 +108,29 @@ class OccluderCandidate(Predicate):
         name = "occluder_candidate"
 
 
+class CoVisible(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "co_visible"
+
+
+class Sample(Predicate):
+    trk = IntegerField
+    t = IntegerField
+
+    class Meta:
+        name = "sample"
+
+
+class SampleStep(Predicate):
+    k = IntegerField
+
+    class Meta:
+        name = "sample_step"
+
+
 class FrameSize(Predicate):
     w = IntegerField
     h = IntegerField
@@ -124,8 +147,15 @@ class Video(Predicate):
         name = "video"
 
 
-INPUTS = (Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
-          LinkCandidate, OccluderCandidate, FrameSize, Video)
+class FrameRate(Predicate):
+    fps = IntegerField
+
+    class Meta:
+        name = "frame_rate"
+
+
+INPUTS = (FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
+          LinkCandidate, OccluderCandidate, CoVisible, Sample, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
 

@@ -115,19 +115,25 @@ def _summarise(name: str, res: dict) -> Scores:
     return Scores(name, v)
 
 
+def evaluate_raw(name: str, gt: Boxes, pred: Boxes, num_frames: int) -> dict:
+    """TrackEval's per-sequence results, by metric name (combine them with :func:`combine`)."""
+    data = build_data(gt, pred, num_frames, name)
+    with contextlib.redirect_stdout(io.StringIO()):
+        return {m.get_name(): m.eval_sequence(data) for m in _metrics()}
+
+
+def combine(raws: dict[str, dict]) -> Scores:
+    """Combined scores of several sequences' raw results (TrackEval's own combination)."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        combined = {m.get_name(): m.combine_sequences({k: r[m.get_name()] for k, r in raws.items()})
+                    for m in _metrics()}
+    return _summarise("COMBINED", combined)
+
+
 def evaluate(sequences: list[tuple[str, Boxes, Boxes, int]]) -> tuple[list[Scores], Scores]:
     """Score ``(name, gt, pred, num_frames)`` tuples; returns per-sequence and combined scores."""
-    metrics = _metrics()
-    raw: dict[str, dict] = {}
-    out = []
-    with contextlib.redirect_stdout(io.StringIO()):
-        for name, gt, pred, n in sequences:
-            data = build_data(gt, pred, n, name)
-            raw[name] = {m.get_name(): m.eval_sequence(data) for m in metrics}
-            out.append(_summarise(name, raw[name]))
-        combined = {m.get_name(): m.combine_sequences({k: r[m.get_name()] for k, r in raw.items()})
-                    for m in metrics}
-    return out, _summarise("COMBINED", combined)
+    raw = {name: evaluate_raw(name, gt, pred, n) for name, gt, pred, n in sequences}
+    return [_summarise(k, r) for k, r in raw.items()], combine(raw)
 
 
 def format_table(rows: list[Scores]) -> str:

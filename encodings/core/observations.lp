@@ -24,8 +24,8 @@ The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted o
 frames that events look at (track starts and ends, and candidate occluders there).
 *%
 %*! velocity(Trk,Side,VX,VY)
-Velocity of Trk's box centre at its start or end (Side), in pixels per 100 frames, estimated
-by the tracker's Kalman filter / a fit over the first or last frames.
+Velocity of Trk's box centre at its start or end (Side), in pixels per second, fitted over
+its first or last observed frames (absent for tracklets too short for a fit).
 *%
 %*! height(Trk,Side,H)
 Box height of Trk at its start or end (Side) in pixels.
@@ -37,8 +37,21 @@ the motion gate (pre-gated in Python, the ASP modules decide).
 %*! occluder_candidate(Trk1,Trk2,Trk3)
 Trk3 spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at the gap's ends.
 *%
+%*! co_visible(Trk1,Trk2)
+Trk1 < Trk2 are visible at once and come close at some sampled frame (emitted only when the
+domain asks for co-visibility, for complex events and part-whole beliefs).
+*%
+%*! sample(Trk,T)
+Frame T is a sampled frame of Trk within a co-visible pair; box(Trk,T,...) holds its box.
+*%
+%*! sample_step(K)
+Sampled frames are the multiples of K.
+*%
 %*! frame_size(W,H)
 The image is W x H pixels.
+*%
+%*! frame_rate(F)
+The video has F frames per second (rounded to an integer).
 *%
 %*! video(T0,T1)
 The video runs from frame T0 to frame T1.
@@ -54,8 +67,12 @@ The video runs from frame T0 to frame T1.
 #defined height/3.
 #defined link_candidate/2.
 #defined occluder_candidate/3.
+#defined co_visible/2.
+#defined sample/2.
+#defined sample_step/1.
 #defined frame_size/2.
 #defined video/2.
+#defined frame_rate/1.
 
 side(start;end).
 

@@ -2,16 +2,16 @@
 % the velocity implied across the gap and the start velocity of Trk2 differ, and how much the
 % box height changes. Both are relative to the box height, so they mean the same near and far.
 
-#const cost_velocity = 10.  % per box height per 100 frames of velocity change
+#const cost_velocity = 10.  % per box height per second of velocity change
 #const cost_size = 10.      % per 100 % change of box height
 
 %*! gap_velocity(E,VX,VY)
-The velocity (pixels per 100 frames) that linking hypothesis E implies across its gap, from
-the end box of Trk1 to the start box of Trk2.
+The velocity (pixels per second) that linking hypothesis E implies across its gap, from the
+end box of Trk1 to the start box of Trk2.
 *%
-gap_velocity(E,VX,VY) :- links(E,A,B), track_end(A,T1), track_start(B,T2),
+gap_velocity(E,VX,VY) :- links(E,A,B), track_end(A,T1), track_start(B,T2), frame_rate(F),
     box(A,T1,AX1,AY1,AX2,AY2), box(B,T2,BX1,BY1,BX2,BY2),
-    VX = 50*((BX1+BX2)-(AX1+AX2))/(T2-T1), VY = 50*((BY1+BY2)-(AY1+AY2))/(T2-T1).
+    VX = F*((BX1+BX2)-(AX1+AX2))/(2*(T2-T1)), VY = F*((BY1+BY2)-(AY1+AY2))/(2*(T2-T1)).
 
 %*! link_height(E,H)
 The mean box height of the two tracks that E links, where they meet the gap.

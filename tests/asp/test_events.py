@@ -5,7 +5,7 @@ import pytest
 
 from vxp.testing import Fixture, track_facts
 
-SCENE = "frame_size(640,480). video(1,100).\n"
+SCENE = "frame_size(640,480). video(1,100). frame_rate(25).\n"
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +30,7 @@ def test_long_confident_track_in_the_middle_is_not_noise(fx):
 
 
 def test_track_ending_on_the_border_exits(fx):
-    facts = SCENE + track_facts(1, 1, 40, (300, 200, 340, 300), (610, 200, 650, 300), v_end=(800, 0))
+    facts = SCENE + track_facts(1, 1, 40, (300, 200, 340, 300), (610, 200, 650, 300), v_end=(200, 0))
     fx.assert_optimal(facts, contains=["exits(right,1,40)"], excludes=["noise(1)"])
 
 
@@ -40,8 +40,8 @@ def test_track_starting_on_the_border_enters(fx):
 
 
 OCCLUSION = SCENE + (
-    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
-    + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(500, 0))
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+    + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
     + track_facts(3, 1, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
     + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n"
     + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
@@ -60,8 +60,8 @@ def test_occlusion_needs_overlap_with_the_occluder(fx):
 
 
 FRAGMENTS = SCENE + (
-    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
-    + track_facts(2, 46, 100, (330, 200, 370, 300), (600, 200, 620, 300), v_start=(500, 0))
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+    + track_facts(2, 46, 100, (330, 200, 370, 300), (600, 200, 620, 300), v_start=(125, 0))
     + "link_candidate(1,2).\n")
 
 
@@ -70,15 +70,15 @@ def test_fragments_with_consistent_velocity_are_the_same_object(fx):
 
 
 def test_fragments_with_opposite_velocities_are_not_linked(fx):
-    facts = FRAGMENTS.replace("velocity(2,start,500,0)", "velocity(2,start,-2000,0)")
+    facts = FRAGMENTS.replace("velocity(2,start,125,0)", "velocity(2,start,-1500,0)")
     fx.assert_optimal(facts, excludes=["same_object(1,2)"])
 
 
 def test_link_overlapping_in_time_is_never_chosen(fx):
     # track 2 starts before track 1 ends: a candidate given anyway must not be used
     facts = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(500, 0))
-        + track_facts(2, 35, 100, (290, 200, 330, 300), (600, 200, 620, 300), v_start=(500, 0))
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 35, 100, (290, 200, 330, 300), (600, 200, 620, 300), v_start=(125, 0))
         + "link_candidate(1,2).\n")
     for m in fx.optimal(facts):
         assert "same_object(1,2)" not in m and not any(a.startswith("missing_det") for a in m), m
@@ -100,3 +100,17 @@ def test_all_optimal_models_are_enumerated(fx):
     facts = SCENE + track_facts(1, 1, 40, (300, 200, 340, 300), (-5, -5, 30, 60))
     models = fx.assert_optimal(facts, count=2)
     assert {a for m in models for a in m} >= {"exits(left,1,40)", "exits(top,1,40)"}
+
+
+def test_eleven_track_scene_is_explained_as_built(fx):
+    from pathlib import Path
+    facts = (Path(__file__).parent / "fixtures/scene11.lp").read_text()
+    models = fx.assert_optimal(facts, count=4, contains=[
+        "occludes(1,2,4,80,96)", "missing_det(2,3,150,156)", "missing_det(5,6,89,100)",
+        "missing_det(6,7,140,146)", "enters(right,5,20)", "noise(8)", "noise(9)",
+        "same_object(1,2)", "same_object(2,3)", "same_object(5,6)", "same_object(6,7)"],
+        excludes=["same_object(1,6)", "same_object(5,2)", "noise(4)"])
+    # the four optimal models differ only in the corner borders of tracks 10 and 11
+    assert {a for m in models for a in m if a.startswith(("enters(left,10", "enters(top,10",
+            "exits(right,11", "exits(bottom,11"))} == {
+        "enters(left,10,120)", "enters(top,10,120)", "exits(right,11,70)", "exits(bottom,11,70)"}

@@ -6,7 +6,7 @@ from pathlib import Path
 from vxp.testing import Fixture, track_facts
 
 HERE = Path(__file__).parent
-SCENE = "frame_size(640,480). video(1,100).\n"
+SCENE = "frame_size(640,480). video(1,100). frame_rate(25).\n"
 TRACK = track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), conf=900)
 
 

@@ -1,0 +1,52 @@
+description: People and their faces (person and face detections, class in column 8) - faces belong to persons; face evidence links person fragments and vice versa.
+classes: [person, face]
+modules:
+  - core/observations
+  - core/hypotheses
+  - space/rcc8
+  - space/borders
+  - events/enters
+  - events/exits
+  - events/missing_det
+  - events/occludes
+  - events/appears
+  - events/vanishes
+  - beliefs/same_object
+  - beliefs/noise
+  - beliefs/objects
+  - beliefs/belongs_to
+  - costs/events
+  - costs/gap
+  - costs/motion
+  - costs/noise
+constants:
+  border_margin: 20
+  cost_enters: 10
+  cost_exits: 10
+  cost_missing_det: 5
+  cost_occludes: 5
+  cost_appears: 60
+  cost_vanishes: 60
+  gap_detector: 3
+  gap_occlusion: 2
+  cost_velocity: 10
+  cost_size: 10
+  noise_per_frame: 6
+  noise_len_cap: 40
+  noise_conf_floor: 200
+  upper_part: 50
+  cost_missing_person: 40
+  cost_face_unlinked: 15
+tracker:
+  confidence: rank
+  min_conf: 0.3
+  low_conf: 0.0
+  hits_to_confirm: 3
+  max_lost: 30
+facts:
+  max_gap: 90
+  co_visibility: true
+  sample_every: 5
+solver:
+  time_limit: 60
+  max_models: 20

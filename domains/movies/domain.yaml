@@ -1,0 +1,55 @@
+description: People in film scenes - few targets, long occlusions; complex events passing_behind and moving_together over objects.
+classes: [person]
+modules:
+  - core/observations
+  - core/hypotheses
+  - space/rcc8
+  - space/borders
+  - space/orientation
+  - events/enters
+  - events/exits
+  - events/missing_det
+  - events/occludes
+  - events/appears
+  - events/vanishes
+  - beliefs/same_object
+  - beliefs/noise
+  - beliefs/objects
+  - complex/passing_behind
+  - complex/moving_together
+  - costs/events
+  - costs/gap
+  - costs/motion
+  - costs/noise
+constants:
+  border_margin: 20
+  cost_enters: 10
+  cost_exits: 10
+  cost_missing_det: 5
+  cost_occludes: 3
+  cost_appears: 60
+  cost_vanishes: 60
+  gap_detector: 3
+  gap_occlusion: 1
+  cost_velocity: 10
+  cost_size: 10
+  noise_per_frame: 6
+  noise_len_cap: 40
+  noise_conf_floor: 200
+  near_factor: 150
+  together_min_samples: 3
+  together_speed: 35
+  together_min_speed: 15
+tracker:
+  confidence: rank
+  min_conf: 0.3
+  low_conf: 0.0
+  hits_to_confirm: 3
+  max_lost: 30
+facts:
+  max_gap: 150
+  co_visibility: true
+  sample_every: 5
+solver:
+  time_limit: 60
+  max_models: 20

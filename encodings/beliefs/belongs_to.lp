@@ -1,0 +1,58 @@
+% Part-whole belief: faces belong to persons (the paper's "Linkage" phenomenon).
+% Needs co-visibility facts (facts: co_visibility: true), beliefs/objects and space/rcc8.
+
+#const upper_part = 50.           % a face lies in the upper upper_part % of its person's box
+#const cost_missing_person = 40.  % a face whose person is not detected at all
+#const cost_face_unlinked = 15.   % a person track the face fits but is not assigned to
+
+%*! upper(P,T)
+Region term: the upper part of the box of person track P at sampled frame T.
+*%
+region(upper(P,T),X1,Y1,X2,Y1+(Y2-Y1)*upper_part/100) :- sample(P,T), track_class(P,person),
+    box(P,T,X1,Y1,X2,Y2).
+
+%*! face_person_sample(F,P,T)
+Face track F and person track P are both visible at sampled frame T.
+*%
+face_person_sample(F,P,T) :- co_visible(F,P), track_class(F,face), track_class(P,person),
+    sample(F,T), sample(P,T).
+face_person_sample(F,P,T) :- co_visible(P,F), track_class(F,face), track_class(P,person),
+    sample(F,T), sample(P,T).
+rcc_query(at(F,T),upper(P,T)) :- face_person_sample(F,P,T).
+misfit(F,P) :- face_person_sample(F,P,T), not part_of(at(F,T),upper(P,T)).
+
+%*! fits(F,P)
+Whenever both are visible (at sampled frames), face box F is a tangential or non-tangential
+proper part of the upper part of person box P.
+*%
+fits(F,P) :- face_person_sample(F,P,_), not misfit(F,P).
+
+%*! belongs_to(Face,Person)
+Belief: face track Face belongs to person track Person. Each face belongs to exactly one
+person object: the person tracks it belongs to are fragments of one object (face evidence
+links fragmented person tracks).
+*%
+{ belongs_to(F,P) } :- fits(F,P).
+has_person(F) :- belongs_to(F,_).
+
+%*! missing_person(Face)
+Abduced: the person of Face was never detected.
+*%
+{ missing_person(F) } :- track_class(F,face), not noise(F).
+:- missing_person(F), has_person(F).
+:- track_class(F,face), not noise(F), not has_person(F), not missing_person(F).
+:- belongs_to(F,_), noise(F).
+:- belongs_to(_,P), noise(P).
+% one person object per face
+:- belongs_to(F,P1), belongs_to(F,P2), P1 < P2, object_of(P1,O1), object_of(P2,O2), O1 != O2.
+% a person shows one face at a time
+:- belongs_to(F1,P), belongs_to(F2,P), F1 < F2, track_start(F1,S1), track_end(F1,E1),
+   track_start(F2,S2), track_end(F2,E2), S1 <= E2, S2 <= E1.
+% fragments of one face's person (and one person's face) are preferably linked
+:~ fits(F,P), not belongs_to(F,P), has_person(F). [cost_face_unlinked@1,F,P,unlinked]
+:~ belongs_to(F1,P), belongs_to(F2,P), F1 < F2, object_of(F1,O1), object_of(F2,O2), O1 != O2.
+   [cost_face_unlinked@1,F1,F2,P,split]
+:~ missing_person(F). [cost_missing_person@1,F,missing_person]
+
+#show belongs_to/2.
+#show missing_person/1.

@@ -1,0 +1,44 @@
+% Complex event: two objects move together (close, with similar velocity) over an interval.
+% Needs co-visibility facts (facts: co_visibility: true), beliefs/objects, space/orientation.
+
+#const together_min_samples = 3.  % at least this many consecutive sampled frames
+#const together_speed = 35.       % velocities differ by at most this % of box height per second
+#const together_min_speed = 15.   % and both move at least this % of box height per second
+
+orient_query(at(A,T),at(B,T)) :- co_visible(A,B), sample(A,T), sample(B,T).
+
+%*! centre2(Trk,T,X,Y)
+Twice the centre of the box of Trk at sampled frame T (integers, no rounding).
+*%
+centre2(Trk,T,X1+X2,Y1+Y2) :- sample(Trk,T), box(Trk,T,X1,Y1,X2,Y2).
+
+%*! step_velocity(Trk,T,VX,VY,H)
+Velocity of Trk from sampled frame T-K to T, in pixels per second, and its box height at T.
+*%
+step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample(Trk,T), sample(Trk,T-K), sample_step(K), frame_rate(F),
+    centre2(Trk,T,X,Y), centre2(Trk,T-K,XP,YP), box(Trk,T,_,Y1,_,Y2),
+    VX = F*(X-XP)/(2*K), VY = F*(Y-YP)/(2*K).
+
+%*! together_at(A,B,T)
+At sampled frame T (and the one before) tracks A and B are near each other and move alike.
+*%
+together_at(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
+    near(at(A,T-K),at(B,T-K)),
+    step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
+    100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
+    100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
+
+together_start(A,B,T) :- together_at(A,B,T), sample_step(K), not together_at(A,B,T-K).
+together_end(A,B,T)   :- together_at(A,B,T), sample_step(K), not together_at(A,B,T+K).
+%*! together_interval(A,B,T1,T2)
+A maximal interval of sampled frames in which tracks A and B move together.
+*%
+together_interval(A,B,T1-K,T2) :- together_start(A,B,T1), sample_step(K),
+    T2 = #min{ E : together_end(A,B,E), E >= T1 }, (T2-T1)/K + 2 >= together_min_samples.
+
+%*! moving_together(O1,O2,T1,T2)
+Objects O1 and O2 (O1 < O2) move together between frames T1 and T2.
+*%
+moving_together(O1,O2,T1,T2) :- together_interval(A,B,T1,T2), object_of(A,OA), object_of(B,OB),
+    O1 = #min{ OA; OB }, O2 = #max{ OA; OB }, O1 != O2.
+#show moving_together/4.

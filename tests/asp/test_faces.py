@@ -1,0 +1,67 @@
+"""Faces domain: belongs_to(Face,Person) as a part-whole belief."""
+
+import pytest
+
+from vxp.testing import Fixture, track_facts
+
+SCENE = "frame_size(1280,720). video(1,100). frame_rate(25). sample_step(5).\n"
+
+
+@pytest.fixture(scope="module")
+def fx():
+    return Fixture.domain("faces")
+
+
+def person(tid, x, start=1, end=100):
+    return track_facts(tid, start, end, (x, 200, x + 100, 500), (x, 200, x + 100, 500))
+
+
+def face(tid, x, start=1, end=100, y=220):
+    return track_facts(tid, start, end, (x, y, x + 40, y + 50), (x, y, x + 40, y + 50), cls="face")
+
+
+def samples(pairs, start=5, end=100):
+    out = []
+    for a, b, boxes in pairs:
+        out.append(f"co_visible({a},{b}).")
+        for t in range(start, end + 1, 5):
+            for trk, (x1, y1, x2, y2) in ((a, boxes[0]), (b, boxes[1])):
+                out.append(f"sample({trk},{t}). box({trk},{t},{x1},{y1},{x2},{y2}).")
+    return "\n".join(out) + "\n"
+
+
+def test_face_inside_upper_part_belongs_to_the_person(fx):
+    facts = SCENE + person(1, 300) + face(2, 330) + samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))])
+    fx.assert_optimal(facts, contains=["belongs_to(2,1)"], excludes=["missing_person(2)", "noise(2)"])
+
+
+def test_face_fitting_two_overlapping_persons_picks_the_consistent_one(fx):
+    # persons 1 and 3 overlap; the face lies in the upper part of 1 at every sample, but leaves
+    # person 3's box in the second half of the scene
+    lines = [SCENE, person(1, 300), person(3, 340), face(2, 345)]
+    lines.append(samples([(1, 2, ((300, 200, 400, 500), (345, 220, 385, 270)))]))
+    lines.append("co_visible(2,3).\n")
+    for t in range(5, 101, 5):
+        lines.append(f"sample(3,{t}). box(3,{t},340,200,440,500). ")
+    # the face moves left in the second half: still inside person 1, not inside person 3
+    facts = "".join(lines)
+    facts = facts.replace("box(2,55,345,220,385,270).", "box(2,55,305,220,345,270).")
+    for t in range(55, 101, 5):
+        facts = facts.replace(f"box(2,{t},345,220,385,270).", f"box(2,{t},305,220,345,270).")
+    fx.assert_optimal(facts, contains=["belongs_to(2,1)"], excludes=["belongs_to(2,3)"])
+
+
+def test_face_with_no_person_is_explained_otherwise(fx):
+    facts = SCENE + face(2, 330)
+    [m] = fx.assert_optimal(facts, count=1, excludes=["belongs_to(2,1)"])
+    assert "missing_person(2)" in m or "noise(2)" in m, m
+
+
+def test_face_links_two_person_fragments(fx):
+    # person fragments 1 (frames 1-45) and 3 (frames 56-100) carry the same face track 2
+    facts = SCENE + person(1, 300, 1, 45) + person(3, 300, 56, 100) + face(2, 330)
+    facts += "link_candidate(1,3).\n"
+    facts += samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))], 5, 45)
+    facts += samples([(2, 3, ((330, 220, 370, 270), (300, 200, 400, 500)))], 60, 100)
+    models = fx.assert_optimal(facts, contains=["belongs_to(2,1)", "belongs_to(2,3)", "same_object(1,3)"])
+    assert all("missing_det(1,3,45,56)" in m for m in models)

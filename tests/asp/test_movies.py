@@ -1,0 +1,56 @@
+"""Movies domain: complex events over objects (passing_behind, moving_together)."""
+
+import pytest
+
+from vxp.testing import Fixture, track_facts
+
+SCENE = "frame_size(1280,720). video(1,200). frame_rate(25).\n"
+
+
+@pytest.fixture(scope="module")
+def fx():
+    return Fixture.domain("movies")
+
+
+def behind(end_x1, start_x1):
+    # track 1 walks right, hides behind standing track 3 at x 600..700, track 2 reappears
+    return SCENE + (
+        track_facts(1, 1, 80, (100, 300, 180, 500), (end_x1, 300, end_x1 + 80, 500), v_end=(150, 0))
+        + track_facts(2, 100, 200, (start_x1, 300, start_x1 + 80, 500), (900, 300, 980, 500),
+                      v_start=(150, 0))
+        + track_facts(3, 1, 200, (600, 280, 700, 520), (600, 280, 700, 520), v_start=(0, 0), v_end=(0, 0))
+        + f"box(3,80,600,280,700,520). box(3,100,600,280,700,520).\n"
+        + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
+
+
+def test_passing_behind_when_sides_change(fx):
+    fx.assert_optimal(behind(560, 660), contains=["occludes(1,2,3,80,100)", "passing_behind(1,3,80,100)"])
+
+
+def test_no_passing_behind_when_the_object_comes_back_on_the_same_side(fx):
+    facts = behind(560, 570).replace("velocity(2,start,150,0)", "velocity(2,start,0,0)")
+    fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)"], excludes=["passing_behind(1,3,80,100)"])
+
+
+def together(dx_b, vb):
+    lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
+             track_facts(1, 1, 200, (100, 300, 180, 500), (100 + 199 * 4, 300, 180 + 199 * 4, 500)),
+             track_facts(2, 1, 200, (100 + dx_b, 300, 180 + dx_b, 500),
+                         (100 + dx_b + 199 * vb, 300, 180 + dx_b + 199 * vb, 500))]
+    for t in range(5, 201, 5):
+        xa, xb = 100 + (t - 1) * 4, 100 + dx_b + (t - 1) * vb
+        lines.append(f"sample(1,{t}). box(1,{t},{xa},300,{xa + 80},500). "
+                     f"sample(2,{t}). box(2,{t},{xb},300,{xb + 80},500).\n")
+    return "".join(lines)
+
+
+def test_two_people_walking_side_by_side_move_together(fx):
+    [m] = fx.assert_optimal(together(90, 4), count=1)
+    got = [a for a in m if a.startswith("moving_together(1,2,")]
+    assert got == ["moving_together(1,2,5,200)"], sorted(m)
+
+
+def test_people_walking_in_opposite_directions_do_not(fx):
+    fx.assert_optimal(together(700, -4), excludes=[a for a in ["moving_together(1,2,5,200)"]])
+    for m in fx.optimal(together(700, -4)):
+        assert not any(a.startswith("moving_together") for a in m), m
