@@ -88,16 +88,16 @@ def _load(ctl: clingo.Control, modules: list[Path], facts: str, log: _Log) -> No
             ctl.load(str(m))
         ctl.add("base", [], facts)
     except RuntimeError:
-        msg = log.messages[0] if log.messages else "syntax error in an encoding"
-        raise VxpError(f"encoding error: {msg.splitlines()[0]}") from None
+        msg = log.messages[0].splitlines()[0] if log.messages else "syntax error in an encoding"
+        raise VxpError(msg.replace(": error: ", ": ", 1) + " (clingo)") from None
 
 
 def _ground(ctl: clingo.Control, parts, log: _Log) -> None:
     try:
         ctl.ground(parts)
     except RuntimeError:
-        msg = log.messages[0] if log.messages else "grounding failed"
-        raise VxpError(f"grounding error: {msg.splitlines()[0]}") from None
+        msg = log.messages[0].splitlines()[0] if log.messages else "grounding failed"
+        raise VxpError(msg.replace(": error: ", ": ", 1) + " (clingo, while grounding)") from None
 
 
 RELAX = """

@@ -14,8 +14,9 @@ import clingo
 
 from vxp import schema
 
-EVENT_TYPES = ("enters", "exits", "occludes", "missing_det", "appears", "vanishes")
-BELIEF_TYPES = ("same_object", "noise", "belongs_to")
+EVENT_TYPES = ("enters", "exits", "occludes", "missing_det", "appears", "vanishes",
+               "passing_behind", "moving_together")
+BELIEF_TYPES = ("same_object", "noise", "belongs_to", "missing_person")
 
 
 def _value(sym: clingo.Symbol):
@@ -107,6 +108,10 @@ class Explanation:
                 return f"object {o} (tracks {', '.join(map(str, tracks))})"
             return f"object {o} (track {trk})"
 
+        def obj(o: int) -> str:
+            tracks = next((x["tracks"] for x in self.objects if x["id"] == o), [o])
+            return f"object {o} (track{'s' if len(tracks) > 1 else ''} {', '.join(map(str, tracks))})"
+
         lines = []
         for r in self.events:
             k = r["type"]
@@ -123,12 +128,22 @@ class Explanation:
                 s = f"{who(r['trk'])} is first detected at frame {r['t']}, away from the borders"
             elif k == "vanishes":
                 s = f"{who(r['trk'])} is last detected at frame {r['t']}, away from the borders"
+            elif k == "passing_behind":
+                s = (f"{obj(r['o1'])} passes behind {obj(r['o2'])} from frame {r['t1']} to "
+                     f"{r['t2']}")
+            elif k == "moving_together":
+                s = (f"{obj(r['o1'])} and {obj(r['o2'])} move together from frame {r['t1']} "
+                     f"to {r['t2']}")
             else:
                 args = ", ".join(f"{a}={v}" for a, v in r.items() if a != "type")
                 s = f"{k}: {args}"
             lines.append(s)
         for r in self.beliefs:
-            if r["type"] == "noise":
+            if r["type"] == "belongs_to":
+                lines.append(f"face track {r['face']} belongs to {who(r['person'])}")
+            elif r["type"] == "missing_person":
+                lines.append(f"face track {r['face']} belongs to a person the detector never saw")
+            elif r["type"] == "noise":
                 t = info.get(r["trk"], {})
                 lines.append(f"track {r['trk']} ({t.get('observed', '?')} frames, confidence rank "
                              f"{t.get('conf', '?')}) is a false detection")

@@ -230,14 +230,42 @@ class Noise(Predicate):
         name = "noise"
 
 
-class Unexplained(Predicate):
-    trk = IntegerField
-    side = ConstantField
+class PassingBehind(Predicate):
+    o1 = IntegerField
+    o2 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
 
     class Meta:
-        name = "unexplained"
+        name = "passing_behind"
+
+
+class MovingTogether(Predicate):
+    o1 = IntegerField
+    o2 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "moving_together"
+
+
+class BelongsTo(Predicate):
+    face = IntegerField
+    person = IntegerField
+
+    class Meta:
+        name = "belongs_to"
+
+
+class MissingPerson(Predicate):
+    face = IntegerField
+
+    class Meta:
+        name = "missing_person"
 
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Noise)}
+           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Noise,
+            PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

@@ -40,10 +40,5 @@ Set only when vxp diagnoses an unsatisfiable program (persistence becomes a pref
 % No start or end is explained twice (so a track has at most one predecessor and successor).
 :- track(Trk), side(S), 2 { happens(E) : explains(E,S,Trk) }.
 
-%*! unexplained(Trk,Side)
-Diagnostic only: no candidate could explain this needed start or end.
-*%
-unexplained(Trk,S) :- needs(Trk,S), not explains(_,S,Trk).
-
 % Preference: the explanation with the least total cost.
 :~ happens(E), cost(E,C,W). [W@1,E,C]

@@ -1,0 +1,128 @@
+"""Domains as plugins: discovery, validation errors, the scaffold, queries, unsat diagnosis."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from helpers import ROOT, vxp
+from vxp.domains import discover, get_domain, load_domain
+from vxp.errors import VxpError
+
+PED = ROOT / "domains" / "pedestrians"
+
+
+def copy_domain(tmp_path, name="mine"):
+    d = tmp_path / "doms" / name
+    shutil.copytree(PED, d)
+    # the example path is relative to the built-in folder; point it at the bundled scene
+    y = (d / "domain.yaml").read_text().replace("../../examples", str(ROOT / "examples"))
+    (d / "domain.yaml").write_text(y)
+    return d
+
+
+def test_builtin_domains_load():
+    for name in ("pedestrians", "movies", "faces"):
+        d = get_domain(name)
+        assert d.description and d.modules and d.origin == "built-in"
+        assert all(m.is_file() for m in d.modules)
+
+
+def test_domain_path_and_environment_variable(tmp_path, monkeypatch):
+    copy_domain(tmp_path)
+    assert discover([str(tmp_path / "doms")])["mine"][1] == "--domain-path"
+    monkeypatch.setenv("VXP_DOMAIN_PATH", str(tmp_path / "doms"))
+    assert discover()["mine"][1] == "VXP_DOMAIN_PATH"
+
+
+def test_entry_point_domains(tmp_path):
+    pkg = tmp_path / "site" / "extra_domains"
+    shutil.copytree(PED, pkg / "streets")
+    y = (pkg / "streets" / "domain.yaml").read_text().replace("../../examples", str(ROOT / "examples"))
+    (pkg / "streets" / "domain.yaml").write_text(y)
+    (pkg / "__init__.py").write_text("")
+    dist = tmp_path / "site" / "extra_domains-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: extra-domains\nVersion: 1.0\n")
+    (dist / "entry_points.txt").write_text("[vxp.domains]\nstreets = extra_domains\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path / "site"), str(ROOT)]))
+    r = vxp("domains", env=env)
+    assert r.returncode == 0 and "streets" in r.stdout and "entry point" in r.stdout, r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda y: y + "colour: red\n", "unknown key 'colour'"),
+    (lambda y: y.replace("  - events/exits\n", "  - events/exits_nowhere\n"), "module 'events/exits_nowhere' not found"),
+    (lambda y: y.replace("cost_enters: 10", "cost_enters: ten"), "'constants.cost_enters'"),
+    (lambda y: y.replace("max_lost: 30", "max_lost: lots"), "'tracker.max_lost'"),
+    (lambda y: y.replace("max_lost: 30", "max_lsot: 30"), "unknown key 'tracker.max_lsot'"),
+    (lambda y: y.replace("time_limit: 60", "time_limit: [1]"), "'solver.time_limit'"),
+    (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
+    (lambda y: y + "  bad: [\n", "invalid YAML"),
+])
+def test_validation_errors_name_file_and_key(tmp_path, edit, message):
+    d = copy_domain(tmp_path)
+    (d / "domain.yaml").write_text(edit((d / "domain.yaml").read_text()))
+    with pytest.raises(VxpError) as e:
+        load_domain(d)
+    assert message in str(e.value) and str(d / "domain.yaml") in str(e.value)
+
+
+def test_cli_validation_error_exits_2(tmp_path):
+    d = copy_domain(tmp_path)
+    (d / "domain.yaml").write_text((d / "domain.yaml").read_text() + "colour: red\n")
+    r = vxp("solve", "--domain-path", tmp_path / "doms", "--domain", "mine")
+    assert r.returncode == 2 and "unknown key 'colour'" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_encoding_syntax_error_names_file_and_line(tmp_path):
+    d = copy_domain(tmp_path)
+    (d / "broken.lp").write_text("% fine\nfoo(X) :- bar(X)\n")
+    y = (d / "domain.yaml").read_text().replace("  - beliefs/noise\n", "  - beliefs/noise\n  - broken.lp\n")
+    (d / "domain.yaml").write_text(y)
+    r = vxp("solve", "--domain-path", tmp_path / "doms", "--domain", "mine")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "broken.lp:" in r.stderr and "syntax error" in r.stderr
+
+
+def test_unsatisfiable_program_names_what_cannot_be_explained(tmp_path):
+    d = copy_domain(tmp_path)
+    (d / "strict.lp").write_text(":- happens(appears(T,F)).\n:- happens(vanishes(T,F)).\n"
+                                 ":- happens(noise(T)).\n")
+    y = (d / "domain.yaml").read_text().replace("  - beliefs/noise\n", "  - beliefs/noise\n  - strict.lp\n")
+    (d / "domain.yaml").write_text(y)
+    r = vxp("solve", "--domain-path", tmp_path / "doms", "--domain", "mine")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "nothing can explain the" in r.stderr and "of track" in r.stderr
+    assert "UNSATISFIABLE" not in r.stderr
+
+
+def test_new_domain_scaffold_runs_and_its_test_passes(tmp_path):
+    r = vxp("new-domain", "shop", "--path", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "shop" / "domain.yaml").is_file()
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                        str(tmp_path / "shop" / "tests")], capture_output=True, text=True)
+    assert r.returncode == 0 and "1 passed" in r.stdout, r.stdout + r.stderr
+    r = vxp("solve", "--domain-path", tmp_path, "--domain", "shop")
+    assert r.returncode == 0, r.stderr
+    assert vxp("new-domain", "shop", "--path", tmp_path).returncode == 2
+
+
+def test_query_answers_over_optimal_models():
+    r = vxp("query", "occludes(A,B,C,T1,T2)", "--json")
+    assert r.returncode == 0, r.stderr
+    a = json.loads(r.stdout)
+    assert a["columns"] == ["A", "B", "C", "T1", "T2"] and a["models"] >= 1
+    expl = json.loads(vxp("solve", "--format", "json").stdout)
+    want = sorted(x for x in expl["atoms"] if x.startswith("occludes("))
+    got = sorted("occludes(%s)" % ",".join(v["values"]) for v in a["answers"] if v["holds_in"] == a["models"])
+    assert got == want
+    r = vxp("query", "long(T) :- track_len(T,N), N > 20, not noise(T).")
+    assert r.returncode == 0 and "holds in" in r.stdout
+    r = vxp("query", "occludes(A,B")
+    assert r.returncode == 2 and "question" in r.stderr and "Traceback" not in r.stderr
