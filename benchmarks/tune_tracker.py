@@ -24,11 +24,11 @@ from vxp.scoring import combine, evaluate_raw
 from vxp.tracking import TrackerConfig
 
 GRID = {
-    "min_conf": [0.2, 0.3, 0.4, 0.5],
+    "min_conf": [0.4, 0.5, 0.6, 0.7],
     "low_conf": [0.0, 0.1],
-    "hits_to_confirm": [2, 3],
-    "max_lost": [15, 30, 60],
-    "gate": [0.7, 0.8],
+    "hits_to_confirm": [2, 3, 4],
+    "max_lost": [30, 60, 100],
+    "gate": [0.8, 0.9],
     "write_bridged": [True, False],
 }
 

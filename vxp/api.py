@@ -49,7 +49,7 @@ class Run:
 
 
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
-                score: np.ndarray) -> dict:
+                score: np.ndarray, classes) -> dict:
     """Where every input detection went: kept, noise, filtered or unmatched."""
     n = len(seq.dets)
     used = np.zeros(n, bool)
@@ -57,10 +57,12 @@ def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: 
     for t in tracklets:
         d = t.det_index[t.det_index >= 0]
         (in_noise if t.id in noise else used)[d] = True
-    below = (score < cfg.min_conf) & ~used & ~in_noise
-    rest = ~(used | in_noise | below)
+    other = ~np.isin(seq.dets.cls, list(classes))
+    below = (score < cfg.min_conf) & ~used & ~in_noise & ~other
+    rest = ~(used | in_noise | below | other)
     return {"detections": n, "in_tracks": int(used.sum()), "noise": int(in_noise.sum()),
             "filtered_below_threshold": int(below.sum()),
+            "filtered_other_class": int(other.sum()),
             "unassociated": int(rest.sum()),
             "unassociated_lines": seq.dets.line[rest].tolist()[:1000]}
 
@@ -103,7 +105,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing={"ground": result.timing["ground"], "first_model": result.timing["first_model"],
                 "optimum": result.timing["optimum"], "last_model": result.timing["last_model"],
                 **timing},
-        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets)),
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets),
+                               domain.class_ids),
         sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, result, expl, corrected, timing)
 
@@ -112,7 +115,7 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
     tcfg = tracker_config(domain, tracker_overrides)
     tcfg.keep_tentative = True
-    tracklets = Tracker(tcfg).run(seq.dets)
+    tracklets = Tracker(tcfg).run(seq.dets, list(domain.class_ids))
     facts = make_facts(tracklets, seq.info, FactConfig.from_dict(domain.facts),
                        rank_confidence(seq.dets.conf), domain.class_ids)
     return tracklets, facts

@@ -167,6 +167,21 @@ def cmd_new_domain(args) -> int:
     return 0
 
 
+def cmd_bench_mot(args) -> int:
+    from vxp.benchmarking import markdown, run_mot, write_report
+    from vxp.domains import get_domain
+
+    domain = get_domain(args.domain, args.domain_path)
+    report = run_mot(args.data_root, domain, args.det, args.seqs or None)
+    paths = write_report(report, args.out)
+    c = report["combined"]
+    print(f"combined without: MOTA {c['without']['MOTA']:.1f} IDF1 {c['without']['IDF1']:.1f} "
+          f"IDSW {c['without']['IDSW']}; with: MOTA {c['with']['MOTA']:.1f} "
+          f"IDF1 {c['with']['IDF1']:.1f} IDSW {c['with']['IDSW']}")
+    print("wrote " + ", ".join(str(p) for p in paths))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -221,6 +236,17 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("name")
     n.add_argument("--path", required=True, metavar="DIR", help="folder to create the domain in")
     n.set_defaults(func=cmd_new_domain)
+
+    b = sub.add_parser("bench", help="benchmarks: mot (Table 2 without and with abduction)")
+    bsub = b.add_subparsers(dest="bench", metavar="BENCH")
+    bm = bsub.add_parser("mot", help="every sequence without and with abduction; report.md/json")
+    bm.add_argument("data_root", metavar="DATA_ROOT")
+    bm.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    bm.add_argument("--out", required=True, metavar="REPORT_DIR")
+    bm.add_argument("--seqs", nargs="*", metavar="SEQ", help="only these sequences")
+    _add_domain_flags(bm)
+    bm.set_defaults(func=cmd_bench_mot)
+    b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
 
     d = sub.add_parser("domains", help="list the domains found, with description and origin")
     d.add_argument("--domain-path", action="append", default=[], metavar="DIR")

@@ -146,3 +146,78 @@ def format_table(rows: list[Scores]) -> str:
     widths = [max(len(r[i]) for r in lines) for i in range(len(head))]
     return "\n".join("  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in
                                enumerate(zip(r, widths))) for r in lines)
+
+
+# ------------------------------------------------------------------ the paper's Table 2 columns
+#
+# The paper reports recoverable and non-recoverable mismatches and track precision and recall
+# without defining them. vxp's definitions, on the CLEAR MOT matching (IoU >= 0.5):
+#
+# * an ID switch (as TrackEval counts it: a target matched to another track id than at its
+#   previous match) is *recoverable* when the previous track has no box in the frame of the
+#   switch (it ended, or is in a gap): joining the two tracks would repair it, which is what
+#   linking hypotheses can do. It is *non-recoverable* when the previous track is still present
+#   in that frame (identities swapped or stolen between live tracks): only splitting tracks
+#   could repair it.
+# * a predicted track is *correct* when at least half of its boxes are matched to one and the
+#   same target; track precision = correct tracks / predicted tracks.
+# * a target is *found* when one predicted track is matched to it in at least half of the
+#   target's frames; track recall = found targets / targets.
+
+
+def clear_matches(data: dict, threshold: float = 0.5):
+    """Per frame, the (target, track) pairs of the CLEAR MOT matching.
+
+    The matching loop is TrackEval's ``CLEAR.eval_sequence`` (prefer the previous frame's
+    track, then IoU), restated because TrackEval does not return the pairs; a test checks that
+    the ID switches counted from these pairs equal TrackEval's IDSW."""
+    eps = np.finfo("float").eps
+    prev_step = np.full(data["num_gt_ids"], np.nan)
+    out = []
+    for t in range(data["num_timesteps"]):
+        g, p = data["gt_ids"][t], data["tracker_ids"][t]
+        if len(g) == 0 or len(p) == 0:
+            prev_step[:] = np.nan
+            out.append((np.zeros(0, int), np.zeros(0, int)))
+            continue
+        sim = data["similarity_scores"][t]
+        score = 1000 * (p[None, :] == prev_step[g[:, None]]) + sim
+        score[sim < threshold - eps] = 0
+        r, c = linear_sum_assignment(-score)
+        ok = score[r, c] > eps
+        mg, mp = g[r[ok]], p[c[ok]]
+        prev_step[:] = np.nan
+        prev_step[mg] = mp
+        out.append((mg, mp))
+    return out
+
+
+def table2(gt: Boxes, pred: Boxes, num_frames: int) -> dict:
+    """Mismatch kinds and track precision/recall (definitions above) for one sequence."""
+    data = build_data(gt, pred, num_frames)
+    matches = clear_matches(data)
+    last = np.full(data["num_gt_ids"], -1)
+    recoverable = nonrecoverable = 0
+    n_gt, n_pr = data["num_gt_ids"], data["num_tracker_ids"]
+    pair = np.zeros((n_gt, n_pr), np.int64)
+    for t, (mg, mp) in enumerate(matches):
+        present = set(data["tracker_ids"][t].tolist())
+        for g_, p_ in zip(mg, mp):
+            if last[g_] >= 0 and last[g_] != p_:
+                if last[g_] in present:
+                    nonrecoverable += 1
+                else:
+                    recoverable += 1
+            last[g_] = p_
+        np.add.at(pair, (mg, mp), 1)
+    gt_len = np.bincount(np.concatenate(data["gt_ids"]) if num_frames else np.zeros(0, int),
+                         minlength=n_gt)
+    pr_len = np.bincount(np.concatenate(data["tracker_ids"]) if num_frames else np.zeros(0, int),
+                         minlength=n_pr)
+    correct = int((pair.max(axis=0, initial=0) * 2 >= pr_len).sum()) if n_pr else 0
+    found = int((pair.max(axis=1, initial=0) * 2 >= gt_len).sum()) if n_gt else 0
+    return {"mismatches": recoverable + nonrecoverable, "recoverable": recoverable,
+            "nonrecoverable": nonrecoverable, "tracks": n_pr, "correct_tracks": correct,
+            "targets": n_gt, "found_targets": found,
+            "track_precision": 100 * correct / n_pr if n_pr else 0.0,
+            "track_recall": 100 * found / n_gt if n_gt else 0.0}

@@ -239,12 +239,14 @@ class Tracker:
             raise ValueError(f"unknown confidence mode {self.cfg.confidence!r}")
         return dets.conf
 
-    def run(self, dets: Boxes) -> list[Tracklet]:
-        """Track every class separately and return tracklets ordered by id."""
+    def run(self, dets: Boxes, classes: list[int] | None = None) -> list[Tracklet]:
+        """Track every class (or those in ``classes``) separately; tracklets ordered by id."""
         out: list[Tracklet] = []
         score = self.scores(dets)
         next_id = 1
         for c in np.unique(dets.cls):
+            if classes is not None and c not in classes:
+                continue
             idx = np.flatnonzero(dets.cls == c)
             tl, next_id = self._run_class(dets, idx, score, int(c), next_id)
             out.extend(tl)

@@ -58,3 +58,36 @@ def test_combined_sums_counts_over_sequences():
     per, c = evaluate([("a", GT, pred, 4), ("b", GT, half, 4)])
     assert per[0]["FN"] == 0 and per[1]["FN"] == 4 and c["FN"] == 4
     assert abs(c["MOTA"] - 100 * (1 - 4 / 16)) < 1e-9
+
+
+def test_mismatch_kinds_and_track_precision_recall_by_hand():
+    from vxp.scoring import table2
+
+    # target 1: track 7 (frames 1-2) ends, track 8 takes over (3-4): a recoverable switch
+    # target 2: track 9 (1-2), then track 10 (3-4) while track 9 lives on elsewhere: non-recoverable
+    pred = [(1, 7, 100, 0, 50, 100), (2, 7, 100, 0, 50, 100), (3, 8, 100, 0, 50, 100),
+            (4, 8, 100, 0, 50, 100),
+            (1, 9, 200, 0, 50, 100), (2, 9, 200, 0, 50, 100), (3, 9, 600, 0, 50, 100),
+            (4, 9, 600, 0, 50, 100), (3, 10, 200, 0, 50, 100), (4, 10, 200, 0, 50, 100),
+            (1, 11, 900, 300, 50, 100)]  # a false track
+    t = table2(GT, rows(pred), 4)
+    assert (t["recoverable"], t["nonrecoverable"], t["mismatches"]) == (1, 1, 2)
+    # tracks: 7, 8, 10 fully on targets; 9 half on target 2 (2 of 4): correct; 11 false
+    assert (t["tracks"], t["correct_tracks"]) == (5, 4) and t["track_precision"] == 80.0
+    # targets: 1 is covered by 7 or 8 for 2 of 4 frames (half): found; 2 by 9 or 10: found
+    assert (t["targets"], t["found_targets"]) == (2, 2) and t["track_recall"] == 100.0
+    _, c = evaluate([("s", GT, rows(pred), 4)])
+    assert c["IDSW"] == t["mismatches"]
+
+
+def test_clear_matches_agree_with_trackeval_idsw_on_real_data():
+    from helpers import EXAMPLE
+    from vxp.api import track_only
+    from vxp.observations import read_sequence
+    from vxp.scoring import table2
+    from vxp.tracking import TrackerConfig
+
+    seq = read_sequence(EXAMPLE)
+    pred = track_only(seq, TrackerConfig(confidence="rank", min_conf=0.2, hits_to_confirm=1))
+    _, c = evaluate([("s", seq.gt, pred, seq.info.length)])
+    assert table2(seq.gt, pred, seq.info.length)["mismatches"] == c["IDSW"] > 0

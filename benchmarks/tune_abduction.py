@@ -1,0 +1,143 @@
+"""Choose the pedestrians domain's cost constants and link gating by search, scored by
+leave-one-sequence-out cross-validation on the MOT15 sequences.
+
+Procedure (rerunnable, seeded):
+1. random search: N points drawn from SPACE (constants) x FACTS (link gating), tracker fixed
+   to the domain's (tuned by tune_tracker.py);
+2. coordinate descent from the best point: each parameter in turn moved up and down a step,
+   kept when the objective improves; two passes.
+Objective: MOTA + IDF1 of the five sequences combined (TrackEval). For each held-out sequence
+the best point on the other four is reported with its held-out scores.
+
+    python benchmarks/tune_abduction.py [N] [DET]   # writes benchmarks/results/tune_abduction*.json
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import sys
+import time
+
+from common import MOT15, RESULTS, SEQS, need
+
+from vxp.abduction import SolverConfig, solve
+from vxp.api import prepare_facts
+from vxp.correction import correct
+from vxp.domains import get_domain
+from vxp.observations import read_sequence
+from vxp.scoring import combine, evaluate_raw
+
+SPACE = {  # constant: (low, high, step)
+    "cost_appears": (10, 200, 10),
+    "cost_vanishes": (10, 200, 10),
+    "cost_enters": (0, 40, 5),
+    "cost_exits": (0, 40, 5),
+    "cost_missing_det": (0, 40, 5),
+    "cost_occludes": (0, 40, 5),
+    "gap_detector": (0, 10, 1),
+    "gap_occlusion": (0, 10, 1),
+    "cost_velocity": (0, 60, 5),
+    "cost_size": (0, 100, 10),
+    "noise_per_frame": (1, 30, 1),
+    "noise_len_cap": (5, 100, 5),
+    "noise_conf_floor": (0, 1000, 100),
+    "border_margin": (5, 60, 5),
+}
+FACTS = {
+    "max_gap": [30, 60, 100],
+    "link_gate": [1.0, 1.5, 2.5],
+}
+
+
+def main() -> None:
+    need(MOT15)
+    n_random = int(sys.argv[1]) if len(sys.argv) > 1 else 80
+    det = sys.argv[2] if len(sys.argv) > 2 else "det/det.txt"
+    rng = random.Random(2018)
+    base = get_domain("pedestrians")
+    seqs = {s: read_sequence(MOT15 / s, det) for s in SEQS}
+    facts_cache: dict[tuple, dict] = {}
+
+    def facts_for(fkey: tuple):
+        if fkey not in facts_cache:
+            base.facts.update(dict(zip(FACTS, fkey)))
+            facts_cache[fkey] = {s: prepare_facts(q, base) for s, q in seqs.items()}
+        return facts_cache[fkey]
+
+    evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, facts key, raw per sequence)
+
+    def run(consts: dict, fkey: tuple) -> float:
+        raws = {}
+        for s, (tracklets, facts) in facts_for(fkey).items():
+            res = solve(base.modules, facts.text, {**base.constants, **consts},
+                        SolverConfig(max_models=1, time_limit=30))
+            syms = res.best.symbols
+            links = [(a.arguments[0].number, a.arguments[1].number) for a in syms if a.name == "same_object"]
+            noise = {a.arguments[0].number for a in syms if a.name == "noise"}
+            rows, _ = correct(tracklets, links, noise)
+            q = seqs[s]
+            raws[s] = evaluate_raw(s, q.gt, rows, q.info.length)
+        evaluated.append((dict(consts), fkey, raws))
+        return objective(raws)
+
+    def objective(raws: dict) -> float:
+        c = combine(raws)
+        return c["MOTA"] + c["IDF1"]
+
+    t0 = time.time()
+    start = {k: base.constants[k] for k in SPACE}
+    fstart = tuple(base.facts.get(k, v[1]) for k, v in FACTS.items())
+    best = (run(start, fstart), start, fstart)
+    for _ in range(n_random):
+        c = {k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()}
+        f = tuple(rng.choice(v) for v in FACTS.values())
+        score = run(c, f)
+        if score > best[0]:
+            best = (score, c, f)
+            print(f"random: {score:.2f} {c} {f}", file=sys.stderr)
+    for _ in range(2):  # coordinate descent
+        for k, (lo, hi, st) in SPACE.items():
+            for d in (-st, st, -2 * st, 2 * st):
+                c = dict(best[1])
+                c[k] = min(hi, max(lo, c[k] + d))
+                if c[k] == best[1][k]:
+                    continue
+                score = run(c, best[2])
+                if score > best[0]:
+                    best = (score, c, best[2])
+                    print(f"descent: {score:.2f} {k}={c[k]}", file=sys.stderr)
+                    break
+        for i, (k, vals) in enumerate(FACTS.items()):
+            for v in vals:
+                f = list(best[2])
+                f[i] = v
+                if tuple(f) == best[2]:
+                    continue
+                score = run(best[1], tuple(f))
+                if score > best[0]:
+                    best = (score, best[1], tuple(f))
+    elapsed = time.time() - t0
+
+    folds = {}
+    for held in SEQS:
+        c, f, raws = max(evaluated, key=lambda e: objective({k: v for k, v in e[2].items() if k != held}))
+        folds[held] = {"constants": c, "facts": dict(zip(FACTS, f)),
+                       "held_out": combine({held: raws[held]}).values}
+    c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
+    out = {"det": det, "objective": "MOTA + IDF1, combined", "evaluations": len(evaluated),
+           "seconds": elapsed, "best": {"constants": c, "facts": dict(zip(FACTS, f)),
+                                        "combined": combine(raws).values,
+                                        "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},
+           "start": {"combined": combine(evaluated[0][2]).values},
+           "cross_validation": folds}
+    RESULTS.mkdir(exist_ok=True)
+    name = "tune_abduction.json" if det == "det/det.txt" else f"tune_abduction_{det.split('/')[0]}.json"
+    (RESULTS / name).write_text(json.dumps(out, indent=1))
+    cb = out["best"]["combined"]
+    print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
+    print(f"MOTA {cb['MOTA']:.1f} IDF1 {cb['IDF1']:.1f} IDSW {cb['IDSW']} after {len(evaluated)} evaluations")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,217 @@
+"""``vxp bench mot``: the paper's Table 2, without and with abduction, on MOTChallenge data.
+
+For each sequence: Σ_trk alone (``vxp track``) and the full pipeline (``vxp solve``), scored
+with TrackEval (MOTA, MOTP, IDF1, HOTA, ...) and with the Table 2 columns of
+:func:`vxp.scoring.table2`; the time of each stage; and an error analysis of the explanation
+against the ground truth (links right and wrong, links missed, noise right and wrong).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from vxp.api import solve_sequence, track_only, tracker_config
+from vxp.domains import Domain
+from vxp.errors import VxpError, atomic_write
+from vxp.observations import read_sequence
+from vxp.scoring import combine, evaluate_raw, table2
+from vxp.tracking import Tracklet, iou_matrix
+
+COLUMNS = [("MOTA", "MOTA"), ("MOTP", "MOTP"), ("FP", "FP"), ("FN", "misses"),
+           ("mismatches", "mismatches"), ("nonrecoverable", "non-rec."), ("recoverable", "rec."),
+           ("track_precision", "track prec."), ("track_recall", "track rec."), ("IDF1", "IDF1"),
+           ("HOTA", "HOTA")]
+
+DEFINITIONS = """\
+* **mismatches**: TrackEval's ID switches (IDSW).
+* **recoverable** mismatch: at the switch, the target's previous track has no box in that frame
+  (it ended or is in a gap), so joining the two tracks would repair it; **non-recoverable**:
+  the previous track is still present (identities swapped between live tracks).
+* **track precision**: share of predicted tracks with at least half of their boxes matched
+  (CLEAR MOT matching, IoU >= 0.5) to one and the same target.
+* **track recall**: share of targets matched by one predicted track in at least half of the
+  target's frames.
+"""
+
+
+def track_to_gt(tracklets: list[Tracklet], gt, min_iou: float = 0.5) -> dict[int, int]:
+    """Each tracklet's ground-truth identity: the one its observed boxes overlap most often."""
+    by_frame: dict[int, np.ndarray] = {}
+    order = np.argsort(gt.frame, kind="stable")
+    f = gt.frame[order]
+    cuts = np.r_[0, np.flatnonzero(np.diff(f)) + 1, len(f)]
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        if b > a:
+            by_frame[int(f[a])] = order[a:b]
+    out = {}
+    for t in tracklets:
+        votes: dict[int, int] = {}
+        for fr, box, obs in zip(t.frames, t.boxes, t.observed):
+            idx = by_frame.get(int(fr))
+            if not obs or idx is None:
+                continue
+            iou = iou_matrix(box[None], gt.box[idx])[0]
+            k = int(np.argmax(iou))
+            if iou[k] >= min_iou:
+                g = int(gt.ids[idx[k]])
+                votes[g] = votes.get(g, 0) + 1
+        if votes and 2 * max(votes.values()) >= int(t.observed.sum()):
+            out[t.id] = max(votes, key=votes.get)
+    return out
+
+
+def error_analysis(run, gt) -> dict:
+    """Links and noise beliefs of the explanation judged against the ground truth."""
+    owner = track_to_gt(run.tracklets, gt)
+    links = [(r["trk1"], r["trk2"]) for r in run.explanation.beliefs if r["type"] == "same_object"]
+    noise = {r["trk"] for r in run.explanation.beliefs if r["type"] == "noise"}
+    right = sum(1 for a, b in links if a in owner and owner.get(a) == owner.get(b))
+    wrong = sum(1 for a, b in links if owner.get(a) != owner.get(b) or a not in owner)
+    # missed: consecutive kept fragments of one target left unlinked
+    linked = set(links)
+    by_gt: dict[int, list[Tracklet]] = {}
+    for t in run.tracklets:
+        if t.id in owner and t.id not in noise:
+            by_gt.setdefault(owner[t.id], []).append(t)
+    missed = 0
+    for ts in by_gt.values():
+        ts.sort(key=lambda t: t.start)
+        for a, b in zip(ts, ts[1:]):
+            if b.start > a.end and (a.id, b.id) not in linked:
+                missed += 1
+    return {"links": len(links), "links_right": right, "links_wrong": wrong, "links_missed": missed,
+            "noise": len(noise), "noise_right": sum(1 for t in noise if t not in owner),
+            "noise_wrong": sum(1 for t in noise if t in owner)}
+
+
+def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
+            sequences: list[str] | None = None) -> dict:
+    root = Path(data_root)
+    if not root.is_dir():
+        raise VxpError("not a folder of sequences", root)
+    names = sequences or sorted(p.name for p in root.iterdir() if (p / "gt" / "gt.txt").is_file())
+    if not names:
+        raise VxpError("no sequence folders with gt/gt.txt", root)
+    raws = {"without": {}, "with": {}}
+    report: dict = {"det": det, "domain": domain.name, "sequences": {}}
+    tcfg = tracker_config(domain)
+    for name in names:
+        t0 = time.perf_counter()
+        seq = read_sequence(root / name, det)
+        t_read = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        base = track_only(seq, tcfg)
+        t_track = time.perf_counter() - t1
+        run = solve_sequence(seq, domain)
+        entry = {"frames": seq.info.length, "timing": {"read": t_read, "track_only": t_track,
+                                                      **run.timing}}
+        for key, rows in (("without", base), ("with", run.corrected)):
+            raw = evaluate_raw(name, seq.gt, rows, seq.info.length)
+            raws[key][name] = raw
+            scores = combine({name: raw}).values
+            entry[key] = {**scores, **table2(seq.gt, rows, seq.info.length)}
+        entry["events"] = run.explanation.counts()
+        entry["errors"] = error_analysis(run, seq.gt)
+        report["sequences"][name] = entry
+    comb = {}
+    for key in ("without", "with"):
+        c = combine(raws[key]).values
+        t2 = {k: sum(report["sequences"][n][key][k] for n in names)
+              for k in ("mismatches", "recoverable", "nonrecoverable", "tracks", "correct_tracks",
+                        "targets", "found_targets")}
+        t2["track_precision"] = 100 * t2["correct_tracks"] / max(t2["tracks"], 1)
+        t2["track_recall"] = 100 * t2["found_targets"] / max(t2["targets"], 1)
+        comb[key] = {**c, **t2}
+    report["combined"] = comb
+    report["errors"] = {k: sum(report["sequences"][n]["errors"][k] for n in names)
+                        for k in report["sequences"][names[0]]["errors"]}
+    return report
+
+
+def _fmt(v) -> str:
+    return f"{v:.1f}" if isinstance(v, float) else str(v)
+
+
+def markdown(report: dict) -> str:
+    head = "| sequence | | " + " | ".join(label for _, label in COLUMNS) + " | time (s) |"
+    lines = [f"# vxp bench mot: {report['domain']} domain, detections `{report['det']}`", "",
+             "Without (Σ_trk alone) and with abduction (the full pipeline), scored with TrackEval.",
+             "", head, "|" + "---|" * (len(COLUMNS) + 3)]
+    rows = list(report["sequences"].items()) + [("COMBINED", report["combined"])]
+    for name, e in rows:
+        for key in ("without", "with"):
+            t = ""
+            if "timing" in e:
+                t = f'{e["timing"]["track_only"] if key == "without" else e["timing"]["total"]:.3f}'
+            lines.append(f"| {name if key == 'without' else ''} | {key} | "
+                         + " | ".join(_fmt(e[key][k]) for k, _ in COLUMNS) + f" | {t} |")
+    lines += ["", "## Definitions", "", DEFINITIONS, "## Time per stage (s)", "",
+              "| sequence | frames | read | track only | track + facts | solve | correct | total |",
+              "|---|---|---|---|---|---|---|---|"]
+    for name, e in report["sequences"].items():
+        tm = e["timing"]
+        lines.append(f"| {name} | {e['frames']} | " + " | ".join(
+            f"{tm.get(k, 0.0):.3f}" for k in ("read", "track_only", "track_and_facts", "solve",
+                                            "correct", "total")) + " |")
+    er = report["errors"]
+    lines += ["", "## What the explanation still gets wrong", "",
+              "Each tracklet is given the ground-truth identity its observed boxes match most "
+              "(IoU >= 0.5, at least half of them); then:", "",
+              f"* links (`same_object`): {er['links']}, of which right {er['links_right']}, "
+              f"wrong {er['links_wrong']} (tracks of different targets, or of no target joined);",
+              f"* links missed: {er['links_missed']} (consecutive kept fragments of one target "
+              "left apart);",
+              f"* `noise`: {er['noise']} tracks, of which right {er['noise_right']} (no target) "
+              f"and wrong {er['noise_wrong']} (a real target's track dropped).", "",
+              "| sequence | events | links right / wrong / missed | noise right / wrong |",
+              "|---|---|---|---|"]
+    for name, e in report["sequences"].items():
+        ev = ", ".join(f"{k} {v}" for k, v in e["events"].items())
+        x = e["errors"]
+        lines.append(f"| {name} | {ev} | {x['links_right']} / {x['links_wrong']} / {x['links_missed']}"
+                     f" | {x['noise_right']} / {x['noise_wrong']} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_report(report: dict, out_dir: str | Path) -> list[Path]:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_write(out / "report.json") as fh:
+        json.dump(report, fh, indent=1)
+    with atomic_write(out / "report.md") as fh:
+        fh.write(markdown(report))
+    paths = [out / "report.json", out / "report.md"]
+    try:
+        paths.append(bar_chart(report, out / "mota_idf1.png"))
+    except ImportError:  # matplotlib is optional
+        pass
+    return paths
+
+
+def bar_chart(report: dict, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(report["sequences"]) + ["COMBINED"]
+    get = lambda n, k, m: (report["combined"] if n == "COMBINED" else report["sequences"][n])[k][m]  # noqa: E731
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
+    x = np.arange(len(names))
+    for ax, metric in zip(axes, ("MOTA", "IDF1")):
+        ax.bar(x - 0.2, [get(n, "without", metric) for n in names], 0.4, label="without abduction")
+        ax.bar(x + 0.2, [get(n, "with", metric) for n in names], 0.4, label="with abduction")
+        ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+        ax.set_title(metric)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"vxp bench mot ({report['det']})", fontsize=10)
+    fig.tight_layout()
+    with atomic_write(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,203 @@
+"""Stage 0: detections from video pixels, for users who start from a video.
+
+Detectors that ship inside opencv-python 4.x and need no download: the HOG people detector
+(``cv2.HOGDescriptor_getDefaultPeopleDetector``) and the Haar face cascade
+(``cv2.data.haarcascades``). Any object with a ``detect(frame, index)`` method returning
+``(left, top, width, height, confidence, class_id)`` tuples can stand in for them (see
+:class:`Detector`); :class:`TextDetector` reads one YOLO-style text file per frame.
+
+Confidences: HOG's SVM margin and the cascade's level weight, both unbounded; vxp's tracker
+thresholds on per-sequence ranks, so their scale does not matter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator, Protocol
+
+import numpy as np
+
+from vxp.errors import VxpError, atomic_write
+from vxp.observations import CLASS_IDS
+
+Detection = tuple[float, float, float, float, float, int]
+
+
+class Detector(Protocol):
+    """What vxp needs of a detector: boxes for one BGR frame (``index`` is 1-based)."""
+
+    def detect(self, frame: np.ndarray, index: int) -> list[Detection]: ...
+
+
+def nms(boxes: list[Detection], iou: float = 0.4) -> list[Detection]:
+    """Non-maximum suppression per class (OpenCV's ``dnn.NMSBoxes``)."""
+    import cv2
+
+    out = []
+    for c in sorted({b[5] for b in boxes}):
+        sel = [b for b in boxes if b[5] == c]
+        scores = np.array([b[4] for b in sel], float)
+        # NMSBoxes wants a non-negative score threshold: shift, since HOG margins can be < 0
+        keep = cv2.dnn.NMSBoxes([list(map(float, b[:4])) for b in sel],
+                                (scores - scores.min()).tolist(), 0.0, iou)
+        out.extend(sel[int(i)] for i in np.array(keep).reshape(-1))
+    return out
+
+
+@dataclass
+class HogPeople:
+    """OpenCV's HOG + linear SVM people detector.
+
+    Its 64x128 window sees people of about 100 px height and more; ``upscale`` enlarges the
+    frame first so that smaller people are found. HOG boxes carry padding around the person:
+    ``shrink_w`` / ``shrink_h`` keep that fraction of the box width and height (centred
+    horizontally, ``top_offset`` of the height cut from the top), calibrated on PETS09-S2L1.
+    """
+
+    upscale: float = 1.0
+    win_stride: int = 8
+    scale: float = 1.05
+    shrink_w: float = 0.5
+    shrink_h: float = 0.85
+    top_offset: float = 0.08
+    min_weight: float = 0.0
+
+    def __post_init__(self):
+        import cv2
+
+        self._hog = cv2.HOGDescriptor()
+        self._hog.setSVMDetector(cv2.HOGDescriptor_getDefaultPeopleDetector())
+
+    def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
+        import cv2
+
+        img = frame if self.upscale == 1 else cv2.resize(frame, None, fx=self.upscale, fy=self.upscale)
+        rects, weights = self._hog.detectMultiScale(img, winStride=(self.win_stride,) * 2,
+                                                    padding=(8, 8), scale=self.scale)
+        out = []
+        for (x, y, w, h), wt in zip(np.asarray(rects).reshape(-1, 4), np.asarray(weights).reshape(-1)):
+            if wt < self.min_weight:
+                continue
+            x, y, w, h = (v / self.upscale for v in (x, y, w, h))
+            nw, nh = w * self.shrink_w, h * self.shrink_h
+            out.append((x + (w - nw) / 2, y + h * self.top_offset, nw, nh, float(wt), CLASS_IDS["person"]))
+        return out
+
+
+@dataclass
+class HaarFaces:
+    """OpenCV's frontal-face Haar cascade; confidence is the cascade's level weight."""
+
+    scale: float = 1.1
+    min_neighbors: int = 4
+    min_size: int = 20
+    cascade: str = "haarcascade_frontalface_default.xml"
+    class_id: int = CLASS_IDS["face"]
+
+    def __post_init__(self):
+        import cv2
+
+        path = Path(cv2.data.haarcascades) / self.cascade
+        self._cascade = cv2.CascadeClassifier(str(path))
+        if self._cascade.empty():
+            raise VxpError("cannot load OpenCV's face cascade", path)
+
+    def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
+        import cv2
+
+        gray = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
+        rects, _, weights = self._cascade.detectMultiScale3(
+            gray, scaleFactor=self.scale, minNeighbors=self.min_neighbors,
+            minSize=(self.min_size, self.min_size), outputRejectLevels=True)
+        return [(float(x), float(y), float(w), float(h), float(wt), self.class_id)
+                for (x, y, w, h), wt in zip(np.asarray(rects).reshape(-1, 4), np.asarray(weights).reshape(-1))]
+
+
+def upper_bodies(**kw) -> HaarFaces:
+    """Head-and-shoulders people (OpenCV's upper-body cascade), for close-ups where HOG's
+    full-body window sees nobody; boxes are of class person."""
+    kw.setdefault("min_size", 60)
+    kw.setdefault("min_neighbors", 3)
+    return HaarFaces(cascade="haarcascade_upperbody.xml", class_id=CLASS_IDS["person"], **kw)
+
+
+@dataclass
+class TextDetector:
+    """Detections from one text file per frame, YOLO-style: ``class cx cy w h [conf]`` with
+    coordinates relative to the image size, in ``folder/<stem><frame:06d>.txt``."""
+
+    folder: Path
+    stem: str = ""
+
+    def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
+        path = Path(self.folder) / f"{self.stem}{index:06d}.txt"
+        if not path.exists():
+            return []
+        H, W = frame.shape[:2]
+        out = []
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            parts = line.split()
+            if not parts:
+                continue
+            try:
+                c, cx, cy, w, h = int(parts[0]), *map(float, parts[1:5])
+                conf = float(parts[5]) if len(parts) > 5 else 1.0
+            except (ValueError, IndexError):
+                raise VxpError("expected 'class cx cy w h [conf]'", path, n) from None
+            out.append(((cx - w / 2) * W, (cy - h / 2) * H, w * W, h * H, conf, c + 1))
+        return out
+
+
+def frames(video: str | Path) -> Iterator[tuple[int, np.ndarray]]:
+    """(1-based index, BGR frame) for every frame of a video file."""
+    import cv2
+
+    if not Path(video).is_file():
+        raise VxpError("video file not found", video)
+    cap = cv2.VideoCapture(str(video))
+    if not cap.isOpened():
+        raise VxpError("cannot open the video (not a video file, or a codec OpenCV lacks)", video)
+    i = 0
+    try:
+        while True:
+            ok, frame = cap.read()
+            if not ok:
+                break
+            i += 1
+            yield i, frame
+    finally:
+        cap.release()
+    if i == 0:
+        raise VxpError("the video holds no readable frame", video)
+
+
+def video_info(video: str | Path) -> tuple[int, int, int, float]:
+    """(width, height, frames, fps) of a video."""
+    import cv2
+
+    cap = cv2.VideoCapture(str(video))
+    if not cap.isOpened():
+        raise VxpError("cannot open the video", video)
+    try:
+        return (int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT)),
+                int(cap.get(cv2.CAP_PROP_FRAME_COUNT)), float(cap.get(cv2.CAP_PROP_FPS)) or 25.0)
+    finally:
+        cap.release()
+
+
+def detect_video(video: str | Path, detectors: list[Detector], out: str | Path,
+                 nms_iou: float = 0.4, progress=None, max_frames: int | None = None) -> int:
+    """Run the detectors on every frame and write a MOTChallenge det file (class in column 8)."""
+    rows = []
+    for i, frame in frames(video):
+        if max_frames and i > max_frames:
+            break
+        dets = [d for det in detectors for d in det.detect(frame, i)]
+        for x, y, w, h, conf, c in nms(dets, nms_iou):
+            rows.append(f"{i},-1,{x:.1f},{y:.1f},{w:.1f},{h:.1f},{conf:.4f},{c},-1,-1\n")
+        if progress:
+            progress(i)
+    with atomic_write(out) as fh:
+        fh.writelines(rows)
+    return len(rows)
