@@ -50,8 +50,8 @@ def venice(det: str = "det/det.txt") -> dict | None:
     return {"track": {k: t[k] for k in ("MOTA", "IDF1", "IDSW", "HOTA")},
             "solve": {k: s[k] for k in ("MOTA", "IDF1", "IDSW", "HOTA")},
             "events": run.explanation.counts(),
-            "ground_plus_solve_s": run.result.timing["total"],
-            "optimal_models": run.result.optimal_models, "capped": run.result.capped}
+            "ground_plus_solve_s": run.timing["solve"],
+            "optimal_models": run.explanation.optimal_models, "capped": run.explanation.models_capped}
 
 
 def main() -> None:

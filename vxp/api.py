@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vxp.abduction import SolveResult, SolverConfig, solve
+from vxp.abduction import SolverConfig, solve
 from vxp.correction import correct
 from vxp.domains import Domain
 from vxp.errors import VxpError
@@ -41,10 +41,10 @@ class Run:
     sequence: Sequence
     domain: Domain
     tracklets: list[Tracklet]
-    facts: Facts
-    result: SolveResult
+    facts: Facts | None  # None when solved window by window
     explanation: Explanation
     corrected: Boxes
+    symbols: list = field(default_factory=list)  # the chosen model's shown atoms
     timing: dict = field(default_factory=dict)
 
 
@@ -69,28 +69,50 @@ def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: 
 
 def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
                    solver_overrides: dict | None = None, clingo_args: list[str] | None = None,
-                   constants: dict[str, int] | None = None) -> Run:
-    """Track, generate facts, abduce, and correct one sequence."""
+                   constants: dict[str, int] | None = None, window_overrides: dict | None = None,
+                   progress=None) -> Run:
+    """Track, generate facts, abduce (globally or window by window), and correct a sequence."""
+    from vxp.windowing import WindowConfig, solve_windowed, windows
+
     timing = {}
     t0 = time.perf_counter()
     tcfg = tracker_config(domain, tracker_overrides)
-    tracklets, facts = prepare_facts(seq, domain, tracker_overrides)
+    tracklets = track_for_abduction(seq, domain, tracker_overrides)
     ranks = rank_confidence(seq.dets.conf)
-    timing["track_and_facts"] = time.perf_counter() - t0
+    fcfg = FactConfig.from_dict(domain.facts)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
-    result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
-    timing["solve"] = result.timing["total"]
-    if not result.satisfiable:
-        where = ", ".join(f"{s} of track {t}" for t, s in result.unexplained[:20])
-        raise VxpError("no explanation exists: the encodings forbid every explanation"
-                       + (f"; nothing can explain the {where}" if where else
-                          " (even with persistence relaxed)"))
-    best = result.best
+    wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
+    timing["track"] = time.perf_counter() - t0
+    info: dict = {}
+    facts = None
+    if len(windows(1, seq.info.length, wcfg)) > 1:
+        w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
+                           domain.class_ids, clingo_args, progress=progress)
+        symbols, others, cost = w.atoms, [], w.cost
+        info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
+                "models_capped": w.capped, "windows": w.windows}
+        st = w.timing
+        timing["solve"] = st["total"]
+    else:
+        t1 = time.perf_counter()
+        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids)
+        timing["facts"] = time.perf_counter() - t1
+        result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
+        timing["solve"] = result.timing["total"]
+        if not result.satisfiable:
+            where = ", ".join(f"{s} of track {t}" for t, s in result.unexplained[:20])
+            raise VxpError("no explanation exists: the encodings forbid every explanation"
+                           + (f"; nothing can explain the {where}" if where else
+                              " (even with persistence relaxed)"))
+        symbols, others, cost = result.best.symbols, [m.atoms for m in result.models[1:]], result.best.cost
+        info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
+                "models_capped": result.capped}
+        st = result.timing
     t2 = time.perf_counter()
-    links = [(s.arguments[0].number, s.arguments[1].number) for s in best.symbols
+    links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
              if s.name == "same_object" and len(s.arguments) == 2]
-    noise = {s.arguments[0].number for s in best.symbols if s.name == "noise" and len(s.arguments) == 1}
+    noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
     corrected, objects = correct(tracklets, links, noise)
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = time.perf_counter() - t0
@@ -98,24 +120,28 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
                "conf": int(round(1000 * float(ranks[t.det_index[t.observed]].mean())))
                if t.observed.any() else 0} for t in tracklets]
     expl = Explanation.from_model(
-        best.symbols, [m.atoms for m in result.models[1:]],
+        symbols, others,
         objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end} for o in objects],
-        optimal_models=result.optimal_models, proven_optimal=result.proven_optimal,
-        models_capped=result.capped, cost=best.cost,
-        timing={"ground": result.timing["ground"], "first_model": result.timing["first_model"],
-                "optimum": result.timing["optimum"], "last_model": result.timing["last_model"],
-                **timing},
+        optimal_models=info["optimal_models"], proven_optimal=info["proven_optimal"],
+        models_capped=info["models_capped"], cost=cost,
+        timing={"ground": st["ground"], "first_model": st["first_model"], "optimum": st["optimum"],
+                "last_model": st["last_model"], **timing},
         tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets),
-                               domain.class_ids),
-        sequence=seq.name, domain=domain.name)
-    return Run(seq, domain, tracklets, facts, result, expl, corrected, timing)
+                                              domain.class_ids),
+        windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
+    return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
+
+
+def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
+    """Σ_trk as abduction wants it: tentative tracklets kept, for the encodings to judge."""
+    tcfg = tracker_config(domain, tracker_overrides)
+    tcfg.keep_tentative = True
+    return Tracker(tcfg).run(seq.dets, list(domain.class_ids))
 
 
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
-    tcfg = tracker_config(domain, tracker_overrides)
-    tcfg.keep_tentative = True
-    tracklets = Tracker(tcfg).run(seq.dets, list(domain.class_ids))
+    tracklets = track_for_abduction(seq, domain, tracker_overrides)
     facts = make_facts(tracklets, seq.info, FactConfig.from_dict(domain.facts),
                        rank_confidence(seq.dets.conf), domain.class_ids)
     return tracklets, facts

@@ -97,7 +97,9 @@ def cmd_solve(args) -> int:
     if args.max_models is not None:
         solver["max_models"] = args.max_models
     consts = dict(_const(c) for c in args.const)
-    run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts)
+    window = {k: v for k, v in (("length", args.window), ("overlap", args.overlap)) if v is not None}
+    run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts,
+                         window, progress=_progress(args, seq.info.length))
     expl = run.explanation
     if not expl.proven_optimal:
         log.warning("solver stopped at its time limit: the explanation is the best found, "
@@ -117,6 +119,26 @@ def cmd_solve(args) -> int:
         print()
         print(expl.summary())
     return 0
+
+
+def _progress(args, frames: int):
+    """A progress line on stderr for windowed runs, when stderr is a terminal."""
+    if args.quiet or not sys.stderr.isatty():
+        return None
+    import time
+
+    t0 = time.perf_counter()
+
+    def show(done: int, total: int, frame: int) -> None:
+        el = time.perf_counter() - t0
+        eta = el / done * (total - done)
+        sys.stderr.write(f"\rvxp: frame {frame}/{frames}, window {done}/{total}, "
+                         f"{el:.1f}s elapsed, ETA {eta:.1f}s ")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
 
 
 def _const(text: str) -> tuple[str, int]:
@@ -211,6 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--max-models", type=int, help="cap on enumerated optimal models (0: all)")
     s.add_argument("--const", action="append", default=[], metavar="NAME=INT",
                    help="override an encoding constant (repeatable)")
+    s.add_argument("--window", type=int, metavar="FRAMES",
+                   help="windowed abduction: window length (0: one global window)")
+    s.add_argument("--overlap", type=int, metavar="FRAMES", help="overlap of consecutive windows")
     _add_domain_flags(s)
     _add_tracker_flags(s)
     s.set_defaults(func=cmd_solve)

@@ -100,6 +100,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
     from vxp.abduction import SolverConfig
     from vxp.facts import FactConfig
     from vxp.tracking import TrackerConfig
+    from vxp.windowing import WindowConfig
 
     folder = Path(folder)
     path = folder / "domain.yaml"
@@ -142,6 +143,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
     _check_fields(path, "tracker", data.get("tracker", {}), TrackerConfig)
     _check_fields(path, "facts", data.get("facts", {}), FactConfig)
     _check_fields(path, "solver", data.get("solver", {}), SolverConfig)
+    _check_fields(path, "window", data.get("window", {}), WindowConfig)
     example = None
     if "example" in data:
         example = (folder / data["example"]).resolve()

@@ -63,6 +63,7 @@ class Explanation:
     alternatives: list[dict] = field(default_factory=list)
     tracks: list[dict] = field(default_factory=list)
     accounting: dict = field(default_factory=dict)
+    windows: list[dict] = field(default_factory=list)
     sequence: str = ""
     domain: str = ""
 
@@ -143,10 +144,16 @@ class Explanation:
                 lines.append(f"face track {r['face']} belongs to {who(r['person'])}")
             elif r["type"] == "missing_person":
                 lines.append(f"face track {r['face']} belongs to a person the detector never saw")
-            elif r["type"] == "noise":
-                t = info.get(r["trk"], {})
-                lines.append(f"track {r['trk']} ({t.get('observed', '?')} frames, confidence rank "
-                             f"{t.get('conf', '?')}) is a false detection")
+        noise = [r["trk"] for r in self.beliefs if r["type"] == "noise"]
+        if noise:
+            def desc(t):
+                i = info.get(t, {})
+                return f"{t} ({i.get('observed', '?')} frames, rank {i.get('conf', '?')})"
+            shown = ", ".join(desc(t) for t in noise[:12])
+            more = f" and {len(noise) - 12} more" if len(noise) > 12 else ""
+            what = "track" if len(noise) == 1 else f"{len(noise)} tracks"
+            verb = "is a false detection" if len(noise) == 1 else "are false detections"
+            lines.append(f"{what} {shown}{more} {verb}")
         return lines
 
     def summary(self) -> str:

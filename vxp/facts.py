@@ -143,13 +143,19 @@ class Facts:
 
 def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                conf_rank: np.ndarray | None = None, class_names: dict[int, str] | None = None,
-               first_frame: int = 1, last_frame: int | None = None) -> Facts:
-    """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks."""
+               first_frame: int = 1, last_frame: int | None = None,
+               window: tuple[int, int] | None = None, extra: str = "") -> Facts:
+    """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks.
+
+    ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
+    appended verbatim (committed decisions of earlier windows)."""
     class_names = class_names or {1: "person", 2: "face"}
     last_frame = info.length if last_frame is None else last_frame
+    window = window or (first_frame, last_frame)
     fps = max(int(round(info.fps)), 1)
     out: list[str] = [f"{schema.FrameSize.meta.name}({info.width},{info.height}).",
                       f"{schema.Video.meta.name}({first_frame},{last_frame}).",
+                      f"{schema.Window.meta.name}({window[0]},{window[1]}).",
                       f"{schema.FrameRate.meta.name}({fps})."]
     s = summarise(tracklets, cfg)
     boxes: set[tuple] = set()
@@ -201,6 +207,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                     out.append("sample(%d,%d)." % (t.id, f))
                     boxes.add((t.id, int(f), *_ibox(t.boxes[f - t.start])))
     out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
+    if extra:
+        out.append(extra)
     return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ, n_pairs)
 
 

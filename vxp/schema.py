@@ -154,7 +154,15 @@ class FrameRate(Predicate):
         name = "frame_rate"
 
 
-INPUTS = (FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
+class Window(Predicate):
+    a = IntegerField
+    b = IntegerField
+
+    class Meta:
+        name = "window"
+
+
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
           LinkCandidate, OccluderCandidate, CoVisible, Sample, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs

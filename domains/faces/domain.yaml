@@ -1,5 +1,6 @@
 description: People and their faces (person and face detections, class in column 8) - faces belong to persons; face evidence links person fragments and vice versa.
 classes: [person, face]
+example: ../../examples/hamilton-faces
 modules:
   - core/observations
   - core/hypotheses
@@ -50,3 +51,6 @@ facts:
 solver:
   time_limit: 60
   max_models: 20
+window:
+  length: 300
+  overlap: 150

@@ -1,5 +1,6 @@
 description: People in film scenes - few targets, long occlusions; complex events passing_behind and moving_together over objects.
 classes: [person]
+example: ../../examples/megamind-movie
 modules:
   - core/observations
   - core/hypotheses
@@ -53,3 +54,6 @@ facts:
 solver:
   time_limit: 60
   max_models: 20
+window:
+  length: 300
+  overlap: 150

@@ -47,3 +47,6 @@ facts:
 solver:
   time_limit: 60
   max_models: 20
+window:
+  length: 300
+  overlap: 150

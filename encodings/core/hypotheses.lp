@@ -26,6 +26,18 @@ If E happens it costs W; Component names the part (event, gap, velocity, size, n
 #defined links/3.
 #defined cost/3.
 
+%*! committed(E)
+Windowed abduction: E was decided in an earlier window; it happens, with the explanations and
+links it had there (committed_explains/3, committed_links/3).
+*%
+#defined committed/1.
+#defined committed_explains/3.
+#defined committed_links/3.
+candidate(E) :- committed(E).
+happens(E) :- committed(E).
+explains(E,S,Trk) :- committed_explains(E,S,Trk).
+links(E,A,B) :- committed_links(E,A,B).
+
 %*! happens(E)
 The abduced hypothesis E is part of the explanation.
 *%

@@ -76,12 +76,24 @@ The video runs from frame T0 to frame T1.
 
 side(start;end).
 
+%*! window(A,B)
+The frames whose track starts and ends this solve decides (the whole video, or one window of
+windowed abduction; earlier decisions come as committed/1 facts, see core/hypotheses.lp).
+*%
+#defined window/2.
+%*! decided(A,B)
+The frames decided now: window(A,B) if given, else the whole video.
+*%
+decided(A,B) :- window(A,B).
+decided(A,B) :- video(A,B), not windowed.
+windowed :- window(_,_).
+
 %*! needs(Trk,Side)
 The start or end (Side) of Trk must be explained: starts after the first frame and ends before
-the last frame of the video (object persistence).
+the last frame of the video (object persistence), within the window being decided.
 *%
-needs(Trk,start) :- track_start(Trk,T), video(T0,_), T > T0.
-needs(Trk,end)   :- track_end(Trk,T),   video(_,T1), T < T1.
+needs(Trk,start) :- track_start(Trk,T), video(T0,_), T > T0, decided(A,B), A <= T, T <= B.
+needs(Trk,end)   :- track_end(Trk,T),   video(_,T1), T < T1, decided(A,B), A <= T, T <= B.
 
 %*! at(Trk,T)
 Region term: the box of Trk at frame T (see space/).

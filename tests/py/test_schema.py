@@ -32,7 +32,7 @@ def test_every_shown_atom_of_a_solve_has_a_schema_class():
     from vxp.api import solve_sequence
 
     run = solve_sequence(read_sequence(EXAMPLE), get_domain("movies"))
-    for s in run.result.best.symbols:
+    for s in run.symbols:
         assert (s.name, len(s.arguments)) in schema.OUTPUTS, s
-    fb = unify(list(schema.OUTPUTS.values()), run.result.best.symbols)
-    assert len(fb) == len(run.result.best.symbols)
+    fb = unify(list(schema.OUTPUTS.values()), run.symbols)
+    assert len(fb) == len(run.symbols)

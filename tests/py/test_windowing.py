@@ -1,0 +1,52 @@
+"""Windowed abduction: one covering window is the global program; windows agree closely."""
+
+from helpers import EXAMPLE
+from vxp.abduction import SolverConfig, solve
+from vxp.api import solve_sequence, track_for_abduction
+from vxp.domains import get_domain
+from vxp.facts import FactConfig, make_facts
+from vxp.observations import read_sequence
+from vxp.scoring import evaluate
+from vxp.tracking import rank_confidence
+from vxp.windowing import WindowConfig, solve_windowed, windows
+
+
+def test_windows_cover_the_video_with_overlap():
+    w = windows(1, 1000, WindowConfig(300, 100))
+    assert w[0] == (1, 300) and w[-1][1] == 1000
+    assert all(b2 > a2 and a2 <= b1 - 99 for (a1, b1), (a2, b2) in zip(w, w[1:]))
+    assert windows(1, 200, WindowConfig(300, 100)) == [(1, 200)]
+    assert windows(1, 5000, WindowConfig(0, 0)) == [(1, 5000)]
+
+
+def test_one_window_over_the_video_is_exactly_the_global_explanation():
+    d = get_domain("pedestrians")
+    seq = read_sequence(EXAMPLE)
+    tl = track_for_abduction(seq, d)
+    ranks = rank_confidence(seq.dets.conf)
+    fcfg = FactConfig.from_dict(d.facts)
+    facts = make_facts(tl, seq.info, fcfg, ranks, d.class_ids)
+    glob = solve(d.modules, facts.text, d.constants, SolverConfig(max_models=1))
+    win = solve_windowed(tl, seq.info, d.modules, d.constants, fcfg, SolverConfig(max_models=1),
+                         WindowConfig(length=10_000, overlap=0), ranks, d.class_ids)
+    assert len(win.windows) == 1
+    assert sorted(str(s) for s in win.atoms) == glob.best.atoms
+
+
+def test_small_windows_keep_identities_consistent_and_scores_close():
+    d = get_domain("pedestrians")
+    seq = read_sequence(EXAMPLE)
+    g = solve_sequence(seq, d, window_overrides={"length": 0})
+    w = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 15})
+    assert len(w.explanation.windows) > 2
+    # the windows' committed links form chains: a track has at most one successor/predecessor
+    links = [(r["trk1"], r["trk2"]) for r in w.explanation.beliefs if r["type"] == "same_object"]
+    assert len({a for a, _ in links}) == len(links) and len({b for _, b in links}) == len(links)
+    # every needed start and end is explained once: objects' tracks never overlap in time
+    spans = {t.id: (t.start, t.end) for t in w.tracklets}
+    for o in w.explanation.objects:
+        ts = [spans[t] for t in o["tracks"]]
+        assert all(a[1] < b[0] for a, b in zip(ts, ts[1:]))
+    per, _ = evaluate([("g", seq.gt, g.corrected, seq.info.length),
+                       ("w", seq.gt, w.corrected, seq.info.length)])
+    assert abs(per[0]["MOTA"] - per[1]["MOTA"]) <= 3 and abs(per[0]["IDF1"] - per[1]["IDF1"]) <= 5
