@@ -29,8 +29,8 @@ from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
 
 SPACE = {  # constant: (low, high, step)
-    "cost_appears": (10, 200, 10),
-    "cost_vanishes": (10, 200, 10),
+    "cost_appears": (10, 150, 10),
+    "cost_vanishes": (10, 150, 10),
     "cost_enters": (0, 40, 5),
     "cost_exits": (0, 40, 5),
     "cost_missing_det": (0, 40, 5),
@@ -39,7 +39,7 @@ SPACE = {  # constant: (low, high, step)
     "gap_occlusion": (0, 10, 1),
     "cost_velocity": (0, 60, 5),
     "cost_size": (0, 100, 10),
-    "noise_per_frame": (1, 30, 1),
+    "noise_per_frame": (1, 15, 1),
     "noise_len_cap": (5, 100, 5),
     "noise_conf_floor": (0, 1000, 100),
     "border_margin": (5, 60, 5),
@@ -71,7 +71,10 @@ def main() -> None:
         raws = {}
         for s, (tracklets, facts) in facts_for(fkey).items():
             res = solve(base.modules, facts.text, {**base.constants, **consts},
-                        SolverConfig(max_models=1, time_limit=30))
+                        SolverConfig(max_models=1, time_limit=8))
+            if not res.proven_optimal:  # too hard to solve in time: this point loses
+                print(f"not solved in 8 s on {s}: {consts} {fkey}", file=sys.stderr)
+                return -1e9
             syms = res.best.symbols
             links = [(a.arguments[0].number, a.arguments[1].number) for a in syms if a.name == "same_object"]
             noise = {a.arguments[0].number for a in syms if a.name == "noise"}

@@ -28,6 +28,9 @@ class SolverConfig:
     #: clasp's optimisation strategy; core-guided "usc" proved the optimum of the bundled
     #: TUD-Campus scene in 0.01 s where branch-and-bound ("bb") took 5.2 s
     opt_strategy: str = "usc"
+    #: share of the time limit the core-guided search may spend without finding any model;
+    #: then it gives way to branch-and-bound, which finds models at once (not proven optimal)
+    core_share: float = 0.5
 
     @classmethod
     def from_dict(cls, d: dict) -> "SolverConfig":
@@ -149,11 +152,25 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
             best_so_far[:] = [model]
         return True
 
+    switched = False
+    limit = cfg.time_limit
+    first = limit * cfg.core_share if cfg.opt_strategy.startswith("usc") else limit
     with ctl.solve(on_model=on_model, async_=True) as handle:
-        finished = handle.wait(cfg.time_limit)
-        if not finished:
+        finished = handle.wait(first)
+        if not finished and not (models or best_so_far) and first < limit:
             handle.cancel()
+            switched = True
+        elif not finished:
+            finished = handle.wait(max(limit - first, 0.0))
+            if not finished:
+                handle.cancel()
         res = handle.get()
+    if switched:  # hard instance for cores: branch-and-bound for the rest of the time
+        ctl.configuration.solver.opt_strategy = "bb"
+        with ctl.solve(on_model=on_model, async_=True) as handle:
+            if not handle.wait(max(limit - (time.perf_counter() - t0), 0.1)):
+                handle.cancel()
+            res = handle.get()
     t_total = time.perf_counter() - t0
     capped = bool(cfg.max_models) and len(models) >= cfg.max_models
     stats = ctl.statistics
@@ -164,6 +181,11 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
     timing = {"ground": t_ground, "first_model": seen_first[0] if seen_first else None,
               "optimum": t_opt[0] if t_opt else None,
               "last_model": (t_total if not capped else None), "total": t_total}
+    if switched:
+        from vxp.errors import warn
+
+        warn(f"core-guided optimisation found no model in {first:.1f}s; switched to "
+             "branch-and-bound" + ("" if proven else " (best model found is not proven optimal)"))
     out = SolveResult(models=models, optimal_models=len(models) if proven else 0,
                       proven_optimal=proven, capped=capped,
                       satisfiable=bool(models) or not res.unsatisfiable, timing=timing,

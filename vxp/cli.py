@@ -204,6 +204,25 @@ def cmd_bench_mot(args) -> int:
     return 0
 
 
+def cmd_batch(args) -> int:
+    from vxp.batch import run_batch
+
+    def progress(done, total):
+        if not args.quiet and sys.stderr.isatty():
+            sys.stderr.write(f"\rvxp: {done}/{total} sequences ")
+            sys.stderr.write("\n" if done == total else "")
+            sys.stderr.flush()
+
+    s = run_batch(args.data_root, args.domain, args.out, args.jobs, args.det, args.domain_path,
+                  args.executor, args.scheduler, progress)
+    for r in s["sequences"]:
+        extra = r.get("error", ", ".join(f"{k} {v}" for k, v in r.get("events", {}).items()))
+        print(f"{r['sequence']:20s} {r['status']:8s} {r.get('seconds', 0):7.2f}s  {extra}")
+    print(f"{s['done']} done, {s['skipped']} skipped, {s['failed']} failed in {s['seconds']:.2f}s "
+          f"-> {Path(args.out) / 'summary.json'}")
+    return 1 if s["failed"] else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -272,6 +291,16 @@ def build_parser() -> argparse.ArgumentParser:
     _add_domain_flags(bm)
     bm.set_defaults(func=cmd_bench_mot)
     b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
+
+    ba = sub.add_parser("batch", help="explain every sequence under DATA_ROOT, in parallel, resumably")
+    ba.add_argument("data_root", metavar="DATA_ROOT")
+    ba.add_argument("--out", required=True, metavar="OUT_DIR")
+    ba.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    ba.add_argument("--jobs", type=int, default=1, help="parallel processes (default 1)")
+    ba.add_argument("--executor", choices=("process", "dask"), default="process")
+    ba.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (with --executor dask)")
+    _add_domain_flags(ba)
+    ba.set_defaults(func=cmd_batch)
 
     d = sub.add_parser("domains", help="list the domains found, with description and origin")
     d.add_argument("--domain-path", action="append", default=[], metavar="DIR")

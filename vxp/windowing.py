@@ -1,7 +1,8 @@
 """Windowed (incremental) abduction: long videos in overlapping time windows.
 
-Window k decides the track starts and ends inside ``[a_k, b_k]`` (``window/2``). Its facts are
-the tracklets near the window (``max_gap`` either side, so every link a decided side may take
+Window k explains the track starts and ends inside ``[a_k, b_k + max_gap]`` (``window/2``; the
+lookahead beyond ``b_k`` makes hypotheses near the end pay for all they explain). Its facts are
+the tracklets near that range (``max_gap`` either side, so every link a decided side may take
 is seen) and the hypotheses committed by earlier windows that touch them (``committed/1``,
 ``committed_explains/3``, ``committed_links/3``, see ``core/hypotheses.lp``). After solving,
 every happening hypothesis whose earliest explained side lies before the next window's start
@@ -120,11 +121,14 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
     t0 = time.perf_counter()
     for k, (a, b) in enumerate(spans):
         nxt = spans[k + 1][0] if k + 1 < len(spans) else last + 1
-        lo, hi = a - fcfg.max_gap, b + fcfg.max_gap
+        # receding horizon: explain up to max_gap beyond the window too (so that a hypothesis
+        # near the window's end pays for both the sides it explains), commit only the front
+        horizon = min(b + fcfg.max_gap, last)
+        lo, hi = a - fcfg.max_gap, horizon + fcfg.max_gap
         sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
         ids = {t.id for t in sub}
-        facts = make_facts(sub, info, fcfg, conf_rank, class_names, first, last, window=(a, b),
-                           extra=_committed_facts(committed, ids))
+        facts = make_facts(sub, info, fcfg, conf_rank, class_names, first, last,
+                           window=(a, horizon), extra=_committed_facts(committed, ids))
         res: SolveResult = solve(modules, facts.text + TRACE, constants, scfg, clingo_args)
         if not res.satisfiable:
             res.timing["window"] = (a, b)

@@ -33,15 +33,16 @@ constants:
   noise_per_frame: 6
   noise_len_cap: 40
   noise_conf_floor: 200
-tracker:
+tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: rank
-  min_conf: 0.3
+  min_conf: 0.5
   low_conf: 0.0
   cost: iou
-  gate: 0.7
+  gate: 0.8
   low_gate: 0.5
   hits_to_confirm: 3
-  max_lost: 30
+  max_lost: 60
+  write_bridged: true
 facts:
   max_gap: 60
 solver:

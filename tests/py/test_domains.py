@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -57,10 +58,11 @@ def test_entry_point_domains(tmp_path):
 @pytest.mark.parametrize("edit,message", [
     (lambda y: y + "colour: red\n", "unknown key 'colour'"),
     (lambda y: y.replace("  - events/exits\n", "  - events/exits_nowhere\n"), "module 'events/exits_nowhere' not found"),
-    (lambda y: y.replace("cost_enters: 10", "cost_enters: ten"), "'constants.cost_enters'"),
-    (lambda y: y.replace("max_lost: 30", "max_lost: lots"), "'tracker.max_lost'"),
-    (lambda y: y.replace("max_lost: 30", "max_lsot: 30"), "unknown key 'tracker.max_lsot'"),
-    (lambda y: y.replace("time_limit: 60", "time_limit: [1]"), "'solver.time_limit'"),
+    (lambda y: re.sub(r"cost_enters: \d+", "cost_enters: ten", y), "'constants.cost_enters'"),
+    (lambda y: re.sub(r"max_lost: \d+", "max_lost: lots", y), "'tracker.max_lost'"),
+    (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
+    (lambda y: re.sub(r"time_limit: \d+", "time_limit: [1]", y), "'solver.time_limit'"),
+    (lambda y: re.sub(r"length: \d+", "length: long", y), "'window.length'"),
     (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
     (lambda y: y + "  bad: [\n", "invalid YAML"),
 ])

@@ -35,9 +35,10 @@ def test_one_window_over_the_video_is_exactly_the_global_explanation():
 
 def test_small_windows_keep_identities_consistent_and_scores_close():
     d = get_domain("pedestrians")
+    d.facts["max_gap"] = 20  # windows must overlap by at least the longest link
     seq = read_sequence(EXAMPLE)
     g = solve_sequence(seq, d, window_overrides={"length": 0})
-    w = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 15})
+    w = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20})
     assert len(w.explanation.windows) > 2
     # the windows' committed links form chains: a track has at most one successor/predecessor
     links = [(r["trk1"], r["trk2"]) for r in w.explanation.beliefs if r["type"] == "same_object"]
