@@ -6,6 +6,9 @@ Procedure (rerunnable, seeded):
    to the domain's (tuned by tune_tracker.py);
 2. coordinate descent from the best point: each parameter in turn moved up and down a step,
    kept when the objective improves; two passes.
+Each evaluation runs the pipeline as deployed (windowed abduction) on the five sequences, with
+an 8 s limit per window: a point not solved to proven optimality in time loses, so the chosen
+constants also keep the solver fast.
 Objective: MOTA + IDF1 of the five sequences combined (TrackEval). For each held-out sequence
 the best point on the other four is reported with its held-out scores.
 
@@ -14,6 +17,7 @@ the best point on the other four is reported with its held-out scores.
 
 from __future__ import annotations
 
+import copy
 import json
 import random
 import sys
@@ -21,9 +25,7 @@ import time
 
 from common import MOT15, RESULTS, SEQS, need
 
-from vxp.abduction import SolverConfig, solve
-from vxp.api import prepare_facts
-from vxp.correction import correct
+from vxp.api import solve_sequence
 from vxp.domains import get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
@@ -39,14 +41,19 @@ SPACE = {  # constant: (low, high, step)
     "gap_occlusion": (0, 10, 1),
     "cost_velocity": (0, 60, 5),
     "cost_size": (0, 100, 10),
+    "cost_position": (0, 60, 5),
+    "cost_untracked": (0, 60, 5),
     "noise_per_frame": (1, 15, 1),
     "noise_len_cap": (5, 100, 5),
     "noise_conf_floor": (0, 1000, 100),
     "border_margin": (5, 60, 5),
 }
-FACTS = {
-    "max_gap": [30, 60, 100],
-    "link_gate": [1.0, 1.5, 2.5],
+FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
+    "facts.max_gap": [30, 60, 100],
+    "facts.link_gate": [1.0, 1.5, 2.5],
+    "abduction_tracker.min_conf": [0.2, 0.3, 0.4, 0.5],
+    "abduction_tracker.max_lost": [15, 30, 60],
+    "facts.split_gaps": [0, 1, 5],
 }
 
 
@@ -57,30 +64,22 @@ def main() -> None:
     rng = random.Random(2018)
     base = get_domain("pedestrians")
     seqs = {s: read_sequence(MOT15 / s, det) for s in SEQS}
-    facts_cache: dict[tuple, dict] = {}
-
-    def facts_for(fkey: tuple):
-        if fkey not in facts_cache:
-            base.facts.update(dict(zip(FACTS, fkey)))
-            facts_cache[fkey] = {s: prepare_facts(q, base) for s, q in seqs.items()}
-        return facts_cache[fkey]
-
-    evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, facts key, raw per sequence)
+    evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, structure key, raw per sequence)
 
     def run(consts: dict, fkey: tuple) -> float:
+        d = copy.deepcopy(base)
+        for k, v in zip(FACTS, fkey):
+            section, name = k.split(".")
+            getattr(d, section)[name] = v
+        d.constants.update(consts)
+        d.solver.update(time_limit=8, max_models=1)
         raws = {}
-        for s, (tracklets, facts) in facts_for(fkey).items():
-            res = solve(base.modules, facts.text, {**base.constants, **consts},
-                        SolverConfig(max_models=1, time_limit=8))
-            if not res.proven_optimal:  # too hard to solve in time: this point loses
-                print(f"not solved in 8 s on {s}: {consts} {fkey}", file=sys.stderr)
+        for s, q in seqs.items():
+            run_ = solve_sequence(q, d)  # as deployed: windowed, committed decisions
+            if not run_.explanation.proven_optimal:  # too hard in time: this point loses
+                print(f"not solved in time on {s}: {consts} {fkey}", file=sys.stderr)
                 return -1e9
-            syms = res.best.symbols
-            links = [(a.arguments[0].number, a.arguments[1].number) for a in syms if a.name == "same_object"]
-            noise = {a.arguments[0].number for a in syms if a.name == "noise"}
-            rows, _ = correct(tracklets, links, noise)
-            q = seqs[s]
-            raws[s] = evaluate_raw(s, q.gt, rows, q.info.length)
+            raws[s] = evaluate_raw(s, q.gt, run_.corrected, q.info.length)
         evaluated.append((dict(consts), fkey, raws))
         return objective(raws)
 
@@ -90,7 +89,7 @@ def main() -> None:
 
     t0 = time.time()
     start = {k: base.constants[k] for k in SPACE}
-    fstart = tuple(base.facts.get(k, v[1]) for k, v in FACTS.items())
+    fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[-1]) for k, v in FACTS.items())
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
         c = {k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()}

@@ -20,7 +20,8 @@ from vxp.errors import VxpError
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, make_facts
 from vxp.observations import Boxes, Sequence
-from vxp.tracking import Tracker, TrackerConfig, Tracklet, rank_confidence, tracklets_to_boxes
+from vxp.tracking import (Tracker, TrackerConfig, Tracklet, rank_confidence, split_at_gaps,
+                           tracklets_to_boxes)
 
 
 def tracker_config(domain: Domain | None, overrides: dict | None = None) -> TrackerConfig:
@@ -76,10 +77,11 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
 
     timing = {}
     t0 = time.perf_counter()
-    tcfg = tracker_config(domain, tracker_overrides)
-    tracklets = track_for_abduction(seq, domain, tracker_overrides)
-    ranks = rank_confidence(seq.dets.conf)
+    tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     fcfg = FactConfig.from_dict(domain.facts)
+    tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
+                                     fcfg.split_gaps)
+    ranks = rank_confidence(seq.dets.conf)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
     wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
@@ -88,7 +90,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     facts = None
     if len(windows(1, seq.info.length, wcfg)) > 1:
         w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
-                           domain.class_ids, clingo_args, progress=progress)
+                           domain.class_ids, clingo_args, progress=progress, prior=prior)
         symbols, others, cost = w.atoms, [], w.cost
         info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
                 "models_capped": w.capped, "windows": w.windows}
@@ -96,7 +98,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing["solve"] = st["total"]
     else:
         t1 = time.perf_counter()
-        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids)
+        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids, prior=prior)
         timing["facts"] = time.perf_counter() - t1
         result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
         timing["solve"] = result.timing["total"]
@@ -116,9 +118,14 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     corrected, objects = correct(tracklets, links, noise)
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = time.perf_counter() - t0
-    tracks = [{"id": t.id, "start": t.start, "end": t.end, "observed": int(t.observed.sum()),
+    tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,
+               "end": t.end, "observed": int(t.observed.sum()),
                "conf": int(round(1000 * float(ranks[t.det_index[t.observed]].mean())))
-               if t.observed.any() else 0} for t in tracklets]
+               if t.observed.any() else 0,
+               # observed boxes, so that tools (vxp bench events, render) can place the track
+               "boxes": [[int(f), *(round(float(v), 1) for v in b)]
+                         for f, b in zip(t.frames[t.observed], t.boxes[t.observed])]}
+              for t in tracklets]
     expl = Explanation.from_model(
         symbols, others,
         objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end} for o in objects],
@@ -133,17 +140,20 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
 
 
 def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
-    """Σ_trk as abduction wants it: tentative tracklets kept, for the encodings to judge."""
-    tcfg = tracker_config(domain, tracker_overrides)
+    """Σ_trk as abduction wants it: the domain's ``abduction_tracker`` settings, tentative
+    tracklets kept, for the encodings to judge."""
+    tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     tcfg.keep_tentative = True
     return Tracker(tcfg).run(seq.dets, list(domain.class_ids))
 
 
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
-    tracklets = track_for_abduction(seq, domain, tracker_overrides)
-    facts = make_facts(tracklets, seq.info, FactConfig.from_dict(domain.facts),
-                       rank_confidence(seq.dets.conf), domain.class_ids)
+    fcfg = FactConfig.from_dict(domain.facts)
+    tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
+                                     fcfg.split_gaps)
+    facts = make_facts(tracklets, seq.info, fcfg, rank_confidence(seq.dets.conf),
+                       domain.class_ids, prior=prior)
     return tracklets, facts
 
 

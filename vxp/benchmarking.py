@@ -215,3 +215,147 @@ def bar_chart(report: dict, path: Path) -> Path:
         fig.savefig(fh, format="png", dpi=110)
     plt.close(fig)
     return path
+
+
+# ------------------------------------------------------------------------- vxp bench events
+
+#: frames by which a predicted event's start and end may differ from the true ones
+EVENT_TOLERANCE = 5
+
+
+def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
+    """Track id -> ground-truth id by majority overlap of its observed boxes."""
+    from vxp.observations import Boxes
+
+    out = {}
+    order = np.argsort(gt.frame, kind="stable")
+    f = gt.frame[order]
+    for t in tracks:
+        votes: dict[int, int] = {}
+        for fr, x, y, w, h in t.get("boxes", []):
+            a, b = np.searchsorted(f, fr), np.searchsorted(f, fr, side="right")
+            if b <= a:
+                continue
+            idx = order[a:b]
+            iou = iou_matrix(np.array([[x, y, w, h]]), gt.box[idx])[0]
+            k = int(np.argmax(iou))
+            if iou[k] >= min_iou:
+                g = int(gt.ids[idx[k]])
+                votes[g] = votes.get(g, 0) + 1
+        if votes and 2 * max(votes.values()) >= len(t.get("boxes", [])):
+            out[t["id"]] = max(votes, key=votes.get)
+    return out
+
+
+def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
+    """The explanation's events and beliefs over ground-truth ids (None where unmapped)."""
+    g = owner.get
+    out = []
+    for r in expl["events"] + expl["beliefs"]:
+        k = r["type"]
+        if k in ("enters", "exits"):
+            out.append({"type": k, "objects": [g(r["trk"])], "frames": [r["t"], r["t"]]})
+        elif k == "occludes":
+            same = g(r["trk1"]) == g(r["trk2"])
+            out.append({"type": k, "objects": [g(r["trk1"]) if same else None, g(r["trk3"])],
+                        "frames": [r["t1"], r["t2"]]})
+        elif k == "missing_det":
+            same = g(r["trk1"]) == g(r["trk2"])
+            out.append({"type": k, "objects": [g(r["trk1"]) if same else None],
+                        "frames": [r["t1"], r["t2"]]})
+        elif k == "noise":
+            out.append({"type": k, "objects": [g(r["trk"])], "frames": None})
+        elif k in ("passing_behind", "moving_together"):
+            objs = [g(r["o1"]), g(r["o2"])]
+            if k == "moving_together" and None not in objs:
+                objs.sort()
+            out.append({"type": k, "objects": objs, "frames": [r["t1"], r["t2"]]})
+        elif k == "belongs_to":
+            out.append({"type": k, "objects": [face_owner.get(r["face"]), g(r["person"])],
+                        "frames": None})
+    return out
+
+
+def _match(pred: list[dict], true: list[dict], tol: int) -> int:
+    """Greedy one-to-one matching by objects and frames; returns the number of matches."""
+    used = [False] * len(true)
+    hits = 0
+    for p in pred:
+        if None in p["objects"]:
+            continue
+        best, gap = None, None
+        for i, t in enumerate(true):
+            if used[i] or t["objects"] != p["objects"]:
+                continue
+            if p["frames"] is None or t.get("frames") is None:
+                d = 0
+            else:
+                d = max(abs(p["frames"][0] - t["frames"][0]), abs(p["frames"][1] - t["frames"][1]))
+                if d > tol:
+                    continue
+            if best is None or d < gap:
+                best, gap = i, d
+        if best is not None:
+            used[best] = True
+            hits += 1
+    return hits
+
+
+def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
+    """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
+    from vxp.observations import Boxes, read_groundtruth
+
+    sim = Path(sim_dir)
+    ev_path = sim / "gt" / "events.json"
+    try:
+        true = json.loads(ev_path.read_text(encoding="utf-8"))["events"]
+    except FileNotFoundError:
+        raise VxpError("no gt/events.json: not a simulated scene (vxp simulate writes one)", ev_path) from None
+    except (ValueError, KeyError) as e:
+        raise VxpError(f"not an events file: {e}", ev_path) from None
+    try:
+        expl = json.loads(Path(expl_path).read_text(encoding="utf-8"))
+        expl["events"], expl["beliefs"], expl["tracks"]
+    except FileNotFoundError:
+        raise VxpError("file not found", expl_path) from None
+    except (ValueError, KeyError, TypeError) as e:
+        raise VxpError(f"not an explanation JSON (vxp solve --explanation): {e}", expl_path) from None
+    gt = read_groundtruth(sim / "gt" / "gt.txt")
+    fp_path = sim / "gt" / "false_positives.txt"
+    if fp_path.is_file():
+        fp = read_groundtruth(fp_path)
+        gt = Boxes(np.r_[gt.frame, fp.frame], np.r_[gt.ids, fp.ids], np.r_[gt.box, fp.box],
+                   np.r_[gt.conf, fp.conf], np.r_[gt.cls, fp.cls], np.r_[gt.line, fp.line])
+    persons = [t for t in expl["tracks"] if t.get("class", "person") != "face"]
+    faces = [t for t in expl["tracks"] if t.get("class") == "face"]
+    owner = _owners(persons, gt)
+    face_owner = {}
+    if faces and (sim / "gt" / "faces.txt").is_file():
+        face_owner = _owners(faces, read_groundtruth(sim / "gt" / "faces.txt"))
+    pred = predicted_events(expl, owner, face_owner)
+    out = {}
+    for k in sorted({e["type"] for e in true} | {e["type"] for e in pred}):
+        if k == "belongs_to":
+            continue
+        p = [e for e in pred if e["type"] == k]
+        t = [e for e in true if e["type"] == k]
+        hits = _match(p, t, tol)
+        prec = hits / len(p) if p else 0.0
+        rec = hits / len(t) if t else 0.0
+        f1 = 2 * prec * rec / (prec + rec) if prec + rec else 0.0
+        out[k] = {"precision": prec, "recall": rec, "f1": f1, "predicted": len(p), "true": len(t)}
+    if faces:
+        # belongs_to accuracy: face tracks (that map to a true face) given the right person
+        by_face = {r["face"]: r["person"] for r in expl["beliefs"] if r["type"] == "belongs_to"}
+        judged = [f["id"] for f in faces if f["id"] in face_owner]
+        right = sum(1 for f in judged if owner.get(by_face.get(f)) == face_owner[f])
+        acc = right / len(judged) if judged else 0.0
+        p = [e for e in pred if e["type"] == "belongs_to"]
+        t = [e for e in true if e["type"] == "belongs_to"]
+        hits = _match(p, t, tol)
+        prec = hits / len(p) if p else 0.0
+        rec = hits / len(t) if t else 0.0
+        out["belongs_to"] = {"precision": prec, "recall": rec,
+                             "f1": 2 * prec * rec / (prec + rec) if prec + rec else 0.0,
+                             "accuracy": acc, "face_tracks": len(judged)}
+    return out

@@ -223,6 +223,37 @@ def cmd_batch(args) -> int:
     return 1 if s["failed"] else 0
 
 
+def cmd_simulate(args) -> int:
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(domain=args.domain, seed=args.seed, frames=args.frames, objects=args.objects,
+                    miss_rate=args.miss_rate, fp_rate=args.fp_rate, jitter=args.jitter)
+    scene = simulate(cfg)
+    out = write_scene(scene, cfg, args.out)
+    n = {}
+    for e in scene["events"]:
+        n[e["type"]] = n.get(e["type"], 0) + 1
+    print(f"{out}: {len(scene['det'])} detections, {len({r[1] for r in scene['gt']})} people; "
+          + ", ".join(f"{k} {v}" for k, v in sorted(n.items())))
+    return 0
+
+
+def cmd_bench_events(args) -> int:
+    from vxp.benchmarking import EVENT_TOLERANCE, score_events
+
+    res = score_events(args.sim_dir, args.explanation, args.tolerance)
+    if args.json:
+        print(json.dumps(res, indent=1))
+        return 0
+    print(f"{'type':16s} {'precision':>9s} {'recall':>7s} {'F1':>6s} {'pred':>5s} {'true':>5s}  "
+          f"(frames within {args.tolerance})")
+    for k, v in res.items():
+        extra = f"  accuracy {v['accuracy']:.3f}" if "accuracy" in v else ""
+        print(f"{k:16s} {v['precision']:9.3f} {v['recall']:7.3f} {v['f1']:6.3f} "
+              f"{v.get('predicted', ''):>5} {v.get('true', ''):>5}{extra}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -290,7 +321,24 @@ def build_parser() -> argparse.ArgumentParser:
     bm.add_argument("--seqs", nargs="*", metavar="SEQ", help="only these sequences")
     _add_domain_flags(bm)
     bm.set_defaults(func=cmd_bench_mot)
+    be = bsub.add_parser("events", help="precision/recall/F1 of an explanation of a simulated scene")
+    be.add_argument("sim_dir", metavar="SIM_DIR")
+    be.add_argument("explanation", metavar="EXPL.json")
+    be.add_argument("--tolerance", type=int, default=5, help="frames (default 5)")
+    be.add_argument("--json", action="store_true")
+    be.set_defaults(func=cmd_bench_events)
     b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
+
+    si = sub.add_parser("simulate", help="a simulated scene with ground-truth events")
+    si.add_argument("--domain", choices=("pedestrians", "movies", "faces"), default="pedestrians")
+    si.add_argument("--seed", type=int, default=0)
+    si.add_argument("--frames", type=int, default=600)
+    si.add_argument("--objects", type=int, default=20)
+    si.add_argument("--miss-rate", type=float, default=0.10)
+    si.add_argument("--fp-rate", type=float, default=0.05)
+    si.add_argument("--jitter", type=float, default=0.03)
+    si.add_argument("--out", required=True, metavar="SEQ_DIR")
+    si.set_defaults(func=cmd_simulate)
 
     ba = sub.add_parser("batch", help="explain every sequence under DATA_ROOT, in parallel, resumably")
     ba.add_argument("data_root", metavar="DATA_ROOT")

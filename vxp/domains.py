@@ -9,6 +9,7 @@ A domain is a folder holding ``domain.yaml``::
       - my_event.lp              #   ending in .lp: a file in the domain's folder
     constants: {cost_enters: 10} # integer constants handed to clingo (-c name=value)
     tracker: {...}               # vxp.tracking.TrackerConfig fields
+    abduction_tracker: {...}     # overrides of tracker: for the tracklets abduction judges
     facts: {...}                 # vxp.facts.FactConfig fields
     solver: {...}                # vxp.abduction.SolverConfig fields
 
@@ -44,7 +45,8 @@ BUILTIN_DOMAINS = _resource("domains")
 EXAMPLES = _resource("examples")
 
 KEYS = {"description": str, "classes": list, "modules": list, "constants": dict,
-        "tracker": dict, "facts": dict, "solver": dict, "window": dict, "example": str}
+        "tracker": dict, "abduction_tracker": dict, "facts": dict, "solver": dict, "window": dict,
+        "example": str}
 REQUIRED = ("description", "classes", "modules")
 
 
@@ -60,6 +62,9 @@ class Domain:
     modules: list[Path]
     constants: dict[str, int] = field(default_factory=dict)
     tracker: dict = field(default_factory=dict)
+    #: overrides of ``tracker`` for the tracklets abduction starts from (it judges short and
+    #: unsure tracklets itself, so it may want more of them than Σ_trk alone should output)
+    abduction_tracker: dict = field(default_factory=dict)
     facts: dict = field(default_factory=dict)
     solver: dict = field(default_factory=dict)
     window: dict = field(default_factory=dict)
@@ -141,6 +146,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
         if not isinstance(v, int) or isinstance(v, bool):
             raise VxpError(f"key 'constants.{k}': {v!r} is not an integer", path)
     _check_fields(path, "tracker", data.get("tracker", {}), TrackerConfig)
+    _check_fields(path, "abduction_tracker", data.get("abduction_tracker", {}), TrackerConfig)
     _check_fields(path, "facts", data.get("facts", {}), FactConfig)
     _check_fields(path, "solver", data.get("solver", {}), SolverConfig)
     _check_fields(path, "window", data.get("window", {}), WindowConfig)
@@ -152,6 +158,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
     return Domain(name=folder.name, folder=folder, origin=origin,
                   description=data["description"].strip(), classes=list(data["classes"]),
                   modules=modules, constants=dict(constants), tracker=dict(data.get("tracker", {})),
+                  abduction_tracker=dict(data.get("abduction_tracker", {})),
                   facts=dict(data.get("facts", {})), solver=dict(data.get("solver", {})),
                   window=dict(data.get("window", {})), example=example)
 

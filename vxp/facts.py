@@ -29,6 +29,7 @@ class FactConfig:
     max_links_per_track: int = 8  #: keep only the best candidates per track end and start
     co_visibility: bool = False  #: emit co_visible pairs with sampled boxes (complex events)
     sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
+    split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
 
     @classmethod
@@ -144,11 +145,13 @@ class Facts:
 def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                conf_rank: np.ndarray | None = None, class_names: dict[int, str] | None = None,
                first_frame: int = 1, last_frame: int | None = None,
-               window: tuple[int, int] | None = None, extra: str = "") -> Facts:
+               window: tuple[int, int] | None = None, extra: str = "",
+               prior: list[tuple[int, int]] | None = None) -> Facts:
     """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks.
 
     ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
-    appended verbatim (committed decisions of earlier windows)."""
+    appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
+    continuations of split tracklets (``tracker_link/2``, always link candidates)."""
     class_names = class_names or {1: "person", 2: "face"}
     last_frame = info.length if last_frame is None else last_frame
     window = window or (first_frame, last_frame)
@@ -178,6 +181,13 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
     links = link_candidates(s, cfg)
+    index = {t.id: i for i, t in enumerate(tracklets)}
+    have = {(i, j) for i, j, _ in links}
+    for a, b in prior or []:
+        if a in index and b in index:
+            out.append(f"tracker_link({a},{b}).")
+            if (index[a], index[b]) not in have:
+                links.append((index[a], index[b], 0.0))
     n_occ = 0
     # occluders: tracks that span the gap and meet both ends of it
     for i, j, _ in links:

@@ -99,6 +99,14 @@ class LinkCandidate(Predicate):
         name = "link_candidate"
 
 
+class TrackerLink(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "tracker_link"
+
+
 class OccluderCandidate(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -163,7 +171,7 @@ class Window(Predicate):
 
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
-          LinkCandidate, OccluderCandidate, CoVisible, Sample, SampleStep, FrameSize, Video)
+          LinkCandidate, TrackerLink, OccluderCandidate, CoVisible, Sample, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
 

@@ -320,3 +320,35 @@ class Tracker:
         if not cfg.keep_tentative:
             out = [t for t in out if t.confirmed]
         return out, next_id
+
+
+def split_at_gaps(tracklets: list[Tracklet], min_gap: int) -> tuple[list[Tracklet], list[tuple[int, int]]]:
+    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted.
+
+    Abduction then explains every such gap (occlusion or missed detection) instead of the
+    tracker bridging it silently; the tracker's own continuations are returned as
+    ``(before, after)`` pairs, a prior for the links. Pieces are renumbered 1..n in order of
+    their original track and start, so ids stay deterministic.
+    """
+    if min_gap <= 0:
+        return tracklets, []
+    pieces: list[tuple[Tracklet, int, int]] = []  # (track, first index, last index)
+    for t in tracklets:
+        obs = np.flatnonzero(t.observed)
+        if len(obs) == 0:
+            continue
+        cuts = np.flatnonzero(np.diff(obs) > min_gap)
+        starts = np.r_[obs[0], obs[cuts + 1]]
+        ends = np.r_[obs[cuts], obs[-1]]
+        for a, b in zip(starts, ends):
+            pieces.append((t, int(a), int(b)))
+    out, links = [], []
+    prev_of: dict[int, int] = {}
+    for n, (t, a, b) in enumerate(pieces, 1):
+        sl = slice(a, b + 1)
+        out.append(Tracklet(n, t.frames[sl], t.boxes[sl], t.conf[sl], t.observed[sl],
+                            t.det_index[sl], t.cls, t.confirmed))
+        if t.id in prev_of:
+            links.append((prev_of[t.id], n))
+        prev_of[t.id] = n
+    return out, links

@@ -103,7 +103,8 @@ def _committed_facts(hyps: list[Hypothesis], ids: set[int]) -> str:
 def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants: dict,
                    fcfg: FactConfig, scfg: SolverConfig, wcfg: WindowConfig,
                    conf_rank=None, class_names=None, clingo_args=None,
-                   first: int = 1, last: int | None = None, progress=None) -> WindowedResult:
+                   first: int = 1, last: int | None = None, progress=None,
+                   prior: list[tuple[int, int]] | None = None) -> WindowedResult:
     """Explain the tracklets window by window; see the module docstring."""
     last = info.length if last is None else last
     by_id = {t.id: t for t in tracklets}
@@ -128,7 +129,7 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
         sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
         ids = {t.id for t in sub}
         facts = make_facts(sub, info, fcfg, conf_rank, class_names, first, last,
-                           window=(a, horizon), extra=_committed_facts(committed, ids))
+                           window=(a, horizon), extra=_committed_facts(committed, ids), prior=prior)
         res: SolveResult = solve(modules, facts.text + TRACE, constants, scfg, clingo_args)
         if not res.satisfiable:
             res.timing["window"] = (a, b)

@@ -22,6 +22,7 @@ modules:
   - costs/gap
   - costs/motion
   - costs/noise
+  - costs/tracker_prior
 constants:
   border_margin: 20
   cost_enters: 10

@@ -18,6 +18,7 @@ modules:
   - costs/gap
   - costs/motion
   - costs/noise
+  - costs/tracker_prior
 constants:
   border_margin: 20
   cost_enters: 10
@@ -30,6 +31,8 @@ constants:
   gap_occlusion: 2
   cost_velocity: 10
   cost_size: 10
+  cost_position: 0
+  cost_untracked: 0
   noise_per_frame: 6
   noise_len_cap: 40
   noise_conf_floor: 200
@@ -43,8 +46,13 @@ tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequenc
   hits_to_confirm: 3
   max_lost: 60
   write_bridged: true
+abduction_tracker:
+  min_conf: 0.5
+  max_lost: 60
 facts:
   max_gap: 60
+  link_gate: 1.5
+  split_gaps: 0
 solver:
   time_limit: 60
   max_models: 20

@@ -34,6 +34,10 @@ Box height of Trk at its start or end (Side) in pixels.
 Trk2 may continue Trk1: same class, Trk1 ends before Trk2 starts, within the maximum gap and
 the motion gate (pre-gated in Python, the ASP modules decide).
 *%
+%*! tracker_link(Trk1,Trk2)
+The tracker itself continued Trk1 by Trk2 (vxp cut one of its tracks at a gap so that the gap
+is explained); always a link_candidate too.
+*%
 %*! occluder_candidate(Trk1,Trk2,Trk3)
 Trk3 spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at the gap's ends.
 *%
@@ -67,6 +71,7 @@ The video runs from frame T0 to frame T1.
 #defined height/3.
 #defined link_candidate/2.
 #defined occluder_candidate/3.
+#defined tracker_link/2.
 #defined co_visible/2.
 #defined sample/2.
 #defined sample_step/1.

@@ -26,3 +26,15 @@ cost(E,velocity(S),W) :- dv(E,S,D), link_height(E,H), H > 0, W = cost_velocity*D
 
 cost(E,size,W) :- links(E,A,B), height(A,end,HA), height(B,start,HB),
     W = cost_size*2*|HA-HB|/(HA+HB), W > 0.
+
+#const cost_position = 0.   % per box height of constant-velocity prediction error
+
+%*! predicted_error(E,D)
+Twice the L1 distance (pixels) between the start box centre of Trk2 and the end box centre of
+Trk1 carried forward across the gap at Trk1's end velocity (constant velocity).
+*%
+predicted_error(E,D) :- links(E,A,B), track_end(A,T1), track_start(B,T2), frame_rate(F),
+    box(A,T1,AX1,AY1,AX2,AY2), box(B,T2,BX1,BY1,BX2,BY2), velocity(A,end,VX,VY),
+    D = |(AX1+AX2) + 2*VX*(T2-T1)/F - (BX1+BX2)| + |(AY1+AY2) + 2*VY*(T2-T1)/F - (BY1+BY2)|.
+cost(E,position,W) :- predicted_error(E,D), link_height(E,H), H > 0,
+    W = cost_position*D/(2*H), W > 0.

@@ -1,0 +1,122 @@
+"""The simulator's invariants, and the event scorer on hand-made cases."""
+
+import json
+
+import numpy as np
+import pytest
+
+from helpers import vxp
+from vxp.benchmarking import _match, score_events
+from vxp.simulation import SimConfig, _coverage, simulate, write_scene
+
+
+@pytest.fixture(scope="module")
+def scene():
+    cfg = SimConfig(seed=3, frames=300, objects=12)
+    return cfg, simulate(cfg)
+
+
+def test_deterministic_for_a_seed():
+    a, b = simulate(SimConfig(seed=5, frames=120, objects=6)), simulate(SimConfig(seed=5, frames=120, objects=6))
+    assert a["det"] == b["det"] and a["events"] == b["events"]
+    c = simulate(SimConfig(seed=6, frames=120, objects=6))
+    assert c["det"] != a["det"]
+
+
+def test_boxes_inside_the_frame_or_crossing_a_border(scene):
+    cfg, s = scene
+    for f, i, x, y, w, h in s["gt"]:
+        assert w > 0 and h > 0
+        assert x < cfg.width and x + w > 0 and y < cfg.height and y + h > 0, (f, i)
+
+
+def test_occlusion_events_agree_with_geometry(scene):
+    cfg, s = scene
+    boxes = {}
+    for f, i, x, y, w, h in s["gt"]:
+        boxes.setdefault(f, {})[i] = np.array([x, y, w, h])
+    occ = [e for e in s["events"] if e["type"] == "occludes"]
+    assert occ, "the scene should hold occlusions"
+    for e in occ:
+        p, o = e["objects"]
+        t1, t2 = e["frames"]
+        # in some frame of the gap the occluder is nearer and covers the person beyond the threshold
+        covered = [f for f in range(t1 + 1, t2) if p in boxes.get(f, {}) and o in boxes[f]
+                   and boxes[f][o][1] + boxes[f][o][3] > boxes[f][p][1] + boxes[f][p][3]
+                   and _coverage(boxes[f][p], boxes[f][o][None]) > 0]
+        assert covered, e
+
+
+def test_detections_are_missing_in_detector_gaps(scene):
+    cfg, s = scene
+    gaps = [e for e in s["events"] if e["type"] == "missing_det"]
+    assert gaps
+    # the person is in the ground truth during the gap, so the gap is the detector's
+    gt = {(f, i) for f, i, *_ in s["gt"]}
+    for e in gaps[:50]:
+        p = e["objects"][0]
+        assert all((f, p) in gt for f in range(e["frames"][0], e["frames"][1] + 1))
+
+
+def test_false_positives_are_short_and_unsure(scene):
+    _, s = scene
+    ids = {}
+    for f, i, *_ in s["fp"]:
+        ids.setdefault(i, []).append(f)
+    assert ids and all(len(v) <= 3 for v in ids.values())
+    fp_boxes = {(r[0], round(r[2], 1)) for r in s["fp"]}
+    confs = [r[5] for r in s["det"] if (r[0], round(r[1], 1)) in fp_boxes]
+    true = [r[5] for r in s["det"] if (r[0], round(r[1], 1)) not in fp_boxes]
+    assert np.mean(confs) < np.mean(true)
+
+
+def test_faces_lie_in_the_upper_part_of_their_person():
+    s = simulate(SimConfig(domain="faces", seed=2, frames=100, objects=5))
+    person = {(f, i): (x, y, w, h) for f, i, x, y, w, h in s["gt"]}
+    for f, i, x, y, w, h in s["faces"]:
+        px, py, pw, ph = person[(f, i)]
+        assert px <= x and x + w <= px + pw and py <= y and y + h <= py + ph / 2
+
+
+def test_writes_a_sequence_folder_vxp_reads(tmp_path):
+    r = vxp("simulate", "--seed", "1", "--frames", "80", "--objects", "5", "--out", tmp_path / "s")
+    assert r.returncode == 0, r.stderr
+    ev = json.loads((tmp_path / "s" / "gt" / "events.json").read_text())
+    assert ev["atoms"] and all("(" in a for a in ev["atoms"])
+    r = vxp("solve", tmp_path / "s", "--explanation", tmp_path / "e.json", "--out", tmp_path / "r.txt")
+    assert r.returncode == 0, r.stderr
+    r = vxp("bench", "events", tmp_path / "s", tmp_path / "e.json", "--json")
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)
+    assert all(set(v) >= {"precision", "recall", "f1"} for v in res.values())
+
+
+def test_event_matching_by_type_objects_and_frames():
+    true = [{"type": "exits", "objects": [3], "frames": [100, 100]},
+            {"type": "exits", "objects": [4], "frames": [200, 200]}]
+    assert _match([{"type": "exits", "objects": [3], "frames": [104, 104]}], true, 5) == 1
+    assert _match([{"type": "exits", "objects": [3], "frames": [106, 106]}], true, 5) == 0
+    assert _match([{"type": "exits", "objects": [5], "frames": [100, 100]}], true, 5) == 0
+    assert _match([{"type": "exits", "objects": [None], "frames": [100, 100]}], true, 5) == 0
+    # one-to-one: two predictions of one true event match once
+    two = [{"type": "exits", "objects": [3], "frames": [100, 100]}] * 2
+    assert _match(two, true, 5) == 1
+
+
+def test_score_events_on_a_hand_made_explanation(tmp_path):
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    (sim / "gt" / "gt.txt").write_text("".join(f"{f},1,100,100,40,100,1,-1,-1,-1\n" for f in range(1, 11)))
+    (sim / "gt" / "false_positives.txt").write_text("5,100001,500,100,40,100,1,-1,-1,-1\n")
+    (sim / "gt" / "events.json").write_text(json.dumps({"events": [
+        {"type": "exits", "objects": [1], "frames": [10, 10]},
+        {"type": "noise", "objects": [100001], "frames": [5, 5]}]}))
+    expl = {"events": [{"type": "exits", "border": "left", "trk": 7, "t": 9},
+                       {"type": "enters", "border": "left", "trk": 7, "t": 1}],
+            "beliefs": [{"type": "noise", "trk": 8}],
+            "tracks": [{"id": 7, "boxes": [[f, 100, 100, 40, 100] for f in range(1, 10)]},
+                       {"id": 8, "boxes": [[5, 500, 100, 40, 100]]}]}
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    res = score_events(sim, tmp_path / "e.json")
+    assert res["exits"]["f1"] == 1.0 and res["noise"]["f1"] == 1.0
+    assert res["enters"]["precision"] == 0.0 and res["enters"]["true"] == 0
