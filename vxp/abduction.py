@@ -119,11 +119,18 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
           config: SolverConfig | None = None, clingo_args: list[str] | None = None) -> SolveResult:
     """Ground and solve; enumerate optimal models up to ``config.max_models``."""
     cfg = config or SolverConfig()
-    args = ["--opt-mode=optN", "0", f"--parallel-mode={cfg.threads}",
-            f"--opt-strategy={cfg.opt_strategy}"]
+    user = list(clingo_args or [])
+    given = {a.split("=", 1)[0] for a in user if a.startswith("--")}
+    for a in user:  # the user's clingo options win over vxp's defaults
+        if a.startswith("--opt-strategy="):
+            cfg = SolverConfig(**{**cfg.__dict__, "opt_strategy": a.split("=", 1)[1]})
+    args = [a for a in ("--opt-mode=optN", f"--parallel-mode={cfg.threads}",
+                        f"--opt-strategy={cfg.opt_strategy}") if a.split("=", 1)[0] not in given]
+    if not any(a.lstrip("-").isdigit() or a.startswith(("-n", "--models")) for a in user):
+        args.append("0")
     for k, v in (constants or {}).items():
         args += ["-c", f"{k}={v}"]
-    args += list(clingo_args or [])
+    args += user
     log = _Log()
     t0 = time.perf_counter()
     ctl = _control(args, log)

@@ -65,7 +65,11 @@ def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: 
             "filtered_below_threshold": int(below.sum()),
             "filtered_other_class": int(other.sum()),
             "unassociated": int(rest.sum()),
-            "unassociated_lines": seq.dets.line[rest].tolist()[:1000]}
+            # the detections the corrected tracks do not show, named by their line in the file
+            "lines": {"noise": seq.dets.line[in_noise].tolist(),
+                      "filtered_below_threshold": seq.dets.line[below].tolist(),
+                      "filtered_other_class": seq.dets.line[other].tolist(),
+                      "unassociated": seq.dets.line[rest].tolist()}}
 
 
 def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
@@ -107,6 +111,9 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
             raise VxpError("no explanation exists: the encodings forbid every explanation"
                            + (f"; nothing can explain the {where}" if where else
                               " (even with persistence relaxed)"))
+        if result.best is None:
+            raise VxpError(f"the solver found no explanation within its time limit of "
+                           f"{scfg.time_limit:g}s; raise --time-limit")
         symbols, others, cost = result.best.symbols, [m.atoms for m in result.models[1:]], result.best.cost
         info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
                 "models_capped": result.capped}

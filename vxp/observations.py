@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -118,12 +119,13 @@ def _read_lines(path: Path):
 _SPLIT = re.compile(r"\s*,\s*|\s+")
 
 
-def _parse_table(path: Path, allowed: tuple[int, ...], what: str):
-    """Parse a comma-separated numeric table into a float array and line numbers."""
-    rows: list[list[float]] = []
-    lines: list[int] = []
-    ncols = None
-    for n, text in _read_lines(path):
+CHUNK = 65536  # lines parsed at once: memory stays bounded by the arrays being built
+
+
+def _parse_slow(path: Path, texts: list[str], numbers: list[int], allowed, what, ncols):
+    """Parse lines one by one, naming the first bad one (the fast path's fallback)."""
+    rows = []
+    for n, text in zip(numbers, texts):
         parts = _SPLIT.split(text.strip(","))
         if len(parts) not in allowed:
             exp = " or ".join(str(a) for a in allowed)
@@ -142,10 +144,48 @@ def _parse_table(path: Path, allowed: tuple[int, ...], what: str):
                 raise VxpError(f"column {col}: {p!r} is not a finite number", path, n)
             vals.append(v)
         rows.append(vals)
-        lines.append(n)
-    if not rows:
-        return np.zeros((0, ncols or allowed[0])), np.zeros(0, dtype=np.int64)
-    return np.asarray(rows, dtype=np.float64), np.asarray(lines, dtype=np.int64)
+    return np.asarray(rows, dtype=np.float64).reshape(len(rows), ncols), ncols
+
+
+def _parse_chunk(path: Path, texts: list[str], numbers: list[int], allowed, what, ncols):
+    # numpy's C parser for the common case; anything odd goes through the slow path, which
+    # finds and names the offending line
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            a = np.loadtxt(texts, delimiter=",", dtype=np.float64, ndmin=2)
+        if (a.shape[1] in allowed and (ncols is None or a.shape[1] == ncols)
+                and np.isfinite(a).all()):
+            return a, a.shape[1]
+    except (ValueError, UserWarning):
+        pass
+    return _parse_slow(path, texts, numbers, allowed, what, ncols)
+
+
+def _parse_table(path: Path, allowed: tuple[int, ...], what: str):
+    """Parse a comma-separated numeric table into a float array and line numbers.
+
+    The file is read as a stream, a chunk of lines at a time."""
+    chunks: list[np.ndarray] = []
+    lines: list[np.ndarray] = []
+    ncols = None
+    texts: list[str] = []
+    numbers: list[int] = []
+    for n, text in _read_lines(path):
+        texts.append(text)
+        numbers.append(n)
+        if len(texts) >= CHUNK:
+            a, ncols = _parse_chunk(path, texts, numbers, allowed, what, ncols)
+            chunks.append(a)
+            lines.append(np.asarray(numbers, dtype=np.int64))
+            texts, numbers = [], []
+    if texts:
+        a, ncols = _parse_chunk(path, texts, numbers, allowed, what, ncols)
+        chunks.append(a)
+        lines.append(np.asarray(numbers, dtype=np.int64))
+    if not chunks:
+        return np.zeros((0, allowed[0])), np.zeros(0, dtype=np.int64)
+    return np.concatenate(chunks), np.concatenate(lines)
 
 
 def _check_rows(path: Path, a: np.ndarray, lines: np.ndarray) -> None:

@@ -132,8 +132,12 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
                            window=(a, horizon), extra=_committed_facts(committed, ids), prior=prior)
         res: SolveResult = solve(modules, facts.text + TRACE, constants, scfg, clingo_args)
         if not res.satisfiable:
-            res.timing["window"] = (a, b)
             return _unsat(res, a, b)
+        if res.best is None:
+            from vxp.errors import VxpError
+
+            raise VxpError(f"the solver found no explanation of frames {a}-{b} within its time "
+                           f"limit of {scfg.time_limit:g}s; raise --time-limit")
         hyps: dict[str, Hypothesis] = {}
         shown = []
         for s in res.best.symbols:
