@@ -254,6 +254,95 @@ def cmd_bench_events(args) -> int:
     return 0
 
 
+def _canvas(args):
+    """Frame size, number of frames and fps from --video or --seq."""
+    if getattr(args, "video", None):
+        from vxp.detection import video_info
+
+        w, h, n, fps = video_info(args.video)
+        return (w, h), n, fps
+    if getattr(args, "seq", None):
+        from vxp.observations import read_seqinfo
+
+        ini = Path(args.seq) / "seqinfo.ini"
+        if ini.is_file():
+            i = read_seqinfo(ini)
+            return (i.width, i.height), i.length, i.fps
+    raise VxpError("give --video VIDEO or --seq SEQ_DIR (with seqinfo.ini)")
+
+
+def _load_json(path):
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise VxpError("file not found", path) from None
+    except ValueError as e:
+        raise VxpError(f"not JSON: {e}", path) from None
+
+
+def cmd_render(args) -> int:
+    from vxp.observations import read_detections
+    from vxp.render import render
+
+    size, n, fps = _canvas(args)
+    tracks = read_detections(args.tracks)
+    before = read_detections(args.before) if args.before else None
+    expl = _load_json(args.explanation) if args.explanation else None
+    out = render(tracks, args.out, size, n, args.video, expl, fps, before)
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from vxp.render import timeline
+
+    print(f"wrote {timeline(_load_json(args.explanation), args.out)}")
+    return 0
+
+
+def cmd_report(args) -> int:
+    from vxp.observations import read_detections, read_groundtruth
+    from vxp.render import report
+
+    size, n, fps = _canvas(args)
+    tracks = read_detections(args.tracks)
+    expl = _load_json(args.explanation)
+    scores = None
+    gt = Path(args.seq) / "gt" / "gt.txt" if args.seq else None
+    if gt is not None and gt.is_file():
+        from vxp.scoring import evaluate
+
+        _, c = evaluate([("s", read_groundtruth(gt), tracks, n)])
+        scores = {k: c[k] for k in ("HOTA", "MOTA", "MOTP", "IDF1", "IDSW", "FP", "FN")}
+    print(f"wrote {report(expl, tracks, args.out, size, n, args.video, scores, fps)}")
+    return 0
+
+
+def cmd_detect(args) -> int:
+    from vxp.detection import detectors_for, detect_video
+
+    n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale), args.out,
+                     progress=_frame_progress(args))
+    print(f"wrote {n} detections to {args.out}")
+    return 0
+
+
+def _frame_progress(args):
+    if args.quiet or not sys.stderr.isatty():
+        return None
+    from vxp.detection import video_info
+
+    total = video_info(args.video)[2]
+
+    def show(i):
+        if i % 10 == 0 or i == total:
+            sys.stderr.write(f"\rvxp: frame {i}/{total} ")
+            sys.stderr.write("\n" if i == total else "")
+            sys.stderr.flush()
+
+    return show
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -328,6 +417,40 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--json", action="store_true")
     be.set_defaults(func=cmd_bench_events)
     b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
+
+    de = sub.add_parser("detect", help="detect people (HOG) and faces (Haar) in a video")
+    de.add_argument("video", metavar="VIDEO")
+    de.add_argument("--classes", default="person", help="person, face or person,face")
+    de.add_argument("--upscale", type=float, default=2.0, help="enlarge frames for HOG (default 2)")
+    de.add_argument("--out", required=True, metavar="det.txt")
+    de.set_defaults(func=cmd_detect)
+
+    re_ = sub.add_parser("render", help="draw tracks and explanation labels into an MP4 or PNGs")
+    g = re_.add_mutually_exclusive_group(required=True)
+    g.add_argument("--video", metavar="VIDEO")
+    g.add_argument("--seq", metavar="SEQ_DIR", help="no frames: a blank canvas of the sequence's size")
+    re_.add_argument("--tracks", required=True, metavar="RESULT.txt")
+    re_.add_argument("--explanation", metavar="EXPL.json")
+    re_.add_argument("--before", metavar="TRACKER.txt", help="side by side: the tracker's own tracks")
+    re_.add_argument("--out", required=True, metavar="OUT.mp4|DIR")
+    re_.set_defaults(func=cmd_render)
+
+    pl = sub.add_parser("plot", help="plots: timeline")
+    plsub = pl.add_subparsers(dest="plot", metavar="PLOT")
+    pt = plsub.add_parser("timeline", help="one row per object: tracks, gaps by cause, events")
+    pt.add_argument("explanation", metavar="EXPL.json")
+    pt.add_argument("--out", required=True, metavar="timeline.png")
+    pt.set_defaults(func=cmd_plot)
+    pl.set_defaults(func=lambda a: (pl.print_help(), 0)[1])
+
+    rp = sub.add_parser("report", help="one self-contained HTML page: scores, narrative, timeline, frames")
+    g = rp.add_mutually_exclusive_group(required=True)
+    g.add_argument("--video", metavar="VIDEO")
+    g.add_argument("--seq", metavar="SEQ_DIR")
+    rp.add_argument("--tracks", required=True, metavar="RESULT.txt")
+    rp.add_argument("--explanation", required=True, metavar="EXPL.json")
+    rp.add_argument("--out", required=True, metavar="report.html")
+    rp.set_defaults(func=cmd_report)
 
     si = sub.add_parser("simulate", help="a simulated scene with ground-truth events")
     si.add_argument("--domain", choices=("pedestrians", "movies", "faces"), default="pedestrians")

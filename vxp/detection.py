@@ -149,6 +149,20 @@ class TextDetector:
         return out
 
 
+def detectors_for(classes: list[str], upscale: float = 2.0) -> list[Detector]:
+    """The built-in detectors for the given class names."""
+    out: list[Detector] = []
+    for c in classes:
+        c = c.strip()
+        if c == "person":
+            out.append(HogPeople(upscale=upscale))
+        elif c == "face":
+            out.append(HaarFaces())
+        else:
+            raise VxpError(f"unknown class {c!r} for the built-in detectors (person, face)")
+    return out
+
+
 def frames(video: str | Path) -> Iterator[tuple[int, np.ndarray]]:
     """(1-based index, BGR frame) for every frame of a video file."""
     import cv2

@@ -1,0 +1,97 @@
+"""Render, plot and report on a tiny synthetic video made in the test."""
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from helpers import vxp
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    import cv2
+
+    d = tmp_path_factory.mktemp("video")
+    video = d / "tiny.mp4"
+    w = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), 10, (320, 240))
+    rows = []
+    for f in range(1, 41):
+        img = np.full((240, 320, 3), 90, np.uint8)
+        x = 10 + 5 * f
+        cv2.rectangle(img, (x, 80), (x + 30, 160), (0, 0, 255), -1)
+        w.write(img)
+        if not 18 <= f <= 22:  # a gap the abduction bridges
+            rows.append(f"{f},-1,{x},80,30,80,{60 + f % 7},-1,-1,-1")
+    w.release()
+    seq = d / "seq"
+    (seq / "det").mkdir(parents=True)
+    (seq / "det" / "det.txt").write_text("\n".join(rows) + "\n")
+    (seq / "seqinfo.ini").write_text("[Sequence]\nname=tiny\nframeRate=10\nseqLength=40\nimWidth=320\nimHeight=240\n")
+    r = vxp("solve", seq, "--out", d / "r.txt", "--explanation", d / "e.json", "--max-lost", "2")
+    assert r.returncode == 0, r.stderr
+    return d, video, seq
+
+
+def test_render_video_and_pngs(scene):
+    import cv2
+
+    d, video, seq = scene
+    r = vxp("render", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json",
+            "--out", d / "out.mp4")
+    assert r.returncode == 0, r.stderr
+    cap = cv2.VideoCapture(str(d / "out.mp4"))
+    assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40
+    r = vxp("render", "--seq", seq, "--tracks", d / "r.txt", "--before", d / "r.txt", "--out", d / "pngs")
+    assert r.returncode == 0, r.stderr
+    pngs = sorted((d / "pngs").glob("*.png"))
+    assert len(pngs) == 40 and cv2.imread(str(pngs[0])).shape == (240, 640, 3)  # side by side
+
+
+def test_interpolated_boxes_are_drawn_dashed(scene):
+    from vxp.observations import read_detections
+    from vxp.render import draw
+
+    d, _, _ = scene
+    tracks = read_detections(d / "r.txt")
+    i = int(np.flatnonzero((tracks.frame == 20))[0])
+    assert tracks.conf[i] == 0  # the gap frame is interpolated
+    img = draw(np.zeros((240, 320, 3), np.uint8), tracks, np.array([i]), [])
+    x, y, w, h = tracks.box[i].astype(int)
+    top = img[y, x:x + w].any(axis=1)
+    assert 0.2 < top.mean() < 0.9  # a dashed edge: some pixels drawn, some not
+
+
+def test_timeline_plot(scene):
+    d, _, _ = scene
+    r = vxp("plot", "timeline", d / "e.json", "--out", d / "tl.png")
+    assert r.returncode == 0, r.stderr
+    assert (d / "tl.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_report_is_self_contained(scene):
+    d, video, seq = scene
+    r = vxp("report", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json",
+            "--out", d / "report.html")
+    assert r.returncode == 0, r.stderr
+    page = (d / "report.html").read_text()
+    assert "<h2>What happened</h2>" in page and "data:image/png;base64," in page
+    assert "http://" not in page and "https://" not in page and "src='/" not in page
+
+
+def test_report_in_headless_chromium(scene, tmp_path):
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not chromium:
+        pytest.skip("chromium is not installed")
+    d, video, seq = scene
+    vxp("report", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json",
+        "--out", d / "report.html")
+    shot = tmp_path / "shot.png"
+    r = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                        "--no-first-run", "--disable-background-networking", "--disable-component-update",
+                        "--disable-sync", f"--user-data-dir={tmp_path / 'prof'}", f"--screenshot={shot}",
+                        "--window-size=1100,1400", (d / "report.html").as_uri()],
+                       capture_output=True, text=True, timeout=120)
+    assert shot.is_file() and shot.stat().st_size > 10_000, r.stderr[-2000:]

@@ -1,0 +1,287 @@
+"""Stage 8: pictures: tracks and explanations drawn on frames, timelines, an HTML report.
+
+Boxes carry their identity in a stable colour (from the id, not the drawing order);
+interpolated boxes (confidence 0 in the result file: gap frames that no detection supports)
+are drawn dashed; noise tracks of the explanation are drawn grey with "noise"; event labels
+("occluded by 5", "exits left", "passes behind 2") stay up for a second around their frame.
+Without video frames (the MOT15 folders here have none), boxes go on a blank canvas.
+"""
+
+from __future__ import annotations
+
+import base64
+import colorsys
+import html
+import json
+from pathlib import Path
+
+import numpy as np
+
+from vxp.errors import VxpError, atomic_write
+from vxp.observations import Boxes
+
+
+def colour(i: int) -> tuple[int, int, int]:
+    """A stable, well-spread BGR colour for an identity."""
+    h = (i * 0.6180339887) % 1.0
+    r, g, b = colorsys.hsv_to_rgb(h, 0.85, 0.95)
+    return int(b * 255), int(g * 255), int(r * 255)
+
+
+def _dashed(img, p1, p2, col, thick=2, dash=8):
+    import cv2
+
+    x1, y1 = p1
+    x2, y2 = p2
+    for (a, b) in (((x1, y1), (x2, y1)), ((x2, y1), (x2, y2)), ((x2, y2), (x1, y2)), ((x1, y2), (x1, y1))):
+        n = max(int(np.hypot(b[0] - a[0], b[1] - a[1]) // dash), 1)
+        for k in range(0, n, 2):
+            s = (int(a[0] + (b[0] - a[0]) * k / n), int(a[1] + (b[1] - a[1]) * k / n))
+            e = (int(a[0] + (b[0] - a[0]) * min(k + 1, n) / n), int(a[1] + (b[1] - a[1]) * min(k + 1, n) / n))
+            cv2.line(img, s, e, col, thick)
+
+
+def labels(expl: dict | None, fps: float) -> dict[int, list[tuple[int, str]]]:
+    """Per frame, (object or track id, text) labels from the explanation's events."""
+    if not expl:
+        return {}
+    obj_of = {t: o["id"] for o in expl.get("objects", []) for t in o["tracks"]}
+    span = max(int(fps), 1)
+    out: dict[int, list[tuple[int, str]]] = {}
+
+    def put(t0, t1, who, text):
+        for f in range(t0, t1 + 1):
+            out.setdefault(f, []).append((who, text))
+
+    for r in expl.get("events", []):
+        k = r["type"]
+        if k == "enters":
+            put(r["t"], r["t"] + span, obj_of.get(r["trk"], r["trk"]), f"enters {r['border']}")
+        elif k == "exits":
+            put(r["t"] - span, r["t"], obj_of.get(r["trk"], r["trk"]), f"exits {r['border']}")
+        elif k == "occludes":
+            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]),
+                f"occluded by {obj_of.get(r['trk3'], r['trk3'])}")
+        elif k == "missing_det":
+            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]), "missed by detector")
+        elif k == "passing_behind":
+            put(r["t1"], r["t2"], r["o1"], f"passes behind {r['o2']}")
+        elif k == "moving_together":
+            put(r["t1"], r["t2"], r["o1"], f"with {r['o2']}")
+    return out
+
+
+def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, str]],
+         noise: dict[int, list] | None = None, frame: int = 0, title: str = "") -> np.ndarray:
+    import cv2
+
+    for i in idx:
+        x, y, w, h = boxes.box[i]
+        oid = int(boxes.ids[i])
+        col = colour(oid)
+        p1, p2 = (int(x), int(y)), (int(x + w), int(y + h))
+        if boxes.conf[i] == 0:
+            _dashed(img, p1, p2, col)
+        else:
+            cv2.rectangle(img, p1, p2, col, 2)
+        cv2.putText(img, str(oid), (p1[0] + 2, p1[1] + 16), cv2.FONT_HERSHEY_SIMPLEX, 0.55, col, 2)
+        mine = list(dict.fromkeys(text for who, text in lab if who == oid))
+        for k, text in enumerate(mine):  # stacked under the box
+            cv2.putText(img, text, (p1[0], p2[1] + 16 + 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.5, col, 2)
+    for tid, bs in (noise or {}).items():
+        for f, x, y, w, h in bs:
+            if f == frame:
+                cv2.rectangle(img, (int(x), int(y)), (int(x + w), int(y + h)), (150, 150, 150), 1)
+                cv2.putText(img, "noise", (int(x), int(y) - 3), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                            (150, 150, 150), 1)
+    if title:
+        cv2.putText(img, title, (8, 22), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (255, 255, 255), 2)
+    return img
+
+
+def _frame_source(video: str | Path | None, size: tuple[int, int], n: int):
+    if video is not None:
+        from vxp.detection import frames
+
+        yield from frames(video)
+        return
+    w, h = size
+    for i in range(1, n + 1):
+        yield i, np.full((h, w, 3), 40, np.uint8)
+
+
+def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
+           video: str | Path | None = None, expl: dict | None = None, fps: float = 25.0,
+           before: Boxes | None = None, frames_only: list[int] | None = None) -> Path:
+    """Draw ``tracks`` (and, side by side, ``before``: the tracker's own) into an MP4 or a
+    folder of PNGs (when ``out`` does not end in .mp4)."""
+    import cv2
+
+    out = Path(out)
+    noise_ids = {r["trk"] for r in (expl or {}).get("beliefs", []) if r["type"] == "noise"}
+    noise = {t["id"]: t.get("boxes", []) for t in (expl or {}).get("tracks", []) if t["id"] in noise_ids}
+    lab = labels(expl, fps)
+    order = np.argsort(tracks.frame, kind="stable")
+    fr = tracks.frame[order]
+    b_order = np.argsort(before.frame, kind="stable") if before is not None else None
+    writer = None
+    as_video = out.suffix.lower() == ".mp4"
+    tmp = out.with_name(f".{out.name}.tmp.mp4") if as_video else None
+    if not as_video:
+        out.mkdir(parents=True, exist_ok=True)
+    wanted = set(frames_only) if frames_only else None
+    try:
+        for i, img in _frame_source(video, size, n_frames):
+            if i > n_frames and video is None:
+                break
+            if wanted is not None and i not in wanted:
+                continue
+            a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
+            right = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise, i,
+                         f"frame {i}" + (" - explained" if before is not None else ""))
+            pic = right
+            if before is not None:
+                bf = before.frame[b_order]
+                a2, z2 = np.searchsorted(bf, i), np.searchsorted(bf, i, side="right")
+                left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker")
+                pic = np.hstack([left, right])
+            if as_video:
+                if writer is None:
+                    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                                             (pic.shape[1], pic.shape[0]))
+                    if not writer.isOpened():
+                        raise VxpError("cannot write an MP4 video here (OpenCV has no encoder)", out)
+                writer.write(pic)
+            else:
+                cv2.imwrite(str(out / f"{i:06d}.png"), pic)
+    finally:
+        if writer is not None:
+            writer.release()
+    if as_video:
+        if writer is None:
+            raise VxpError("no frames to render", out)
+        tmp.replace(out)
+    return out
+
+
+def timeline(expl: dict, out: str | Path) -> Path:
+    """One row per object: its tracks as bars, gaps coloured by cause, events as marks."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tracks = {t["id"]: t for t in expl.get("tracks", [])}
+    objects = expl.get("objects", [])
+    cause = {}
+    for r in expl.get("events", []):
+        if r["type"] in ("occludes", "missing_det"):
+            cause[(r["trk1"], r["trk2"])] = r["type"]
+    fig, ax = plt.subplots(figsize=(11, max(2.0, 0.32 * len(objects) + 1.2)))
+    row = {o["id"]: k for k, o in enumerate(objects)}
+    for o in objects:
+        y = row[o["id"]]
+        ts = o["tracks"]
+        for t in ts:
+            tr = tracks.get(t, {"start": o["start"], "end": o["end"]})
+            ax.barh(y, tr["end"] - tr["start"] + 1, left=tr["start"], height=0.6, color="#4c72b0")
+        for a, b in zip(ts, ts[1:]):
+            ta, tb = tracks.get(a), tracks.get(b)
+            if ta and tb:
+                c = {"occludes": "#dd8452", "missing_det": "#c44e52"}.get(cause.get((a, b)), "#999999")
+                ax.barh(y, tb["start"] - ta["end"] - 1, left=ta["end"] + 1, height=0.6, color=c)
+    marks = {"enters": ">", "exits": "|", "appears": "o", "vanishes": "x"}
+    obj_of = {t: o["id"] for o in objects for t in o["tracks"]}
+    for r in expl.get("events", []):
+        if r["type"] in marks and obj_of.get(r["trk"]) in row:
+            ax.plot(r["t"], row[obj_of[r["trk"]]], marks[r["type"]], color="black", ms=6)
+        if r["type"] in ("passing_behind", "moving_together") and r["o1"] in row:
+            ax.plot([r["t1"], r["t2"]], [row[r["o1"]] + 0.35] * 2, lw=3,
+                    color="#55a868" if r["type"] == "moving_together" else "#8172b2")
+    ax.set_yticks(range(len(objects)), [f"object {o['id']}" for o in objects], fontsize=7)
+    ax.set_xlabel("frame")
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    ax.legend(handles=[Patch(color="#4c72b0", label="track"), Patch(color="#dd8452", label="occluded"),
+                       Patch(color="#c44e52", label="missed detection"),
+                       Patch(color="#8172b2", label="passes behind"), Patch(color="#55a868", label="moves together"),
+                       *[Line2D([], [], ls="", marker=m, color="black", label=k) for k, m in marks.items()]],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.set_title(f"{expl.get('sequence', '')}: {len(objects)} objects", fontsize=9)
+    ax.invert_yaxis()
+    fig.tight_layout()
+    out = Path(out)
+    with atomic_write(out, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=110)
+    plt.close(fig)
+    return out
+
+
+def _png_b64(img: np.ndarray) -> str:
+    import cv2
+
+    ok, buf = cv2.imencode(".png", img)
+    return base64.b64encode(buf.tobytes()).decode()
+
+
+def report(expl: dict, tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
+           video: str | Path | None = None, scores: dict | None = None, fps: float = 25.0) -> Path:
+    """One self-contained HTML page: scores, narrative, timeline, key frames of each event."""
+    import tempfile
+
+    from vxp.explanation import Explanation
+
+    fields = Explanation.__dataclass_fields__
+    e = Explanation(**{k: v for k, v in expl.items() if k in fields})
+    with tempfile.TemporaryDirectory() as tmpd:
+        tl = timeline(expl, Path(tmpd) / "t.png")
+        tl_b64 = base64.b64encode(tl.read_bytes()).decode()
+    key = []
+    for r in expl.get("events", [])[:24]:
+        f = r.get("t", r.get("t1"))
+        if f is not None:
+            key.append((int(f), r))
+    want = sorted({f for f, _ in key})
+    shots: dict[int, str] = {}
+    if want:
+        order = np.argsort(tracks.frame, kind="stable")
+        fr = tracks.frame[order]
+        lab = labels(expl, fps)
+        for i, img in _frame_source(video, size, max(want)):
+            if i in want:
+                a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
+                pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), None, i, f"frame {i}")
+                scale = 480 / max(pic.shape[1], 1)
+                if scale < 1:
+                    import cv2
+
+                    pic = cv2.resize(pic, None, fx=scale, fy=scale)
+                shots[i] = _png_b64(pic)
+            if i >= max(want):
+                break
+    esc = html.escape
+    rows = "".join(f"<tr><td>{esc(k)}</td><td>{v:.1f}</td></tr>" if isinstance(v, float) else
+                   f"<tr><td>{esc(k)}</td><td>{v}</td></tr>" for k, v in (scores or {}).items()
+                   if isinstance(v, (int, float)))
+    narrative = "".join(f"<li>{esc(s)}</li>" for s in e.narrative())
+    frames_html = "".join(
+        f"<figure><img alt='frame {f}' src='data:image/png;base64,{shots[f]}'><figcaption>frame {f}: "
+        f"{esc(r['type'])} {esc(json.dumps({k: v for k, v in r.items() if k != 'type'}))}</figcaption></figure>"
+        for f, r in key if f in shots)
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>vxp report: {esc(e.sequence)}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:1em auto;color:#222}}
+table{{border-collapse:collapse}}td{{border:1px solid #ccc;padding:2px 8px}}
+figure{{display:inline-block;margin:4px;font-size:12px;max-width:490px}}img{{max-width:100%}}
+pre{{background:#f4f4f4;padding:6px}}</style></head><body>
+<h1>vxp explanation: {esc(e.sequence)} ({esc(e.domain)} domain)</h1>
+<pre>{esc(e.summary())}</pre>
+{"<h2>Scores</h2><table>" + rows + "</table>" if rows else ""}
+<h2>What happened</h2><ol>{narrative}</ol>
+<h2>Timeline</h2><img alt="timeline" src="data:image/png;base64,{tl_b64}">
+<h2>Key frames</h2>{frames_html or "<p>no events</p>"}
+</body></html>"""
+    out = Path(out)
+    with atomic_write(out) as fh:
+        fh.write(page)
+    return out
