@@ -7,7 +7,7 @@ Procedure (rerunnable, seeded):
 2. coordinate descent from the best point: each parameter in turn moved up and down a step,
    kept when the objective improves; two passes.
 Each evaluation runs the pipeline as deployed (windowed abduction) on the five sequences, with
-an 8 s limit per window: a point not solved to proven optimality in time loses, so the chosen
+a 3 s limit per window: a point not solved to proven optimality in time loses, so the chosen
 constants also keep the solver fast.
 Objective: MOTA + IDF1 of the five sequences combined (TrackEval). For each held-out sequence
 the best point on the other four is reported with its held-out scores.
@@ -72,7 +72,7 @@ def main() -> None:
             section, name = k.split(".")
             getattr(d, section)[name] = v
         d.constants.update(consts)
-        d.solver.update(time_limit=8, max_models=1)
+        d.solver.update(time_limit=3, max_models=1)
         raws = {}
         for s, q in seqs.items():
             run_ = solve_sequence(q, d)  # as deployed: windowed, committed decisions

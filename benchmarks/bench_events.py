@@ -1,0 +1,91 @@
+"""Explanation accuracy on simulated scenes (issue 5): `vxp solve` then `vxp bench events`,
+sweeping noise levels (miss and false-positive rates) and scene sizes (10..160 objects).
+
+    python benchmarks/bench_events.py   # writes benchmarks/results/events.json, events.md, events.png
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from common import RESULTS
+
+from vxp.api import solve_sequence
+from vxp.benchmarking import score_events
+from vxp.domains import get_domain
+from vxp.observations import read_sequence
+from vxp.scoring import evaluate
+from vxp.simulation import SimConfig, simulate, write_scene
+
+TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind", "moving_together",
+         "belongs_to")
+
+
+def one(tmp: Path, cfg: SimConfig) -> dict:
+    p = write_scene(simulate(cfg), cfg, tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}")
+    seq = read_sequence(p)
+    domain = get_domain(cfg.domain)
+    run = solve_sequence(seq, domain)
+    e = p / "expl.json"
+    e.write_text(run.explanation.to_json())
+    _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
+    ev = score_events(p, e)
+    return {"domain": cfg.domain, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
+            "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
+            "events": ev, "seconds": run.timing["total"]}
+
+
+def main() -> None:
+    tmp = Path(tempfile.mkdtemp())
+    rows = []
+    for miss, fp in ((0.05, 0.02), (0.10, 0.05), (0.20, 0.10)):
+        rows.append(one(tmp, SimConfig(seed=11, frames=600, objects=20, miss_rate=miss, fp_rate=fp)))
+        print(rows[-1]["MOTA"], {k: round(v["f1"], 2) for k, v in rows[-1]["events"].items()}, file=sys.stderr)
+    for k in (10, 40, 80, 160):
+        rows.append(one(tmp, SimConfig(seed=12, frames=600, objects=k)))
+        print(k, rows[-1]["MOTA"], file=sys.stderr)
+    rows.append(one(tmp, SimConfig(domain="movies", seed=13, frames=600, objects=10)))
+    rows.append(one(tmp, SimConfig(domain="faces", seed=14, frames=300, objects=8)))
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
+    head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"
+    lines = [head, "|" + "---|" * (6 + len(TYPES))]
+    for r in rows:
+        f1 = [f"{r['events'][t]['f1']:.2f}" if t in r["events"] else "" for t in TYPES]
+        if "belongs_to" in r["events"]:
+            f1[-1] = f"acc {r['events']['belongs_to']['accuracy']:.2f}"
+        m = f"{r['MOTA']:.1f}" if r["MOTA"] is not None else ""
+        i = f"{r['IDF1']:.1f}" if r["IDF1"] is not None else ""
+        lines.append(f"| {r['domain']} | {r['objects']} | {r['miss_rate']} | {r['fp_rate']} | {m} | {i} | "
+                     + " | ".join(f1) + " |")
+    (RESULTS / "events.md").write_text("F1 per event type (frames within 5), vxp solve on simulated scenes\n\n"
+                                       + "\n".join(lines) + "\n")
+    print("\n".join(lines))
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        size = [r for r in rows if r["domain"] == "pedestrians" and r["miss_rate"] == 0.10 and r["fp_rate"] == 0.05]
+        size.sort(key=lambda r: r["objects"])
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+        for t in ("enters", "exits", "occludes", "missing_det", "noise"):
+            ax.plot([r["objects"] for r in size], [r["events"].get(t, {}).get("f1", 0) for r in size], "o-", label=t)
+        ax.plot([r["objects"] for r in size], [r["MOTA"] / 100 for r in size], "k--", label="MOTA/100")
+        ax.set_xscale("log")
+        ax.set_xlabel("objects (600 frames)")
+        ax.set_ylabel("F1")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(RESULTS / "events.png", dpi=110)
+    except ImportError:
+        pass
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,145 @@
+"""Long videos and many videos (issue 7): time against frames and objects, windowed against
+global, batch speed-up. Run on an otherwise idle machine.
+
+1. Venice-2 end to end (read, track, abduce, interpolate, write), wall time, best of 3.
+2. Venice-2 doubled (its detections repeated, shifted by 600 frames): time ratio.
+3. Simulated scenes of 1k, 2k, 4k, 8k frames (20 objects per 600 frames): time per frame.
+4. Simulated scenes with 10, 20, 40, 80, 160 objects (600 frames): total and per-window solve.
+5. Windowed against global abduction on the five MOT15 sequences: MOTA and IDF1.
+6. vxp batch over the five sequences with --jobs 1 and --jobs 2.
+
+    python benchmarks/bench_scaling.py   # writes benchmarks/results/scaling.json and scaling.png
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from common import MOT15, RESULTS, SEQS, need
+
+from vxp.api import solve_sequence
+from vxp.domains import get_domain
+from vxp.observations import read_sequence, write_results
+from vxp.scoring import evaluate
+from vxp.simulation import SimConfig, simulate, write_scene
+
+
+def end_to_end(seq_dir: Path, domain, window=None) -> tuple[float, object]:
+    best, run = float("inf"), None
+    for _ in range(3):
+        t0 = time.perf_counter()
+        seq = read_sequence(seq_dir)
+        run = solve_sequence(seq, domain, window_overrides=window)
+        with tempfile.TemporaryDirectory() as d:
+            write_results(Path(d) / "r.txt", run.corrected)
+        best = min(best, time.perf_counter() - t0)
+    return best, run
+
+
+def doubled(src: Path, dst: Path) -> Path:
+    shutil.copytree(src, dst)
+    lines = (src / "det" / "det.txt").read_text().splitlines()
+    n = 600
+    more = []
+    for l in lines:
+        p = l.split(",")
+        p[0] = str(int(float(p[0])) + n)
+        more.append(",".join(p))
+    (dst / "det" / "det.txt").write_text("\n".join(lines + more) + "\n")
+    ini = (src / "seqinfo.ini").read_text().replace("seqLength=600", f"seqLength={2 * n}")
+    (dst / "seqinfo.ini").write_text(ini)
+    shutil.rmtree(dst / "gt", ignore_errors=True)
+    return dst
+
+
+def main() -> None:
+    need(MOT15)
+    d = get_domain("pedestrians")
+    out: dict = {}
+    tmp = Path(tempfile.mkdtemp())
+    t1, run = end_to_end(MOT15 / "Venice-2", d)
+    t2, _ = end_to_end(doubled(MOT15 / "Venice-2", tmp / "Venice-2x2"), d)
+    out["venice"] = {"seconds": t1, "doubled_seconds": t2, "ratio": t2 / t1,
+                     "windows": len(run.explanation.windows)}
+    print(f"Venice-2 {t1:.2f}s, doubled {t2:.2f}s (x{t2 / t1:.2f})", file=sys.stderr)
+
+    frames = []
+    for n in (1000, 2000, 4000, 8000):
+        cfg = SimConfig(seed=7, frames=n, objects=max(1, 20 * n // 600))
+        p = write_scene(simulate(cfg), cfg, tmp / f"sim{n}")
+        t, r = end_to_end(p, d)
+        frames.append({"frames": n, "objects": cfg.objects, "seconds": t, "per_frame_ms": 1000 * t / n,
+                       "windows": len(r.explanation.windows),
+                       "max_window_rules": max((w["rules"] or 0) for w in r.explanation.windows)})
+        print(frames[-1], file=sys.stderr)
+    out["frames"] = frames
+
+    objects = []
+    for k in (10, 20, 40, 80, 160):
+        cfg = SimConfig(seed=8, frames=600, objects=k)
+        p = write_scene(simulate(cfg), cfg, tmp / f"obj{k}")
+        t, r = end_to_end(p, d)
+        ws = r.explanation.windows
+        objects.append({"objects": k, "seconds": t, "windows": len(ws),
+                        "max_window_solve_s": max(w["solve"] for w in ws) if ws else r.timing["solve"],
+                        "proven_optimal": r.explanation.proven_optimal})
+        print(objects[-1], file=sys.stderr)
+    out["objects"] = objects
+
+    rows_g, rows_w = [], []
+    for s in SEQS:
+        seq = read_sequence(MOT15 / s)
+        rows_g.append((s, seq.gt, solve_sequence(seq, d, window_overrides={"length": 0}).corrected,
+                       seq.info.length))
+        rows_w.append((s, seq.gt, solve_sequence(seq, d).corrected, seq.info.length))
+    _, cg = evaluate(rows_g)
+    _, cw = evaluate(rows_w)
+    out["windowed_vs_global"] = {"global": {k: cg[k] for k in ("MOTA", "IDF1", "IDSW")},
+                                 "windowed": {k: cw[k] for k in ("MOTA", "IDF1", "IDSW")}}
+    print(out["windowed_vs_global"], file=sys.stderr)
+
+    batch = {}
+    for jobs in (1, 2):
+        o = tmp / f"batch{jobs}"
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "vxp", "-q", "batch", str(MOT15), "--out", str(o),
+                        "--jobs", str(jobs)], check=True, capture_output=True)
+        batch[jobs] = time.perf_counter() - t0
+    out["batch"] = {"jobs1_s": batch[1], "jobs2_s": batch[2], "speedup": batch[1] / batch[2]}
+    print(out["batch"], file=sys.stderr)
+
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "scaling.json").write_text(json.dumps(out, indent=1))
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+        ax[0].plot([f["frames"] for f in frames], [f["seconds"] for f in frames], "o-")
+        ax[0].set_xlabel("frames (20 objects per 600 frames)")
+        ax[0].set_ylabel("end-to-end seconds")
+        ax[1].plot([o["objects"] for o in objects], [o["seconds"] for o in objects], "o-", label="total")
+        ax[1].plot([o["objects"] for o in objects], [o["max_window_solve_s"] for o in objects], "s--",
+                   label="slowest window solve")
+        ax[1].set_xlabel("objects (600 frames)")
+        ax[1].legend()
+        for a in ax:
+            a.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(RESULTS / "scaling.png", dpi=110)
+    except ImportError:
+        pass
+    shutil.rmtree(tmp, ignore_errors=True)
+    print(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
