@@ -179,6 +179,23 @@ def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
     return tracklets_to_boxes(track_sequence(seq, config), observed_only=not config.write_bridged)
 
 
+def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,
+                        progress=None) -> Sequence:
+    """Detections for a video (the built-in detectors for the domain's classes), cached in
+    ``cache``: an existing cache newer than the video is reused."""
+    from vxp.detection import detect_video, detectors_for, video_info
+    from vxp.observations import SeqInfo, read_detections
+
+    video, cache = Path(video), Path(cache)
+    w, h, n, fps = video_info(video)
+    if not (cache.is_file() and cache.stat().st_mtime >= video.stat().st_mtime):
+        detect_video(video, detectors_for(domain.classes), cache, progress=progress)
+    dets = read_detections(cache)
+    info = SeqInfo(name=video.stem, width=w, height=h, length=max(n, int(dets.frame.max()) if len(dets) else n),
+                   fps=fps)
+    return Sequence(path=None, info=info, dets=dets, det_path=cache)
+
+
 def default_example(domain: Domain) -> Path:
     if domain.example is None:
         raise VxpError(f"domain '{domain.name}' ships no example scene; give a SEQ_DIR")

@@ -89,8 +89,16 @@ def cmd_solve(args) -> int:
     from vxp.observations import read_sequence, write_results
 
     domain = get_domain(args.domain, args.domain_path)
-    seq_dir = Path(args.seq) if args.seq else default_example(domain)
-    seq = read_sequence(seq_dir, args.det, with_gt=False)
+    if args.video:
+        from vxp.api import sequence_from_video
+
+        base = Path(args.out) if args.out else Path(Path(args.video).name)
+        cache = base.with_name(base.name + ".det.txt")
+        seq = sequence_from_video(args.video, domain, cache)
+        log.info("detections cached in %s", cache)
+    else:
+        seq_dir = Path(args.seq) if args.seq else default_example(domain)
+        seq = read_sequence(seq_dir, args.det, with_gt=False)
     solver = {}
     if args.time_limit is not None:
         solver["time_limit"] = args.time_limit
@@ -364,6 +372,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("seq", metavar="SEQ_DIR", nargs="?",
                    help="MOTChallenge sequence folder (default: the domain's bundled example)")
     s.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    s.add_argument("--video", metavar="VIDEO", help="detect in a video first (detections cached "
+                   "next to --out as RESULT.txt.det.txt)")
     s.add_argument("--out", metavar="RESULT.txt", help="corrected tracks (MOTChallenge format)")
     s.add_argument("--explanation", metavar="EXPL.json", help="the explanation as JSON")
     s.add_argument("--format", choices=("text", "json"), default="text",

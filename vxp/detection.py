@@ -52,15 +52,17 @@ class HogPeople:
     Its 64x128 window sees people of about 100 px height and more; ``upscale`` enlarges the
     frame first so that smaller people are found. HOG boxes carry padding around the person:
     ``shrink_w`` / ``shrink_h`` keep that fraction of the box width and height (centred
-    horizontally, ``top_offset`` of the height cut from the top), calibrated on PETS09-S2L1.
+    horizontally, ``top_offset`` of the height cut from the top).
     """
 
-    upscale: float = 1.0
+    upscale: float = 2.0
     win_stride: int = 8
     scale: float = 1.05
-    shrink_w: float = 0.5
-    shrink_h: float = 0.85
-    top_offset: float = 0.08
+    # median ratios of ground-truth to HOG boxes on PETS09-S2L1 frames 1-150 at upscale 2
+    # (benchmarks/bench_video.py recomputes them)
+    shrink_w: float = 0.50
+    shrink_h: float = 0.76
+    top_offset: float = 0.10
     min_weight: float = 0.0
 
     def __post_init__(self):

@@ -95,3 +95,25 @@ def test_report_in_headless_chromium(scene, tmp_path):
                         "--window-size=1100,1400", (d / "report.html").as_uri()],
                        capture_output=True, text=True, timeout=120)
     assert shot.is_file() and shot.stat().st_size > 10_000, r.stderr[-2000:]
+
+
+def test_solve_from_video_caches_detections(scene, tmp_path):
+    d, video, _ = scene
+    r = vxp("solve", "--video", video, "--out", tmp_path / "r.txt", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    cache = tmp_path / "r.txt.det.txt"
+    assert cache.is_file()
+    mtime = cache.stat().st_mtime
+    r = vxp("solve", "--video", video, "--out", tmp_path / "r.txt")
+    assert r.returncode == 0 and cache.stat().st_mtime == mtime  # reused
+
+
+def test_detect_cli_and_unreadable_video(scene, tmp_path):
+    d, video, _ = scene
+    r = vxp("detect", video, "--classes", "person,face", "--upscale", "1", "--out", tmp_path / "det.txt")
+    assert r.returncode == 0, r.stderr
+    bad = tmp_path / "bad.mp4"
+    bad.write_bytes(b"nope")
+    r = vxp("detect", bad, "--out", tmp_path / "x.txt")
+    assert r.returncode == 2 and "bad.mp4" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "x.txt").exists()

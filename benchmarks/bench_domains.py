@@ -1,0 +1,36 @@
+"""Each domain's bundled default scene: events and timing (median of 5 runs).
+
+    python benchmarks/bench_domains.py   # writes benchmarks/results/domains.json
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+
+from common import RESULTS
+
+from vxp.api import default_example, solve_sequence
+from vxp.domains import get_domain
+from vxp.observations import read_sequence
+
+
+def main() -> None:
+    out = {}
+    for name in ("pedestrians", "movies", "faces"):
+        d = get_domain(name)
+        seq = read_sequence(default_example(d), with_gt=False)
+        runs = [solve_sequence(seq, d) for _ in range(5)]
+        e = runs[0].explanation
+        out[name] = {"scene": seq.name, "frames": seq.info.length, "detections": len(seq.dets),
+                     "tracklets": len(runs[0].tracklets), "objects": len(e.objects),
+                     "events": e.counts(), "optimal_models": e.optimal_models,
+                     "total_s": statistics.median(r.timing["total"] for r in runs),
+                     "solve_s": statistics.median(r.timing["solve"] for r in runs)}
+        print(name, out[name])
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "domains.json").write_text(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
