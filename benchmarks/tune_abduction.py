@@ -46,6 +46,8 @@ SPACE = {  # constant: (low, high, step)
     "noise_per_frame": (1, 15, 1),
     "noise_len_cap": (5, 100, 5),
     "noise_conf_floor": (0, 1000, 100),
+    "keep_conf": (0, 1000, 100),
+    "keep_per_frame": (0, 20, 2),
     "border_margin": (5, 60, 5),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
@@ -55,6 +57,16 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "abduction_tracker.max_lost": [15, 30, 60],
     "facts.split_gaps": [0, 1, 5],
 }
+
+
+def ordered(c: dict) -> dict:
+    """The paper's prior, kept by the search: an occlusion explains a gap at least as cheaply
+    as a detector miss (per event and per unseen frame), so the explanation's causes stay
+    meaningful while the objective only scores tracks."""
+    c = dict(c)
+    c["cost_occludes"] = min(c["cost_occludes"], c["cost_missing_det"])
+    c["gap_occlusion"] = min(c["gap_occlusion"], c["gap_detector"])
+    return c
 
 
 def main() -> None:
@@ -88,11 +100,11 @@ def main() -> None:
         return c["MOTA"] + c["IDF1"]
 
     t0 = time.time()
-    start = {k: base.constants[k] for k in SPACE}
+    start = ordered({k: base.constants[k] for k in SPACE})
     fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[-1]) for k, v in FACTS.items())
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
-        c = {k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()}
+        c = ordered({k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()})
         f = tuple(rng.choice(v) for v in FACTS.values())
         score = run(c, f)
         if score > best[0]:
@@ -103,7 +115,8 @@ def main() -> None:
             for d in (-st, st, -2 * st, 2 * st):
                 c = dict(best[1])
                 c[k] = min(hi, max(lo, c[k] + d))
-                if c[k] == best[1][k]:
+                c = ordered(c)
+                if c == best[1]:
                     continue
                 score = run(c, best[2])
                 if score > best[0]:

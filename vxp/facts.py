@@ -26,7 +26,9 @@ class FactConfig:
     max_height_ratio: float = 1.6  #: heights of linked tracks differ at most by this factor
     velocity_frames: int = 10  #: observed frames used to fit start and end velocities
     min_velocity_frames: int = 3  #: fewer observed frames: no velocity estimate
-    max_links_per_track: int = 8  #: keep only the best candidates per track end and start
+    #: keep only the best candidates per track end and start: on KITTI-13 (216 tracklets in a
+    #: window) 4 gave the same optimum as 8 in 0.16 s, where 8 found none in 10 s
+    max_links_per_track: int = 4
     co_visibility: bool = False  #: emit co_visible pairs with sampled boxes (complex events)
     sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)

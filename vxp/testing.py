@@ -25,10 +25,12 @@ class Fixture:
     constants: dict[str, int] = field(default_factory=dict)
 
     @classmethod
-    def domain(cls, name_or_folder: str | Path, **constants: int) -> "Fixture":
+    def domain(cls, name_or_folder: str | Path, tuned: bool = True, **constants: int) -> "Fixture":
+        """A domain's modules with its constants, or (``tuned=False``) with the encodings' own
+        ``#const`` defaults: behaviour tests that should not move when a domain is re-tuned."""
         p = Path(name_or_folder)
         d: Domain = load_domain(p) if (p / "domain.yaml").is_file() else get_domain(str(name_or_folder))
-        return cls(list(d.modules), {**d.constants, **constants})
+        return cls(list(d.modules), {**(d.constants if tuned else {}), **constants})
 
     @classmethod
     def of(cls, *names: str, **constants: int) -> "Fixture":

@@ -21,21 +21,23 @@ modules:
   - costs/tracker_prior
 constants:
   border_margin: 20
-  cost_enters: 10
-  cost_exits: 10
+  cost_enters: 5
+  cost_exits: 0
   cost_missing_det: 5
   cost_occludes: 5
   cost_appears: 60
-  cost_vanishes: 60
-  gap_detector: 4
+  cost_vanishes: 50
+  gap_detector: 2
   gap_occlusion: 2
-  cost_velocity: 10
+  cost_velocity: 15
   cost_size: 10
   cost_position: 0
   cost_untracked: 0
-  noise_per_frame: 6
+  noise_per_frame: 7
   noise_len_cap: 40
   noise_conf_floor: 200
+  keep_conf: 0
+  keep_per_frame: 0
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: rank
   min_conf: 0.5
@@ -53,6 +55,7 @@ facts:
   max_gap: 60
   link_gate: 1.5
   split_gaps: 0
+  max_links_per_track: 4
 solver:
   time_limit: 60
   max_models: 20

@@ -9,3 +9,14 @@
 cost(noise(Trk),noise,W) :- candidate(noise(Trk)), track_len(Trk,N), track_conf(Trk,C),
     L = (N + noise_len_cap - |N - noise_len_cap|)/2,
     W = noise_base + noise_per_frame*L*(noise_conf_floor + C)/(noise_conf_floor + 1000), W > 0.
+
+% The other side of the trade-off: keeping an unsure track costs too. Below keep_conf (a
+% confidence rank per mille) each kept frame costs in proportion to how far below it is, so
+% that a long track of unsure detections (a false detector response that persists) can be
+% noise although calling it so is not cheap.
+#const keep_conf = 0.
+#const keep_per_frame = 0.
+
+:~ track(Trk), not noise(Trk), track_len(Trk,N), track_conf(Trk,C), C < keep_conf,
+   L = (N + noise_len_cap - |N - noise_len_cap|)/2,
+   W = keep_per_frame*L*(keep_conf - C)/1000, W > 0. [W@1,Trk,keep]

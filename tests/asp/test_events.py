@@ -10,7 +10,7 @@ SCENE = "frame_size(640,480). video(1,100). frame_rate(25).\n"
 
 @pytest.fixture(scope="module")
 def fx():
-    return Fixture.domain("pedestrians")
+    return Fixture.domain("pedestrians", tuned=False)
 
 
 def test_track_spanning_the_video_needs_no_explanation(fx):

@@ -9,7 +9,7 @@ SCENE = "frame_size(1280,720). video(1,100). frame_rate(25). sample_step(5).\n"
 
 @pytest.fixture(scope="module")
 def fx():
-    return Fixture.domain("faces")
+    return Fixture.domain("faces", tuned=False)
 
 
 def person(tid, x, start=1, end=100):

@@ -9,7 +9,7 @@ SCENE = "frame_size(1280,720). video(1,200). frame_rate(25).\n"
 
 @pytest.fixture(scope="module")
 def fx():
-    return Fixture.domain("movies")
+    return Fixture.domain("movies", tuned=False)
 
 
 def behind(end_x1, start_x1):
