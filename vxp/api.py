@@ -146,6 +146,40 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
 
 
+def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: int = 10,
+                 on_final=None) -> Run:
+    """Explain a sequence as if it arrived frame by frame (``OnlineExplainer``); ``on_final``
+    is called with (frame, hypotheses) whenever hypotheses become final."""
+    from vxp.windowing import OnlineExplainer
+
+    t0 = time.perf_counter()
+    ox = OnlineExplainer(domain, seq.info, delay, step)
+    order = np.argsort(seq.dets.frame, kind="stable")
+    frames = seq.dets.frame[order]
+    for f in range(1, seq.info.length + 1):
+        a, z = np.searchsorted(frames, f), np.searchsorted(frames, f, side="right")
+        new = ox.push(f, seq.dets.subset(order[a:z]))
+        if new and on_final:
+            on_final(f, new)
+    tracklets, w = ox.finish()
+    symbols = w.atoms
+    links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
+             if s.name == "same_object" and len(s.arguments) == 2]
+    noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
+    corrected, objects = correct(tracklets, links, noise)
+    timing = {"total": time.perf_counter() - t0, "solve": w.timing["total"]}
+    expl = Explanation.from_model(
+        symbols, [], objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end}
+                              for o in objects],
+        optimal_models=w.optimal_models, proven_optimal=w.proven_optimal, models_capped=w.capped,
+        cost=w.cost, timing={"ground": w.timing["ground"], "first_model": None, "optimum": None,
+                             "last_model": None, **timing},
+        tracks=[{"id": t.id, "start": t.start, "end": t.end, "observed": int(t.observed.sum())}
+                for t in tracklets],
+        windows=w.windows, sequence=seq.name, domain=domain.name)
+    return Run(seq, domain, tracklets, None, expl, corrected, list(symbols), timing)
+
+
 def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
     """Σ_trk as abduction wants it: the domain's ``abduction_tracker`` settings, tentative
     tracklets kept, for the encodings to judge."""

@@ -106,8 +106,17 @@ def cmd_solve(args) -> int:
         solver["max_models"] = args.max_models
     consts = dict(_const(c) for c in args.const)
     window = {k: v for k, v in (("length", args.window), ("overlap", args.overlap)) if v is not None}
-    run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts,
-                         window, progress=_progress(args, seq.info.length))
+    if args.online:
+        from vxp.api import solve_online
+
+        def final(frame, hyps):
+            if args.format != "json":
+                print(f"frame {frame}: final: " + ", ".join(str(h.term) for h in hyps), flush=True)
+
+        run = solve_online(seq, domain, args.delay, args.step, on_final=final)
+    else:
+        run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts,
+                             window, progress=_progress(args, seq.info.length))
     expl = run.explanation
     if not expl.proven_optimal:
         log.warning("solver stopped at its time limit: the explanation is the best found, "
@@ -385,6 +394,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--window", type=int, metavar="FRAMES",
                    help="windowed abduction: window length (0: one global window)")
     s.add_argument("--overlap", type=int, metavar="FRAMES", help="overlap of consecutive windows")
+    s.add_argument("--online", action="store_true",
+                   help="explain the frames as they arrive; hypotheses become final after --delay")
+    s.add_argument("--delay", type=int, metavar="FRAMES",
+                   help="online: frames after which a decision is final (default: window overlap, "
+                   "at least the tracker's max_lost + 1)")
+    s.add_argument("--step", type=int, default=10, metavar="FRAMES", help="online: frames between solves")
     _add_domain_flags(s)
     _add_tracker_flags(s)
     s.set_defaults(func=cmd_solve)

@@ -259,67 +259,82 @@ class Tracker:
         cfg = self.cfg
         low = cfg.min_conf if cfg.low_conf is None else min(cfg.low_conf, cfg.min_conf)
         idx = idx[score[idx] >= low]
-        frames = dets.frame[idx]
-        bounds = np.flatnonzero(np.diff(frames)) + 1
-        live: list[_Track] = []
-        done: list[_Track] = []
+        bounds = np.flatnonzero(np.diff(dets.frame[idx])) + 1
+        state = ClassState(self, cls)
         for chunk in np.split(idx, bounds) if len(idx) else []:
-            frame = int(dets.frame[chunk[0]])
-            boxes = dets.box[chunk]
-            high = score[chunk] >= cfg.min_conf
-            # frames a track was not matched in since its last update; too many: removed
-            for t in live:
-                t.lost = frame - t.frames[-1] - 1
-                if t.lost > cfg.max_lost:
-                    t.state = State.REMOVED
-            done.extend(t for t in live if t.state is State.REMOVED)
-            live = [t for t in live if t.state is not State.REMOVED]
-            preds = np.array([t.predict(frame) for t in live]).reshape(-1, 4)
-            unmatched_t = list(range(len(live)))
-            hi = np.flatnonzero(high)
-            lo = np.flatnonzero(~high)
-            # round 1: confident detections against confirmed and lost tracks
-            est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE]
-            matched_d: set[int] = set()
-            for r, k in _match(self._cost(preds[est], boxes[hi]), cfg.gate):
-                t, d = live[est[r]], hi[k]
-                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
-                unmatched_t.remove(est[r])
-                matched_d.add(d)
-            # round 2: uncertain detections only continue confirmed tracks seen last frame
-            est = [i for i in unmatched_t if live[i].state is State.CONFIRMED and live[i].lost == 0]
-            for r, k in _match(self._cost(preds[est], boxes[lo]), cfg.low_gate):
-                t, d = live[est[r]], lo[k]
-                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
-                unmatched_t.remove(est[r])
-            # round 3: tentative tracks against the confident detections left
-            rest = [d for d in hi if d not in matched_d]
-            tent = [i for i in unmatched_t if live[i].state is State.TENTATIVE]
-            for r, k in _match(self._cost(preds[tent], boxes[rest]), cfg.gate):
-                t, d = live[tent[r]], rest[k]
-                t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
-                unmatched_t.remove(tent[r])
-                matched_d.add(d)
-            # unmatched tracks: tentative ones die, confirmed ones become lost
-            for i in unmatched_t:
-                t = live[i]
-                if t.state is State.TENTATIVE:
-                    t.state = State.REMOVED
-                else:
-                    t.state = State.LOST
-            for d in hi:
-                if d not in matched_d:
-                    live.append(_Track(next_id, frame, boxes[d], float(dets.conf[chunk[d]]),
-                                       int(chunk[d]), cls, cfg))
-                    next_id += 1
-            done.extend(t for t in live if t.state is State.REMOVED)
-            live = [t for t in live if t.state is not State.REMOVED]
-        done.extend(live)
-        done.sort(key=lambda t: t.id)
-        out = [t.tracklet() for t in done]
-        if not cfg.keep_tentative:
-            out = [t for t in out if t.confirmed]
-        return out, next_id
+            next_id = state.step(int(dets.frame[chunk[0]]), chunk, dets, score, next_id)
+        return state.tracklets(), next_id
+
+
+class ClassState:
+    """The live and finished tracks of one class; :meth:`step` takes one frame's detections.
+
+    ``Tracker.run`` feeds it a whole table; online use (``vxp.windowing.OnlineExplainer``)
+    feeds it frame by frame as detections arrive."""
+
+    def __init__(self, tracker: Tracker, cls: int):
+        self.tracker, self.cfg, self.cls = tracker, tracker.cfg, cls
+        self.live: list[_Track] = []
+        self.done: list[_Track] = []
+
+    def step(self, frame: int, chunk: np.ndarray, dets: Boxes, score: np.ndarray, next_id: int) -> int:
+        """Associate the rows ``chunk`` of ``dets`` (all in ``frame``); returns the next free id."""
+        cfg, cost = self.cfg, self.tracker._cost
+        boxes = dets.box[chunk]
+        high = score[chunk] >= cfg.min_conf
+        # frames a track was not matched in since its last update; too many: removed
+        for t in self.live:
+            t.lost = frame - t.frames[-1] - 1
+            if t.lost > cfg.max_lost:
+                t.state = State.REMOVED
+        self._retire()
+        live = self.live
+        preds = np.array([t.predict(frame) for t in live]).reshape(-1, 4)
+        unmatched_t = list(range(len(live)))
+        hi = np.flatnonzero(high)
+        lo = np.flatnonzero(~high)
+        # round 1: confident detections against confirmed and lost tracks
+        est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE]
+        matched_d: set[int] = set()
+        for r, k in _match(cost(preds[est], boxes[hi]), cfg.gate):
+            t, d = live[est[r]], hi[k]
+            t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+            unmatched_t.remove(est[r])
+            matched_d.add(d)
+        # round 2: uncertain detections only continue confirmed tracks seen last frame
+        est = [i for i in unmatched_t if live[i].state is State.CONFIRMED and live[i].lost == 0]
+        for r, k in _match(cost(preds[est], boxes[lo]), cfg.low_gate):
+            t, d = live[est[r]], lo[k]
+            t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+            unmatched_t.remove(est[r])
+        # round 3: tentative tracks against the confident detections left
+        rest = [d for d in hi if d not in matched_d]
+        tent = [i for i in unmatched_t if live[i].state is State.TENTATIVE]
+        for r, k in _match(cost(preds[tent], boxes[rest]), cfg.gate):
+            t, d = live[tent[r]], rest[k]
+            t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
+            unmatched_t.remove(tent[r])
+            matched_d.add(d)
+        # unmatched tracks: tentative ones die, confirmed ones become lost
+        for i in unmatched_t:
+            t = live[i]
+            t.state = State.REMOVED if t.state is State.TENTATIVE else State.LOST
+        for d in hi:
+            if d not in matched_d:
+                live.append(_Track(next_id, frame, boxes[d], float(dets.conf[chunk[d]]),
+                                   int(chunk[d]), self.cls, cfg))
+                next_id += 1
+        self._retire()
+        return next_id
+
+    def _retire(self) -> None:
+        self.done.extend(t for t in self.live if t.state is State.REMOVED)
+        self.live = [t for t in self.live if t.state is not State.REMOVED]
+
+    def tracklets(self) -> list[Tracklet]:
+        out = sorted(self.done + self.live, key=lambda t: t.id)
+        tl = [t.tracklet() for t in out]
+        return tl if self.cfg.keep_tentative else [t for t in tl if t.confirmed]
 
 
 def split_at_gaps(tracklets: list[Tracklet], min_gap: int) -> tuple[list[Tracklet], list[tuple[int, int]]]:

@@ -24,6 +24,7 @@ import time
 from dataclasses import dataclass, field, fields
 
 import clingo
+import numpy as np
 
 from vxp.abduction import SolveResult, SolverConfig, solve
 from vxp.facts import FactConfig, make_facts
@@ -100,6 +101,97 @@ def _committed_facts(hyps: list[Hypothesis], ids: set[int]) -> str:
     return "\n".join(out)
 
 
+class Committer:
+    """The state windowed abduction carries from window to window: committed hypotheses and
+    the other shown atoms still standing. :meth:`window` solves one window."""
+
+    def __init__(self, info: SeqInfo, modules, constants: dict, fcfg: FactConfig,
+                 scfg: SolverConfig, conf_rank=None, class_names=None, clingo_args=None,
+                 prior: list[tuple[int, int]] | None = None, first: int = 1):
+        self.info, self.modules, self.constants = info, modules, constants
+        self.fcfg, self.scfg, self.conf_rank, self.class_names = fcfg, scfg, conf_rank, class_names
+        self.clingo_args, self.prior, self.first = clingo_args, prior, first
+        self.committed: list[Hypothesis] = []
+        self.done_terms: set[str] = set()
+        self.pending: dict[str, tuple[clingo.Symbol, set[int]]] = {}
+        self.infos: list[dict] = []
+        self.proven, self.n_models, self.capped, self.cost = True, None, False, 0
+
+    def window(self, tracklets: list[Tracklet], a: int, b: int, last: int, nxt: int,
+               by_id: dict[int, Tracklet]) -> list[Hypothesis]:
+        """Explain starts and ends in [a, b + max_gap] of a video that ends at ``last``;
+        commit what lies before ``nxt``. Returns the newly committed hypotheses."""
+        fcfg = self.fcfg
+        # receding horizon: explain up to max_gap beyond the window too (so that a hypothesis
+        # near the window's end pays for both the sides it explains), commit only the front
+        horizon = min(b + fcfg.max_gap, last)
+        lo, hi = a - fcfg.max_gap, horizon + fcfg.max_gap
+        sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
+        ids = {t.id for t in sub}
+        facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
+                           window=(a, horizon), extra=_committed_facts(self.committed, ids),
+                           prior=self.prior)
+        res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
+                                 self.clingo_args)
+        if not res.satisfiable:
+            _unsat(res, a, b)
+        if res.best is None:
+            from vxp.errors import VxpError
+
+            raise VxpError(f"the solver found no explanation of frames {a}-{b} within its time "
+                           f"limit of {self.scfg.time_limit:g}s; raise --time-limit")
+        hyps: dict[str, Hypothesis] = {}
+        shown = []
+        for s in res.best.symbols:
+            if s.name == "happens" and len(s.arguments) == 1:
+                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0]))
+            elif s.name == "explains" and len(s.arguments) == 3:
+                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).explains.append(
+                    (s.arguments[1].name, s.arguments[2].number))
+            elif s.name == "links" and len(s.arguments) == 3:
+                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).links.append(
+                    (s.arguments[1].number, s.arguments[2].number))
+            else:
+                shown.append(s)
+        new = []
+        for key, h in hyps.items():
+            if key in self.done_terms:
+                continue
+            times = [_side_time(by_id, side, trk) for side, trk in h.explains if trk in by_id]
+            if not times or min(times) < nxt:
+                self.committed.append(h)
+                self.done_terms.add(key)
+                new.append(h)
+        # other shown atoms (complex events, part-whole beliefs): an atom of the previous
+        # window stands unless this window saw all the tracks it names and dropped it
+        derived = {str(s): s for s in shown if str(s) not in hyps and s.name != "same_object"}
+        for key, (sym, tracks) in list(self.pending.items()):
+            if key not in derived and tracks <= ids:
+                del self.pending[key]
+        for key, sym in derived.items():
+            self.pending[key] = (sym, {x.number for x in sym.arguments
+                                       if x.type == clingo.SymbolType.Number and x.number in by_id})
+        self.proven &= res.proven_optimal
+        self.n_models = res.optimal_models if self.n_models is None else min(self.n_models, res.optimal_models)
+        self.capped |= res.capped
+        self.cost += res.best.cost[0] if res.best.cost else 0
+        self.infos.append({"window": [a, b], "tracks": len(sub), "committed": len(new),
+                           "ground": res.timing["ground"], "solve": res.timing["total"],
+                           "rules": res.stats.get("rules"), "proven_optimal": res.proven_optimal})
+        return new
+
+    def result(self, total: float) -> WindowedResult:
+        atoms = [h.term for h in self.committed]
+        atoms += [clingo.Function("same_object", [clingo.Number(x), clingo.Number(y)])
+                  for h in self.committed for x, y in h.links]
+        known = {str(x) for x in atoms}
+        atoms += [sym for key, (sym, _) in self.pending.items() if key not in known]
+        return WindowedResult(sorted(set(atoms)), self.infos, self.proven, self.n_models or 0,
+                              self.capped, [self.cost],
+                              {"ground": sum(w["ground"] for w in self.infos), "first_model": None,
+                               "optimum": None, "last_model": None, "total": total})
+
+
 def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants: dict,
                    fcfg: FactConfig, scfg: SolverConfig, wcfg: WindowConfig,
                    conf_rank=None, class_names=None, clingo_args=None,
@@ -114,80 +206,105 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
 
         warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap "
              f"{fcfg.max_gap}): links across window ends may be missed")
-    committed: list[Hypothesis] = []
-    done_terms: set[str] = set()
-    pending: dict[str, tuple[clingo.Symbol, set[int]]] = {}
-    infos = []
-    proven, n_models, capped, cost = True, None, False, 0
+    c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior, first)
     t0 = time.perf_counter()
     for k, (a, b) in enumerate(spans):
         nxt = spans[k + 1][0] if k + 1 < len(spans) else last + 1
-        # receding horizon: explain up to max_gap beyond the window too (so that a hypothesis
-        # near the window's end pays for both the sides it explains), commit only the front
-        horizon = min(b + fcfg.max_gap, last)
-        lo, hi = a - fcfg.max_gap, horizon + fcfg.max_gap
-        sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
-        ids = {t.id for t in sub}
-        facts = make_facts(sub, info, fcfg, conf_rank, class_names, first, last,
-                           window=(a, horizon), extra=_committed_facts(committed, ids), prior=prior)
-        res: SolveResult = solve(modules, facts.text + TRACE, constants, scfg, clingo_args)
-        if not res.satisfiable:
-            return _unsat(res, a, b)
-        if res.best is None:
-            from vxp.errors import VxpError
-
-            raise VxpError(f"the solver found no explanation of frames {a}-{b} within its time "
-                           f"limit of {scfg.time_limit:g}s; raise --time-limit")
-        hyps: dict[str, Hypothesis] = {}
-        shown = []
-        for s in res.best.symbols:
-            if s.name == "happens" and len(s.arguments) == 1:
-                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0]))
-            elif s.name == "explains" and len(s.arguments) == 3:
-                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).explains.append(
-                    (s.arguments[1].name, s.arguments[2].number))
-            elif s.name == "links" and len(s.arguments) == 3:
-                hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).links.append(
-                    (s.arguments[1].number, s.arguments[2].number))
-            else:
-                shown.append(s)
-        new = 0
-        for key, h in hyps.items():
-            if key in done_terms:
-                continue
-            times = [_side_time(by_id, side, trk) for side, trk in h.explains if trk in by_id]
-            if not times or min(times) < nxt:
-                committed.append(h)
-                done_terms.add(key)
-                new += 1
-        # other shown atoms (complex events, part-whole beliefs): an atom of the previous
-        # window stands unless this window saw all the tracks it names and dropped it
-        derived = {str(s): s for s in shown if str(s) not in hyps and s.name != "same_object"}
-        for key, (sym, tracks) in list(pending.items()):
-            if key not in derived and tracks <= ids:
-                del pending[key]
-        for key, sym in derived.items():
-            pending[key] = (sym, {x.number for x in sym.arguments
-                                  if x.type == clingo.SymbolType.Number and x.number in by_id})
-        proven &= res.proven_optimal
-        n_models = res.optimal_models if n_models is None else min(n_models, res.optimal_models)
-        capped |= res.capped
-        cost += res.best.cost[0] if res.best.cost else 0
-        infos.append({"window": [a, b], "tracks": len(sub), "committed": new,
-                      "ground": res.timing["ground"], "solve": res.timing["total"],
-                      "rules": res.stats.get("rules"), "proven_optimal": res.proven_optimal})
+        c.window(tracklets, a, b, last, nxt, by_id)
         if progress:
             progress(k + 1, len(spans), b)
-    atoms = [h.term for h in committed]
-    atoms += [clingo.Function("same_object", [clingo.Number(x), clingo.Number(y)])
-              for h in committed for x, y in h.links]
-    known = {str(x) for x in atoms}
-    atoms += [sym for key, (sym, _) in pending.items() if key not in known]
-    atoms = sorted(set(atoms))
-    total = time.perf_counter() - t0
-    return WindowedResult(atoms, infos, proven, n_models or 0, capped, [cost],
-                          {"ground": sum(w["ground"] for w in infos), "first_model": None,
-                           "optimum": None, "last_model": None, "total": total})
+    return c.result(time.perf_counter() - t0)
+
+
+class OnlineExplainer:
+    """Explanations of a live stream, final after a bounded delay.
+
+    Detections arrive frame by frame (:meth:`push`); the tracker runs online; every ``step``
+    frames the window ending at the newest frame is explained, with the video taken to end
+    there (tracks alive now need no end yet), and every hypothesis whose earliest side is
+    older than ``delay`` frames is committed: final, and returned. A track's end is only
+    final once it is ``max_lost`` frames old (the tracker could still continue it), so the
+    delay is at least that. :meth:`finish` explains the rest when the stream ends.
+
+    Confidence ranks are taken among the detections seen so far (the stream has no future).
+    """
+
+    def __init__(self, domain, info: SeqInfo, delay: int | None = None, step: int = 10,
+                 clingo_args=None):
+        from vxp.api import tracker_config
+        from vxp.tracking import ClassState, Tracker
+
+        self.domain, self.info, self.step = domain, info, max(step, 1)
+        tcfg = tracker_config(domain, domain.abduction_tracker)
+        tcfg.keep_tentative = True
+        self.tracker = Tracker(tcfg)
+        self.fcfg = FactConfig.from_dict(domain.facts)
+        self.wcfg = WindowConfig.from_dict(domain.window)
+        self.delay = max(delay if delay is not None else self.wcfg.overlap, tcfg.max_lost + 1)
+        self.scfg = SolverConfig.from_dict(domain.solver)
+        self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
+        self.next_id = 1
+        self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
+        self.seen = np.zeros(0)
+        self.ranks: list[float] = []
+        self.frame = 0
+        self.boundary = 1
+        self.committer = Committer(info, domain.modules, {**domain.constants}, self.fcfg, self.scfg,
+                                   None, domain.class_ids, clingo_args)
+        self.t0 = time.perf_counter()
+
+    def _boxes(self):
+        from vxp.observations import Boxes
+
+        a = np.array(self.rows, float).reshape(-1, 8)
+        return Boxes(a[:, 0].astype(np.int64), np.full(len(a), -1, np.int64), a[:, 1:5], a[:, 5],
+                     a[:, 6].astype(np.int64), a[:, 7].astype(np.int64))
+
+    def push(self, frame: int, dets) -> list[Hypothesis]:
+        """One frame's detections (a Boxes table of that frame); returns newly final hypotheses."""
+        start = len(self.rows)
+        for k in range(len(dets)):
+            c = float(dets.conf[k])
+            # rank among everything seen so far, ties high, as rank_confidence does offline
+            pos = int(np.searchsorted(self.seen, c, side="right"))
+            self.seen = np.insert(self.seen, pos, c)
+            self.ranks.append((pos + 1) / len(self.seen) if self.tracker.cfg.confidence == "rank" else c)
+            self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
+        self.frame = frame
+        if len(self.rows) > start:
+            table = self._boxes()
+            score = np.asarray(self.ranks)
+            low = self.tracker.cfg.min_conf if self.tracker.cfg.low_conf is None else min(
+                self.tracker.cfg.low_conf, self.tracker.cfg.min_conf)
+            for c, st in self.states.items():
+                idx = np.arange(start, len(self.rows))
+                idx = idx[(table.cls[idx] == c) & (score[idx] >= low)]
+                if len(idx):
+                    self.next_id = st.step(frame, idx, table, score, self.next_id)
+        if frame % self.step == 0:
+            return self._explain(final=False)
+        return []
+
+    def _tracklets(self) -> list[Tracklet]:
+        return sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
+
+    def _explain(self, final: bool) -> list[Hypothesis]:
+        tl = self._tracklets()
+        if not tl:
+            return []
+        last = self.frame
+        # decide from the first frame not yet final: windows stay delay + step frames long
+        a = self.boundary
+        self.committer.conf_rank = np.asarray(self.ranks)
+        nxt = last + 1 if final else max(last - self.delay + 1, a)
+        new = self.committer.window(tl, a, last, last, nxt, {t.id: t for t in tl})
+        self.boundary = nxt
+        return new
+
+    def finish(self) -> tuple[list[Tracklet], WindowedResult]:
+        """Explain what is left; the tracklets and the whole explanation."""
+        self._explain(final=True)
+        return self._tracklets(), self.committer.result(time.perf_counter() - self.t0)
 
 
 def _unsat(res: SolveResult, a: int, b: int):

@@ -51,3 +51,29 @@ def test_small_windows_keep_identities_consistent_and_scores_close():
     per, _ = evaluate([("g", seq.gt, g.corrected, seq.info.length),
                        ("w", seq.gt, w.corrected, seq.info.length)])
     assert abs(per[0]["MOTA"] - per[1]["MOTA"]) <= 3 and abs(per[0]["IDF1"] - per[1]["IDF1"]) <= 5
+
+
+def test_online_mode_commits_within_the_delay_and_stays_close():
+    from vxp.api import solve_online
+    from vxp.windowing import OnlineExplainer
+
+    d = get_domain("pedestrians")
+    seq = read_sequence(EXAMPLE)
+    step = 5
+    assert OnlineExplainer(d, seq.info, 20, step).delay == 61  # at least max_lost + 1
+    # one class: the online tracker numbers tracks in birth order, as the offline one does
+    spans = {t.id: (t.start, t.end) for t in track_for_abduction(seq, d)}
+    lat = []
+
+    def final(frame, hyps):
+        for h in hyps:
+            times = [spans[t][0 if side == "start" else 1] for side, t in h.explains]
+            lat.append(frame - min(times))
+
+    run = solve_online(seq, d, delay=20, step=step, on_final=final)
+    assert run.explanation.windows and lat
+    assert max(lat) <= 61 + step  # final no later than delay + step frames after the fact
+    g = solve_sequence(seq, d, window_overrides={"length": 0})
+    per, _ = evaluate([("g", seq.gt, g.corrected, seq.info.length),
+                       ("o", seq.gt, run.corrected, seq.info.length)])
+    assert abs(per[0]["MOTA"] - per[1]["MOTA"]) <= 5 and abs(per[0]["IDF1"] - per[1]["IDF1"]) <= 8
