@@ -211,16 +211,21 @@ def _to_boxes(path: Path, a: np.ndarray, lines: np.ndarray, cls: np.ndarray,
     _check_rows(path, a, lines)
     frame = a[:, 0].astype(np.int64)
     ids = a[:, 1].astype(np.int64)
-    order = np.lexsort((ids, frame))
     if len(frame) > 1 and np.any(np.diff(frame) < 0):
         i = int(np.argmax(np.diff(frame) < 0)) + 1
         warn(f"frames out of order (frame {frame[i]} after {frame[i - 1]}); sorted", path, int(lines[i]))
-    b = Boxes(frame[order], ids[order], a[order, 2:6].copy(), a[order, 6].copy(),
-              cls[order].astype(np.int64), lines[order], str(path),
-              {k: v[order] for k, v in (extra or {}).items()})
+    order = np.lexsort((ids, frame))
+    if np.array_equal(order, np.arange(len(order))):  # already sorted: no copies
+        b = Boxes(frame, ids, np.ascontiguousarray(a[:, 2:6]), a[:, 6].copy(), cls.astype(np.int64),
+                  lines, str(path), dict(extra or {}))
+    else:
+        b = Boxes(frame[order], ids[order], a[order, 2:6], a[order, 6], cls[order].astype(np.int64),
+                  lines[order], str(path), {k: v[order] for k, v in (extra or {}).items()})
     if len(b) > 1:
-        key = np.column_stack([b.frame, b.ids, b.box, b.conf])
-        same = np.all(key[1:] == key[:-1], axis=1)
+        # duplicated rows, compared column by column (no big temporary key table)
+        same = (b.frame[1:] == b.frame[:-1]) & (b.ids[1:] == b.ids[:-1]) & (b.conf[1:] == b.conf[:-1])
+        for c in range(4):
+            same &= b.box[1:, c] == b.box[:-1, c]
         if same.any():
             i = int(np.argmax(same)) + 1
             warn(f"{int(same.sum())} duplicated row(s), first a copy of line {b.line[i - 1]}; kept",
