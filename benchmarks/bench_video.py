@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -60,13 +59,21 @@ def main() -> None:
     need(MOT15 / "PETS09-S2L1")
     out: dict = {}
     gt = read_groundtruth(MOT15 / "PETS09-S2L1" / "gt" / "gt.txt")
-    cal = calibrate(video, gt)
+    cal_path = RESULTS / "cache" / "calibration.json"
+    if cal_path.is_file():
+        cal = json.loads(cal_path.read_text())
+    else:
+        cal = calibrate(video, gt)
+        cal_path.parent.mkdir(parents=True, exist_ok=True)
+        cal_path.write_text(json.dumps(cal))
     out["calibration"] = cal
     print(cal, file=sys.stderr)
-    tmp = Path(tempfile.mkdtemp())
+    tmp = RESULTS / "cache"  # detections are slow (HOG at 2x): kept for reruns, not committed
+    tmp.mkdir(parents=True, exist_ok=True)
     det = tmp / "vtest.det.txt"
     hog = HogPeople(shrink_w=cal["shrink_w"], shrink_h=cal["shrink_h"], top_offset=cal["top_offset"])
-    detect_video(video, [hog], det)
+    if not det.is_file():
+        detect_video(video, [hog], det)
     info = read_seqinfo(MOT15 / "PETS09-S2L1" / "seqinfo.ini")
     seq = Sequence(path=None, info=info, dets=read_detections(det), gt=gt, det_path=det)
     d = get_domain("pedestrians")
