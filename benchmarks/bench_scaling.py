@@ -105,12 +105,11 @@ def main() -> None:
     print(out["windowed_vs_global"], file=sys.stderr)
 
     batch = {}
-    for jobs in (1, 2):
+    for jobs in (1, 2):  # the batch's own time (summary.json), without the CLI's start-up
         o = tmp / f"batch{jobs}"
-        t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "vxp", "-q", "batch", str(MOT15), "--out", str(o),
                         "--jobs", str(jobs)], check=True, capture_output=True)
-        batch[jobs] = time.perf_counter() - t0
+        batch[jobs] = json.loads((o / "summary.json").read_text())["seconds"]
     out["batch"] = {"jobs1_s": batch[1], "jobs2_s": batch[2], "speedup": batch[1] / batch[2]}
     print(out["batch"], file=sys.stderr)
 

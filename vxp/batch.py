@@ -86,7 +86,8 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
     from vxp.domains import get_domain
 
     get_domain(domain_name, domain_paths)  # fail early on an unknown or invalid domain
-    seqs = sequences(root, det)
+    # longest first (by detections), so that parallel workers finish together
+    seqs = sorted(sequences(root, det), key=lambda p: -(p / det).stat().st_size)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     args = [(str(s), domain_name, list(domain_paths or []), det, str(out)) for s in seqs]
@@ -110,6 +111,8 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
                 if progress:
                     progress(len(results), len(args))
     elif executor == "process":
+        import vxp.api  # noqa: F401  (loaded once here, so that forked workers start warm)
+
         if jobs <= 1:
             for a in args:
                 results.append(explain_one(*a))
@@ -117,7 +120,7 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
                     progress(len(results), len(args))
         else:
             with ProcessPoolExecutor(max_workers=jobs) as pool:
-                for r in pool.map(explain_one, *zip(*args)):
+                for r in pool.map(explain_one, *zip(*args), chunksize=1):
                     results.append(r)
                     if progress:
                         progress(len(results), len(args))

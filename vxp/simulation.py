@@ -110,7 +110,8 @@ def simulate(cfg: SimConfig) -> dict:
     W, H = cfg.width, cfg.height
     people: list[Person] = []
     pid = 1
-    n_inside = max(1, cfg.objects // 4) if cfg.objects else 0
+    # about a quarter of the people one 600-frame stretch holds are in view from the start
+    n_inside = max(1, round(cfg.objects * min(1.0, 600 / cfg.frames) / 4)) if cfg.objects else 0
     group = 1
     while pid <= cfg.objects:
         inside = pid <= n_inside

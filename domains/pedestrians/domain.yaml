@@ -19,14 +19,14 @@ modules:
   - costs/motion
   - costs/noise
   - costs/tracker_prior
-constants:
+constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV)
   border_margin: 20
-  cost_enters: 5
+  cost_enters: 10
   cost_exits: 0
   cost_missing_det: 5
   cost_occludes: 5
-  cost_appears: 60
-  cost_vanishes: 50
+  cost_appears: 50
+  cost_vanishes: 40
   gap_detector: 2
   gap_occlusion: 2
   cost_velocity: 15
