@@ -105,11 +105,14 @@ def main() -> None:
     print(out["windowed_vs_global"], file=sys.stderr)
 
     batch = {}
-    for jobs in (1, 2):  # the batch's own time (summary.json), without the CLI's start-up
-        o = tmp / f"batch{jobs}"
-        subprocess.run([sys.executable, "-m", "vxp", "-q", "batch", str(MOT15), "--out", str(o),
-                        "--jobs", str(jobs)], check=True, capture_output=True)
-        batch[jobs] = json.loads((o / "summary.json").read_text())["seconds"]
+    for jobs in (1, 2):  # the batch's own time (summary.json, best of 3), without CLI start-up
+        times = []
+        for rep in range(3):
+            o = tmp / f"batch{jobs}-{rep}"
+            subprocess.run([sys.executable, "-m", "vxp", "-q", "batch", str(MOT15), "--out", str(o),
+                            "--jobs", str(jobs)], check=True, capture_output=True)
+            times.append(json.loads((o / "summary.json").read_text())["seconds"])
+        batch[jobs] = min(times)
     out["batch"] = {"jobs1_s": batch[1], "jobs2_s": batch[2], "speedup": batch[1] / batch[2]}
     print(out["batch"], file=sys.stderr)
 

@@ -60,12 +60,13 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
 
 
 def ordered(c: dict) -> dict:
-    """The paper's prior, kept by the search: an occlusion explains a gap at least as cheaply
-    as a detector miss (per event and per unseen frame), so the explanation's causes stay
-    meaningful while the objective only scores tracks."""
+    """The paper's prior, kept by the search: an occlusion explains a gap more cheaply than a
+    detector miss (no dearer per event, cheaper per unseen frame), so the explanation's causes
+    stay meaningful while the objective only scores tracks."""
     c = dict(c)
     c["cost_occludes"] = min(c["cost_occludes"], c["cost_missing_det"])
-    c["gap_occlusion"] = min(c["gap_occlusion"], c["gap_detector"])
+    c["gap_detector"] = max(c["gap_detector"], 1)
+    c["gap_occlusion"] = min(c["gap_occlusion"], c["gap_detector"] - 1)
     return c
 
 
