@@ -23,15 +23,15 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   border_margin: 20
   cost_enters: 10
   cost_exits: 0
-  cost_missing_det: 5
-  cost_occludes: 5
-  cost_appears: 50
-  cost_vanishes: 40
+  cost_missing_det: 10
+  cost_occludes: 10
+  cost_appears: 40
+  cost_vanishes: 50
   gap_detector: 2
-  gap_occlusion: 2
-  cost_velocity: 15
+  gap_occlusion: 1
+  cost_velocity: 20
   cost_size: 10
-  cost_position: 0
+  cost_position: 5
   cost_untracked: 0
   noise_per_frame: 7
   noise_len_cap: 40
