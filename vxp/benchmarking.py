@@ -345,11 +345,15 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
         f1 = 2 * prec * rec / (prec + rec) if prec + rec else 0.0
         out[k] = {"precision": prec, "recall": rec, "f1": f1, "predicted": len(p), "true": len(t)}
     if faces:
-        # belongs_to accuracy: face tracks (that map to a true face) given the right person
+        # belongs_to accuracy: the share of face detections (in tracks that map to a true face)
+        # whose track is given the right person; weighted by frames, so that one-frame face
+        # fragments called noise weigh what they show
         by_face = {r["face"]: r["person"] for r in expl["beliefs"] if r["type"] == "belongs_to"}
-        judged = [f["id"] for f in faces if f["id"] in face_owner]
-        right = sum(1 for f in judged if owner.get(by_face.get(f)) == face_owner[f])
-        acc = right / len(judged) if judged else 0.0
+        judged = [f for f in faces if f["id"] in face_owner]
+        total = sum(len(f.get("boxes", [])) for f in judged)
+        right = sum(len(f.get("boxes", [])) for f in judged
+                    if owner.get(by_face.get(f["id"])) == face_owner[f["id"]])
+        acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]
         t = [e for e in true if e["type"] == "belongs_to"]
         hits = _match(p, t, tol)

@@ -19,13 +19,16 @@ face_person_sample(F,P,T) :- co_visible(F,P), track_class(F,face), track_class(P
 face_person_sample(F,P,T) :- co_visible(P,F), track_class(F,face), track_class(P,person),
     sample(F,T), sample(P,T).
 rcc_query(at(F,T),upper(P,T)) :- face_person_sample(F,P,T).
-misfit(F,P) :- face_person_sample(F,P,T), not part_of(at(F,T),upper(P,T)).
+inside_at(F,P,T) :- face_person_sample(F,P,T), part_of(at(F,T),upper(P,T)).
+
+#const fit_share = 80.  % per cent of the shared sampled frames (box jitter spoils a few)
 
 %*! fits(F,P)
-Whenever both are visible (at sampled frames), face box F is a tangential or non-tangential
-proper part of the upper part of person box P.
+While both are visible (at sampled frames, in at least fit_share per cent of them), face box F
+is a tangential or non-tangential proper part of the upper part of person box P.
 *%
-fits(F,P) :- face_person_sample(F,P,_), not misfit(F,P).
+fits(F,P) :- face_person_sample(F,P,_), N = #count{ T : face_person_sample(F,P,T) },
+    K = #count{ T : inside_at(F,P,T) }, 100*K >= fit_share*N.
 
 %*! belongs_to(Face,Person)
 Belief: face track Face belongs to person track Person. Each face belongs to exactly one
