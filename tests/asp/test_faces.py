@@ -65,3 +65,16 @@ def test_face_links_two_person_fragments(fx):
     facts += samples([(2, 3, ((330, 220, 370, 270), (300, 200, 400, 500)))], 60, 100)
     models = fx.assert_optimal(facts, contains=["belongs_to(2,1)", "belongs_to(2,3)", "same_object(1,3)"])
     assert all("missing_det(1,3,45,56)" in m for m in models)
+
+
+def test_person_evidence_links_two_face_fragments(fx):
+    # face fragments 2 (frames 1-45) and 3 (frames 56-100) whose motion makes their link a
+    # little dearer than leaving them apart; carried by one person track 1 they are linked
+    frags = (track_facts(2, 1, 45, (330, 220, 370, 270), (330, 220, 370, 270), cls="face", v_end=(0, 0))
+             + track_facts(3, 56, 100, (330, 220, 370, 270), (330, 220, 370, 270), cls="face",
+                           v_start=(420, 0)) + "link_candidate(2,3).\n")
+    fx.assert_optimal(SCENE + frags, excludes=["same_object(2,3)"])
+    facts = SCENE + frags + person(1, 300)
+    facts += samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))], 5, 45)
+    facts += samples([(1, 3, ((300, 200, 400, 500), (330, 220, 370, 270)))], 60, 100)
+    fx.assert_optimal(facts, contains=["belongs_to(2,1)", "belongs_to(3,1)", "same_object(2,3)"])
