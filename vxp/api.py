@@ -118,13 +118,26 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
                 "models_capped": result.capped}
         st = result.timing
+    timing["total"] = time.perf_counter() - t0
+    return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
+                   _accounting_for(seq, domain, tracklets, tcfg))
+
+
+def _accounting_for(seq: Sequence, domain: Domain, tracklets: list[Tracklet], tcfg: TrackerConfig):
+    return lambda noise: _accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets),
+                                     domain.class_ids)
+
+
+def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
+            accounting) -> Run:
+    """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes)."""
     t2 = time.perf_counter()
     links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
              if s.name == "same_object" and len(s.arguments) == 2]
     noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
     corrected, objects = correct(tracklets, links, noise)
     timing["correct"] = time.perf_counter() - t2
-    timing["total"] = time.perf_counter() - t0
+    timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,
                "end": t.end, "observed": int(t.observed.sum()),
                "conf": int(round(1000 * float(ranks[t.det_index[t.observed]].mean())))
@@ -140,8 +153,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         models_capped=info["models_capped"], cost=cost,
         timing={"ground": st["ground"], "first_model": st["first_model"], "optimum": st["optimum"],
                 "last_model": st["last_model"], **timing},
-        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets),
-                                              domain.class_ids),
+        tracks=tracks, accounting=accounting(noise) if accounting else {},
         windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
 
@@ -162,22 +174,12 @@ def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: 
         if new and on_final:
             on_final(f, new)
     tracklets, w = ox.finish()
-    symbols = w.atoms
-    links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
-             if s.name == "same_object" and len(s.arguments) == 2]
-    noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
-    corrected, objects = correct(tracklets, links, noise)
-    timing = {"total": time.perf_counter() - t0, "solve": w.timing["total"]}
-    expl = Explanation.from_model(
-        symbols, [], objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end}
-                              for o in objects],
-        optimal_models=w.optimal_models, proven_optimal=w.proven_optimal, models_capped=w.capped,
-        cost=w.cost, timing={"ground": w.timing["ground"], "first_model": None, "optimum": None,
-                             "last_model": None, **timing},
-        tracks=[{"id": t.id, "start": t.start, "end": t.end, "observed": int(t.observed.sum())}
-                for t in tracklets],
-        windows=w.windows, sequence=seq.name, domain=domain.name)
-    return Run(seq, domain, tracklets, None, expl, corrected, list(symbols), timing)
+    info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
+            "models_capped": w.capped, "windows": w.windows}
+    timing = {"solve": w.timing["total"], "total": time.perf_counter() - t0}
+    # ranks as the stream had them when each detection arrived; no accounting of the stream
+    return _finish(seq, domain, tracklets, None, w.atoms, [], w.cost, info, w.timing, timing,
+                   np.asarray(ox.ranks), None)
 
 
 def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):

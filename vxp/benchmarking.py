@@ -40,28 +40,9 @@ DEFINITIONS = """\
 
 def track_to_gt(tracklets: list[Tracklet], gt, min_iou: float = 0.5) -> dict[int, int]:
     """Each tracklet's ground-truth identity: the one its observed boxes overlap most often."""
-    by_frame: dict[int, np.ndarray] = {}
-    order = np.argsort(gt.frame, kind="stable")
-    f = gt.frame[order]
-    cuts = np.r_[0, np.flatnonzero(np.diff(f)) + 1, len(f)]
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        if b > a:
-            by_frame[int(f[a])] = order[a:b]
-    out = {}
-    for t in tracklets:
-        votes: dict[int, int] = {}
-        for fr, box, obs in zip(t.frames, t.boxes, t.observed):
-            idx = by_frame.get(int(fr))
-            if not obs or idx is None:
-                continue
-            iou = iou_matrix(box[None], gt.box[idx])[0]
-            k = int(np.argmax(iou))
-            if iou[k] >= min_iou:
-                g = int(gt.ids[idx[k]])
-                votes[g] = votes.get(g, 0) + 1
-        if votes and 2 * max(votes.values()) >= int(t.observed.sum()):
-            out[t.id] = max(votes, key=votes.get)
-    return out
+    return _owners([{"id": t.id, "boxes": [[int(f), *b] for f, b, o in
+                                           zip(t.frames, t.boxes, t.observed) if o]}
+                    for t in tracklets], gt, min_iou)
 
 
 def error_analysis(run, gt) -> dict:
