@@ -10,16 +10,17 @@ constraint is relaxed (``#program relax``) to name the starts and ends nothing c
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import clingo
 
 from vxp.errors import VxpError
+from vxp.settings import Settings
 
 
 @dataclass
-class SolverConfig:
+class SolverConfig(Settings):
     """Solver settings (domain YAML ``solver:``)."""
 
     time_limit: float = 60.0  #: seconds; then the best model so far is used
@@ -32,12 +33,6 @@ class SolverConfig:
     #: then it gives way to branch-and-bound, which finds models at once (not proven optimal)
     core_share: float = 0.5
 
-    @classmethod
-    def from_dict(cls, d: dict) -> "SolverConfig":
-        unknown = set(d) - {f.name for f in fields(cls)}
-        if unknown:
-            raise KeyError(sorted(unknown)[0])
-        return cls(**d)
 
 
 @dataclass

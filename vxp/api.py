@@ -20,8 +20,14 @@ from vxp.errors import VxpError
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, make_facts
 from vxp.observations import Boxes, Sequence
-from vxp.tracking import (Tracker, TrackerConfig, Tracklet, rank_confidence, split_at_gaps,
-                           tracklets_to_boxes)
+from vxp.tracking import (
+    Tracker,
+    TrackerConfig,
+    Tracklet,
+    rank_confidence,
+    split_at_gaps,
+    tracklets_to_boxes,
+)
 
 
 def tracker_config(domain: Domain | None, overrides: dict | None = None) -> TrackerConfig:

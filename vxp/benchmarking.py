@@ -206,7 +206,6 @@ EVENT_TOLERANCE = 5
 
 def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
     """Track id -> ground-truth id by majority overlap of its observed boxes."""
-    from vxp.observations import Boxes
 
     out = {}
     order = np.argsort(gt.frame, kind="stable")

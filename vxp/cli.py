@@ -207,7 +207,7 @@ def cmd_new_domain(args) -> int:
 
 
 def cmd_bench_mot(args) -> int:
-    from vxp.benchmarking import markdown, run_mot, write_report
+    from vxp.benchmarking import run_mot, write_report
     from vxp.domains import get_domain
 
     domain = get_domain(args.domain, args.domain_path)
@@ -256,7 +256,7 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_bench_events(args) -> int:
-    from vxp.benchmarking import EVENT_TOLERANCE, score_events
+    from vxp.benchmarking import score_events
 
     res = score_events(args.sim_dir, args.explanation, args.tolerance)
     if args.json:
@@ -336,7 +336,7 @@ def cmd_report(args) -> int:
 
 
 def cmd_detect(args) -> int:
-    from vxp.detection import detectors_for, detect_video
+    from vxp.detection import detect_video, detectors_for
 
     n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale), args.out,
                      progress=_frame_progress(args))

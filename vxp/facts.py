@@ -7,17 +7,18 @@ its start and end, and each candidate occluder's box at the two ends of the gap 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 from vxp import schema
 from vxp.observations import SeqInfo
+from vxp.settings import Settings
 from vxp.tracking import Tracklet
 
 
 @dataclass
-class FactConfig:
+class FactConfig(Settings):
     """How candidate hypotheses are pre-gated (domain YAML ``facts:``)."""
 
     max_gap: int = 60  #: longest gap (frames) a link may bridge
@@ -34,12 +35,6 @@ class FactConfig:
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
 
-    @classmethod
-    def from_dict(cls, d: dict) -> "FactConfig":
-        unknown = set(d) - {f.name for f in fields(cls)}
-        if unknown:
-            raise KeyError(sorted(unknown)[0])
-        return cls(**d)
 
 
 @dataclass

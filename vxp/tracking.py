@@ -20,13 +20,14 @@ the box was observed or predicted (gap frames bridged by the filter).
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass
 
 import numpy as np
 from filterpy.kalman import KalmanFilter
 from scipy.optimize import linear_sum_assignment
 
 from vxp.observations import Boxes
+from vxp.settings import Settings
 
 
 class State(enum.Enum):
@@ -37,7 +38,7 @@ class State(enum.Enum):
 
 
 @dataclass
-class TrackerConfig:
+class TrackerConfig(Settings):
     """Tracker parameters; domains set them in YAML (``tracker:``), the CLI can override."""
 
     min_conf: float = 0.0  #: detections at or above this start and continue tracks
@@ -53,13 +54,6 @@ class TrackerConfig:
     keep_tentative: bool = False  #: also return tracks that were never confirmed
     write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
 
-    @classmethod
-    def from_dict(cls, d: dict) -> "TrackerConfig":
-        names = {f.name for f in fields(cls)}
-        unknown = set(d) - names
-        if unknown:
-            raise KeyError(sorted(unknown)[0])
-        return cls(**d)
 
 
 @dataclass

@@ -21,14 +21,15 @@ they mention.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import clingo
 import numpy as np
 
-from vxp.abduction import SolveResult, SolverConfig, solve
+from vxp.abduction import SolverConfig, SolveResult, solve
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
+from vxp.settings import Settings
 from vxp.tracking import Tracklet
 
 TRACE = """
@@ -39,18 +40,12 @@ TRACE = """
 
 
 @dataclass
-class WindowConfig:
+class WindowConfig(Settings):
     """Window sizes (domain YAML ``window:``), in frames; length 0 means one global window."""
 
     length: int = 300
     overlap: int = 100
 
-    @classmethod
-    def from_dict(cls, d: dict) -> "WindowConfig":
-        unknown = set(d) - {f.name for f in fields(cls)}
-        if unknown:
-            raise KeyError(sorted(unknown)[0])
-        return cls(**d)
 
 
 @dataclass

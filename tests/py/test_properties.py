@@ -4,7 +4,6 @@ track and solve. Set VXP_PROPERTY_EXAMPLES for a longer run (the benchmark uses 
 import os
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

@@ -2,7 +2,6 @@
 
 import json
 
-import numpy as np
 
 from helpers import EXAMPLE, make_seq, vxp
 from vxp.api import solve_sequence

@@ -1,6 +1,5 @@
 """Render, plot and report on a tiny synthetic video made in the test."""
 
-import json
 import shutil
 import subprocess
 

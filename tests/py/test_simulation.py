@@ -7,7 +7,7 @@ import pytest
 
 from helpers import vxp
 from vxp.benchmarking import _match, score_events
-from vxp.simulation import SimConfig, _coverage, simulate, write_scene
+from vxp.simulation import SimConfig, _coverage, simulate
 
 
 @pytest.fixture(scope="module")
