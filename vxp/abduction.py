@@ -123,9 +123,7 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
                         f"--opt-strategy={cfg.opt_strategy}") if a.split("=", 1)[0] not in given]
     if not any(a.lstrip("-").isdigit() or a.startswith(("-n", "--models")) for a in user):
         args.append("0")
-    for k, v in (constants or {}).items():
-        args += ["-c", f"{k}={v}"]
-    args += user
+    args += _const_args(constants) + user
     log = _Log()
     t0 = time.perf_counter()
     ctl = _control(args, log)
@@ -176,7 +174,6 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
     t_total = time.perf_counter() - t0
     capped = bool(cfg.max_models) and len(models) >= cfg.max_models
     stats = ctl.statistics
-    summary = stats.get("summary", {}) if isinstance(stats, dict) else {}
     proven = bool(models)
     if not models and best_so_far:
         models = best_so_far
@@ -194,23 +191,35 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
                       stats={"rules": int(stats["problem"]["lpStep"]["rules"]),
                              "atoms": int(stats["problem"]["lpStep"]["atoms"]),
                              "choices": int(stats["solving"]["solvers"]["choices"]),
-                             "conflicts": int(stats["solving"]["solvers"]["conflicts"]),
-                             "models_reported": int(summary.get("models", {}).get("enumerated", 0))
-                             if summary else 0})
+                             "conflicts": int(stats["solving"]["solvers"]["conflicts"])})
     if res.unsatisfiable:
         out.satisfiable = False
         out.unexplained = diagnose(modules, facts, constants, clingo_args)
     return out
 
 
+def require_model(res: SolveResult, time_limit: float, where: str = "") -> Model:
+    """The best model, or the one-line reason why there is none (``where``: e.g. a window)."""
+    if not res.satisfiable:
+        what = ", ".join(f"{s} of track {t}" for t, s in res.unexplained[:20])
+        raise VxpError(f"no explanation exists{where}: the encodings forbid every explanation"
+                       + (f"; nothing can explain the {what}" if what else
+                          " (even with persistence relaxed)"))
+    if res.best is None:
+        raise VxpError(f"the solver found no explanation{where} within its time limit of "
+                       f"{time_limit:g}s; raise --time-limit")
+    return res.best
+
+
+def _const_args(constants: dict[str, int] | None) -> list[str]:
+    return [a for k, v in (constants or {}).items() for a in ("-c", f"{k}={v}")]
+
+
 def diagnose(modules: list[Path], facts: str, constants: dict[str, int] | None,
              clingo_args: list[str] | None = None) -> list[tuple[int, str]]:
     """Which starts and ends cannot be explained: solve again with persistence relaxed."""
-    args = []
-    for k, v in (constants or {}).items():
-        args += ["-c", f"{k}={v}"]
     log = _Log()
-    ctl = _control(args + list(clingo_args or []), log)
+    ctl = _control(_const_args(constants) + list(clingo_args or []), log)
     _load(ctl, modules, facts + RELAX, log)
     _ground(ctl, [("base", []), ("relax", [])], log)
     found: list[tuple[int, str]] = []

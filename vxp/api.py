@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vxp.abduction import SolverConfig, solve
+from vxp.abduction import SolverConfig, require_model, solve
 from vxp.correction import correct
 from vxp.domains import Domain
 from vxp.errors import VxpError
@@ -33,7 +33,10 @@ from vxp.tracking import (
 def tracker_config(domain: Domain | None, overrides: dict | None = None) -> TrackerConfig:
     d = dict(domain.tracker) if domain else {}
     d.update({k: v for k, v in (overrides or {}).items() if v is not None})
-    return TrackerConfig.from_dict(d)
+    try:
+        return TrackerConfig.from_dict(d)
+    except ValueError as e:  # a wrong word from a CLI flag (the YAML was checked on load)
+        raise VxpError(f"tracker setting {e}") from None
 
 
 def track_sequence(seq: Sequence, config: TrackerConfig) -> list[Tracklet]:
@@ -56,8 +59,9 @@ class Run:
 
 
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
-                score: np.ndarray, classes) -> dict:
+                ranks: np.ndarray, classes) -> dict:
     """Where every input detection went: kept, noise, filtered or unmatched."""
+    score = ranks if cfg.confidence == "rank" else seq.dets.conf  # what the threshold saw
     n = len(seq.dets)
     used = np.zeros(n, bool)
     in_noise = np.zeros(n, bool)
@@ -112,30 +116,18 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing["facts"] = time.perf_counter() - t1
         result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
         timing["solve"] = result.timing["total"]
-        if not result.satisfiable:
-            where = ", ".join(f"{s} of track {t}" for t, s in result.unexplained[:20])
-            raise VxpError("no explanation exists: the encodings forbid every explanation"
-                           + (f"; nothing can explain the {where}" if where else
-                              " (even with persistence relaxed)"))
-        if result.best is None:
-            raise VxpError(f"the solver found no explanation within its time limit of "
-                           f"{scfg.time_limit:g}s; raise --time-limit")
-        symbols, others, cost = result.best.symbols, [m.atoms for m in result.models[1:]], result.best.cost
+        best = require_model(result, scfg.time_limit)
+        symbols, others, cost = best.symbols, [m.atoms for m in result.models[1:]], best.cost
         info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
                 "models_capped": result.capped}
         st = result.timing
     timing["total"] = time.perf_counter() - t0
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-                   _accounting_for(seq, domain, tracklets, tcfg))
-
-
-def _accounting_for(seq: Sequence, domain: Domain, tracklets: list[Tracklet], tcfg: TrackerConfig):
-    return lambda noise: _accounting(seq, tracklets, noise, tcfg, Tracker(tcfg).scores(seq.dets),
-                                     domain.class_ids)
+                   tcfg)
 
 
 def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-            accounting) -> Run:
+            tcfg: TrackerConfig | None) -> Run:
     """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes)."""
     t2 = time.perf_counter()
     links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
@@ -159,7 +151,9 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
         models_capped=info["models_capped"], cost=cost,
         timing={"ground": st["ground"], "first_model": st["first_model"], "optimum": st["optimum"],
                 "last_model": st["last_model"], **timing},
-        tracks=tracks, accounting=accounting(noise) if accounting else {},
+        # where every detection went (not for a stream: it has no table of all detections)
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, ranks, domain.class_ids)
+        if tcfg else {},
         windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
 

@@ -38,9 +38,10 @@ def nms(boxes: list[Detection], iou: float = 0.4) -> list[Detection]:
     for c in sorted({b[5] for b in boxes}):
         sel = [b for b in boxes if b[5] == c]
         scores = np.array([b[4] for b in sel], float)
-        # NMSBoxes wants a non-negative score threshold: shift, since HOG margins can be < 0
+        # NMSBoxes wants a non-negative score threshold and drops scores not above it: shift
+        # all scores above 0 (HOG margins can be < 0), so that no box is lost to the threshold
         keep = cv2.dnn.NMSBoxes([list(map(float, b[:4])) for b in sel],
-                                (scores - scores.min()).tolist(), 0.0, iou)
+                                (scores - scores.min() + 1.0).tolist(), 0.0, iou)
         out.extend(sel[int(i)] for i in np.array(keep).reshape(-1))
     return out
 
@@ -114,14 +115,6 @@ class HaarFaces:
             minSize=(self.min_size, self.min_size), outputRejectLevels=True)
         return [(float(x), float(y), float(w), float(h), float(wt), self.class_id)
                 for (x, y, w, h), wt in zip(np.asarray(rects).reshape(-1, 4), np.asarray(weights).reshape(-1))]
-
-
-def upper_bodies(**kw) -> HaarFaces:
-    """Head-and-shoulders people (OpenCV's upper-body cascade), for close-ups where HOG's
-    full-body window sees nobody; boxes are of class person."""
-    kw.setdefault("min_size", 60)
-    kw.setdefault("min_neighbors", 3)
-    return HaarFaces(cascade="haarcascade_upperbody.xml", class_id=CLASS_IDS["person"], **kw)
 
 
 @dataclass

@@ -98,6 +98,10 @@ def _check_fields(path: Path, section: str, value: dict, cls) -> None:
         if not _conforms(v, hints[k]):
             want = getattr(hints[k], "__name__", str(hints[k]))
             raise VxpError(f"key '{section}.{k}': {v!r} is a {type(v).__name__}, expected {want}", path)
+    try:
+        cls(**value)
+    except ValueError as e:
+        raise VxpError(f"key '{section}.{e}'", path) from None
 
 
 def load_domain(folder: str | Path, origin: str = "path") -> Domain:

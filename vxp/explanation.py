@@ -14,8 +14,6 @@ import clingo
 
 from vxp import schema
 
-EVENT_TYPES = ("enters", "exits", "occludes", "missing_det", "appears", "vanishes",
-               "passing_behind", "moving_together")
 BELIEF_TYPES = ("same_object", "noise", "belongs_to", "missing_person")
 
 
@@ -77,9 +75,6 @@ class Explanation:
         base = set(atoms)
         alts = [{"added": sorted(set(o) - base), "removed": sorted(base - set(o))} for o in others]
         return cls(atoms=atoms, events=events, beliefs=beliefs, alternatives=alts, **kw)
-
-    def of_type(self, name: str) -> list[dict]:
-        return [r for r in self.events + self.beliefs if r["type"] == name]
 
     def counts(self) -> dict[str, int]:
         out: dict[str, int] = {}

@@ -6,7 +6,19 @@ from dataclasses import fields
 
 
 class Settings:
-    """Mixin for the settings dataclasses (tracker, facts, solver, window)."""
+    """Mixin for the settings dataclasses (tracker, facts, solver, window).
+
+    ``CHOICES`` names the fields that take one of a few words; a wrong word is a ``ValueError``
+    that starts with the field's name (the domain loader and the CLI turn it into one line).
+    """
+
+    CHOICES: dict = {}
+
+    def __post_init__(self):
+        for name, allowed in self.CHOICES.items():
+            value = getattr(self, name)
+            if value not in allowed:
+                raise ValueError(f"{name}: {value!r}, expected one of {', '.join(map(repr, allowed))}")
 
     @classmethod
     def from_dict(cls, d: dict):

@@ -41,6 +41,8 @@ class State(enum.Enum):
 class TrackerConfig(Settings):
     """Tracker parameters; domains set them in YAML (``tracker:``), the CLI can override."""
 
+    CHOICES = {"confidence": ("raw", "rank"), "cost": ("iou", "centre")}
+
     min_conf: float = 0.0  #: detections at or above this start and continue tracks
     low_conf: float | None = None  #: detections in [low_conf, min_conf) only continue tracks
     confidence: str = "raw"  #: "raw" or "rank" (thresholds on the per-sequence rank in 0..1)
@@ -220,18 +222,11 @@ class Tracker:
 
     def __init__(self, config: TrackerConfig | None = None):
         self.cfg = config or TrackerConfig()
-        self._cost = {"iou": lambda a, b: 1.0 - iou_matrix(a, b), "centre": centre_cost}.get(
-            self.cfg.cost)
-        if self._cost is None:
-            raise ValueError(f"unknown tracker cost {self.cfg.cost!r}, expected 'iou' or 'centre'")
+        self._cost = {"iou": lambda a, b: 1.0 - iou_matrix(a, b), "centre": centre_cost}[self.cfg.cost]
 
     def scores(self, dets: Boxes) -> np.ndarray:
         """The confidences the thresholds apply to (raw, or ranks in the sequence)."""
-        if self.cfg.confidence == "rank":
-            return rank_confidence(dets.conf)
-        if self.cfg.confidence != "raw":
-            raise ValueError(f"unknown confidence mode {self.cfg.confidence!r}")
-        return dets.conf
+        return rank_confidence(dets.conf) if self.cfg.confidence == "rank" else dets.conf
 
     def run(self, dets: Boxes, classes: list[int] | None = None) -> list[Tracklet]:
         """Track every class (or those in ``classes``) separately; tracklets ordered by id."""

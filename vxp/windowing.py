@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import clingo
 import numpy as np
 
-from vxp.abduction import SolverConfig, SolveResult, solve
+from vxp.abduction import SolverConfig, SolveResult, require_model, solve
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
@@ -128,16 +128,10 @@ class Committer:
                            prior=self.prior)
         res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
                                  self.clingo_args)
-        if not res.satisfiable:
-            _unsat(res, a, b)
-        if res.best is None:
-            from vxp.errors import VxpError
-
-            raise VxpError(f"the solver found no explanation of frames {a}-{b} within its time "
-                           f"limit of {self.scfg.time_limit:g}s; raise --time-limit")
+        best = require_model(res, self.scfg.time_limit, f" for frames {a}-{b}")
         hyps: dict[str, Hypothesis] = {}
         shown = []
-        for s in res.best.symbols:
+        for s in best.symbols:
             if s.name == "happens" and len(s.arguments) == 1:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0]))
             elif s.name == "explains" and len(s.arguments) == 3:
@@ -169,7 +163,7 @@ class Committer:
         self.proven &= res.proven_optimal
         self.n_models = res.optimal_models if self.n_models is None else min(self.n_models, res.optimal_models)
         self.capped |= res.capped
-        self.cost += res.best.cost[0] if res.best.cost else 0
+        self.cost += best.cost[0] if best.cost else 0
         self.infos.append({"window": [a, b], "tracks": len(sub), "committed": len(new),
                            "ground": res.timing["ground"], "solve": res.timing["total"],
                            "rules": res.stats.get("rules"), "proven_optimal": res.proven_optimal})
@@ -300,11 +294,3 @@ class OnlineExplainer:
         """Explain what is left; the tracklets and the whole explanation."""
         self._explain(final=True)
         return self._tracklets(), self.committer.result(time.perf_counter() - self.t0)
-
-
-def _unsat(res: SolveResult, a: int, b: int):
-    from vxp.errors import VxpError
-
-    where = ", ".join(f"{s} of track {t}" for t, s in res.unexplained[:20])
-    raise VxpError(f"no explanation exists for the window of frames {a}-{b}"
-                   + (f"; nothing can explain the {where}" if where else ""))

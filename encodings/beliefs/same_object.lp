@@ -4,11 +4,6 @@ abduced by a linking event (occludes, missing_det, ...).
 *%
 same_object(Trk1,Trk2) :- happens(E), links(E,Trk1,Trk2).
 
-%*! successor(Trk1,Trk2)
-Trk2 is the direct continuation of Trk1 (one step of a same_object chain).
-*%
-successor(Trk1,Trk2) :- same_object(Trk1,Trk2).
-
 % Tracks of one object never overlap in time.
 :- same_object(Trk1,Trk2), track_end(Trk1,E), track_start(Trk2,S), S <= E.
 

@@ -6,8 +6,12 @@
 #const noise_len_cap = 40.       % frames beyond this add nothing
 #const noise_conf_floor = 200.   % a track of rank 0 still costs floor/(floor+1000) per frame
 
-cost(noise(Trk),noise,W) :- candidate(noise(Trk)), track_len(Trk,N), track_conf(Trk,C),
-    L = (N + noise_len_cap - |N - noise_len_cap|)/2,
+%*! noise_len(Trk,L)
+The observed length of Trk, capped at noise_len_cap frames (min written with |.|).
+*%
+noise_len(Trk,(N + noise_len_cap - |N - noise_len_cap|)/2) :- track_len(Trk,N).
+
+cost(noise(Trk),noise,W) :- candidate(noise(Trk)), noise_len(Trk,L), track_conf(Trk,C),
     W = noise_base + noise_per_frame*L*(noise_conf_floor + C)/(noise_conf_floor + 1000), W > 0.
 
 % The other side of the trade-off: keeping an unsure track costs too. Below keep_conf (a
@@ -17,6 +21,5 @@ cost(noise(Trk),noise,W) :- candidate(noise(Trk)), track_len(Trk,N), track_conf(
 #const keep_conf = 0.
 #const keep_per_frame = 0.
 
-:~ track(Trk), not noise(Trk), track_len(Trk,N), track_conf(Trk,C), C < keep_conf,
-   L = (N + noise_len_cap - |N - noise_len_cap|)/2,
+:~ track(Trk), not noise(Trk), noise_len(Trk,L), track_conf(Trk,C), C < keep_conf,
    W = keep_per_frame*L*(keep_conf - C)/1000, W > 0. [W@1,Trk,keep]

@@ -62,6 +62,7 @@ def test_entry_point_domains(tmp_path):
     (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
     (lambda y: re.sub(r"time_limit: \d+", "time_limit: [1]", y), "'solver.time_limit'"),
     (lambda y: re.sub(r"length: \d+", "length: long", y), "'window.length'"),
+    (lambda y: y.replace("confidence: rank", "confidence: ranked"), "'tracker.confidence: 'ranked', expected one of"),
     (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
     (lambda y: y + "  bad: [\n", "invalid YAML"),
 ])
@@ -71,6 +72,12 @@ def test_validation_errors_name_file_and_key(tmp_path, edit, message):
     with pytest.raises(VxpError) as e:
         load_domain(d)
     assert message in str(e.value) and str(d / "domain.yaml") in str(e.value)
+
+
+def test_cli_tracker_flag_with_a_wrong_word_exits_2():
+    r = vxp("track", ROOT / "examples" / "TUD-Campus", "--out", "/dev/null", "--cost", "manhattan")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "cost: 'manhattan', expected one of 'iou', 'centre'" in r.stderr
 
 
 def test_cli_validation_error_exits_2(tmp_path):

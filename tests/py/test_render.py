@@ -116,3 +116,27 @@ def test_detect_cli_and_unreadable_video(scene, tmp_path):
     r = vxp("detect", bad, "--out", tmp_path / "x.txt")
     assert r.returncode == 2 and "bad.mp4" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "x.txt").exists()
+
+
+def test_text_detector_reads_yolo_style_files(tmp_path):
+    from vxp.detection import TextDetector, detect_video
+    from vxp.errors import VxpError
+    import cv2
+
+    video = tmp_path / "v.mp4"
+    w = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), 10, (200, 100))
+    for _ in range(3):
+        w.write(np.zeros((100, 200, 3), np.uint8))
+    w.release()
+    labels = tmp_path / "labels"
+    labels.mkdir()
+    (labels / "v_000002.txt").write_text("0 0.5 0.5 0.2 0.4 0.9\n1 0.25 0.25 0.1 0.1\n")
+    out = tmp_path / "det.txt"
+    assert detect_video(video, [TextDetector(labels, stem="v_")], out) == 2
+    rows = [l.split(",") for l in out.read_text().splitlines()]
+    assert rows[0][:6] == ["2", "-1", "80.0", "30.0", "40.0", "40.0"] and rows[0][7] == "1"
+    assert rows[1][6] == "1.0000" and rows[1][7] == "2"  # no confidence: 1; class 1 -> face (2)
+    (labels / "v_000003.txt").write_text("0 0.5 x\n")
+    with pytest.raises(VxpError) as e:
+        detect_video(video, [TextDetector(labels, stem="v_")], out)
+    assert e.value.line == 1 and "v_000003.txt" in str(e.value)
