@@ -138,24 +138,32 @@ def cmd_solve(args) -> int:
     return 0
 
 
-def _progress(args, frames: int):
-    """A progress line on stderr for windowed runs, when stderr is a terminal."""
+def _bar(args, what: str, extra=lambda *rest: ""):
+    """A progress line on stderr (done/total, elapsed, ETA) when stderr is a terminal, else None.
+
+    ``what`` names the units; ``extra`` turns what the caller passes after (done, total) into
+    more of the line."""
     if args.quiet or not sys.stderr.isatty():
         return None
     import time
 
     t0 = time.perf_counter()
 
-    def show(done: int, total: int, frame: int) -> None:
+    def show(done: int, total: int, *rest) -> None:
         el = time.perf_counter() - t0
-        eta = el / done * (total - done)
-        sys.stderr.write(f"\rvxp: frame {frame}/{frames}, window {done}/{total}, "
-                         f"{el:.1f}s elapsed, ETA {eta:.1f}s ")
+        eta = el / max(done, 1) * (total - done)
+        sys.stderr.write(f"\rvxp: {what} {done}/{total}{extra(*rest)}, {el:.1f}s elapsed, "
+                         f"ETA {eta:.1f}s ")
         if done == total:
             sys.stderr.write("\n")
         sys.stderr.flush()
 
     return show
+
+
+def _progress(args, frames: int):
+    """Windowed runs: windows done, and the frame reached."""
+    return _bar(args, "window", lambda frame: f" (frame {frame}/{frames})")
 
 
 def _const(text: str) -> tuple[str, int]:
@@ -224,14 +232,8 @@ def cmd_bench_mot(args) -> int:
 def cmd_batch(args) -> int:
     from vxp.batch import run_batch
 
-    def progress(done, total):
-        if not args.quiet and sys.stderr.isatty():
-            sys.stderr.write(f"\rvxp: {done}/{total} sequences ")
-            sys.stderr.write("\n" if done == total else "")
-            sys.stderr.flush()
-
     s = run_batch(args.data_root, args.domain, args.out, args.jobs, args.det, args.domain_path,
-                  args.executor, args.scheduler, progress)
+                  args.executor, args.scheduler, _bar(args, "sequence"))
     for r in s["sequences"]:
         extra = r.get("error", ", ".join(f"{k} {v}" for k, v in r.get("events", {}).items()))
         print(f"{r['sequence']:20s} {r['status']:8s} {r.get('seconds', 0):7.2f}s  {extra}")
@@ -345,19 +347,14 @@ def cmd_detect(args) -> int:
 
 
 def _frame_progress(args):
-    if args.quiet or not sys.stderr.isatty():
-        return None
+    """Detection: frames done (redrawn every 10 frames)."""
     from vxp.detection import video_info
 
+    bar = _bar(args, "frame")
+    if bar is None:
+        return None
     total = video_info(args.video)[2]
-
-    def show(i):
-        if i % 10 == 0 or i == total:
-            sys.stderr.write(f"\rvxp: frame {i}/{total} ")
-            sys.stderr.write("\n" if i == total else "")
-            sys.stderr.flush()
-
-    return show
+    return lambda i: bar(i, total) if i % 10 == 0 or i == total else None
 
 
 def build_parser() -> argparse.ArgumentParser:
