@@ -225,18 +225,14 @@ def co_visible_pairs(tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig
     Samples lie on the global grid of multiples of ``sample_every``, so both tracks of a pair
     (and all pairs) are sampled at the same frames."""
     k = max(cfg.sample_every, 1)
-    n = len(tracklets)
-    for i in range(n):
-        a = tracklets[i]
-        for j in range(i + 1, n):
-            b = tracklets[j]
-            lo, hi = max(a.start, b.start), min(a.end, b.end)
-            first = -(-lo // k) * k
-            if first > hi:
-                continue
-            frames = np.arange(first, hi + 1, k)
-            ba, bb = a.boxes[frames - a.start], b.boxes[frames - b.start]
-            ca, cb = ba[:, :2] + ba[:, 2:] / 2, bb[:, :2] + bb[:, 2:] / 2
-            d = np.linalg.norm(ca - cb, axis=1) / np.maximum(ba[:, 3], bb[:, 3])
-            if (d <= cfg.pair_gate).any():
-                yield a, b, frames.tolist()
+    # pairs that share a sampled frame, found with numpy before any per-pair work
+    first = -(-np.maximum(s.start[:, None], s.start[None, :]) // k) * k
+    last = np.minimum(s.end[:, None], s.end[None, :])
+    for i, j in zip(*np.nonzero(np.triu(first <= last, 1))):
+        a, b = tracklets[i], tracklets[j]
+        frames = np.arange(first[i, j], last[i, j] + 1, k)
+        ba, bb = a.boxes[frames - a.start], b.boxes[frames - b.start]
+        ca, cb = ba[:, :2] + ba[:, 2:] / 2, bb[:, :2] + bb[:, 2:] / 2
+        d = np.linalg.norm(ca - cb, axis=1) / np.maximum(ba[:, 3], bb[:, 3])
+        if (d <= cfg.pair_gate).any():
+            yield a, b, frames.tolist()
