@@ -9,11 +9,13 @@ constraint is relaxed (``#program relax``) to name the starts and ends nothing c
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import clingo
+import clingo.ast
 
 from vxp.errors import VxpError
 from vxp.settings import Settings
@@ -110,27 +112,22 @@ violated(Trk,S) :- needs(Trk,S), not 1 { happens(E) : explains(E,S,Trk) } 1.
 """
 
 
-def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = None,
-          config: SolverConfig | None = None, clingo_args: list[str] | None = None) -> SolveResult:
-    """Ground and solve; enumerate optimal models up to ``config.max_models``."""
-    cfg = config or SolverConfig()
+def _args(cfg: SolverConfig, constants, clingo_args) -> tuple[SolverConfig, list[str]]:
+    """clingo's command line for vxp's search; the user's clingo options win over vxp's."""
     user = list(clingo_args or [])
     given = {a.split("=", 1)[0] for a in user if a.startswith("--")}
-    for a in user:  # the user's clingo options win over vxp's defaults
+    for a in user:
         if a.startswith("--opt-strategy="):
             cfg = SolverConfig(**{**cfg.__dict__, "opt_strategy": a.split("=", 1)[1]})
     args = [a for a in ("--opt-mode=optN", f"--parallel-mode={cfg.threads}",
                         f"--opt-strategy={cfg.opt_strategy}") if a.split("=", 1)[0] not in given]
     if not any(a.lstrip("-").isdigit() or a.startswith(("-n", "--models")) for a in user):
         args.append("0")
-    args += _const_args(constants) + user
-    log = _Log()
-    t0 = time.perf_counter()
-    ctl = _control(args, log)
-    _load(ctl, modules, facts, log)
-    _ground(ctl, [("base", [])], log)
-    t_ground = time.perf_counter() - t0
+    return cfg, args + _const_args(constants) + user
 
+
+def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) -> SolveResult:
+    """Optimise and enumerate on a grounded Control (time limit, cap, bb fallback)."""
     models: list[Model] = []
     seen_first: list[float] = []
     t_opt: list[float] = []
@@ -166,11 +163,13 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
                 handle.cancel()
         res = handle.get()
     if switched:  # hard instance for cores: branch-and-bound for the rest of the time
+        strategy = ctl.configuration.solver.opt_strategy
         ctl.configuration.solver.opt_strategy = "bb"
         with ctl.solve(on_model=on_model, async_=True) as handle:
             if not handle.wait(max(limit - (time.perf_counter() - t0), 0.1)):
                 handle.cancel()
             res = handle.get()
+        ctl.configuration.solver.opt_strategy = strategy
     t_total = time.perf_counter() - t0
     capped = bool(cfg.max_models) and len(models) >= cfg.max_models
     stats = ctl.statistics
@@ -185,17 +184,137 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
 
         warn(f"core-guided optimisation found no model in {first:.1f}s; switched to "
              "branch-and-bound" + ("" if proven else " (best model found is not proven optimal)"))
-    out = SolveResult(models=models, optimal_models=len(models) if proven else 0,
-                      proven_optimal=proven, capped=capped,
-                      satisfiable=bool(models) or not res.unsatisfiable, timing=timing,
-                      stats={"rules": int(stats["problem"]["lpStep"]["rules"]),
-                             "atoms": int(stats["problem"]["lpStep"]["atoms"]),
-                             "choices": int(stats["solving"]["solvers"]["choices"]),
-                             "conflicts": int(stats["solving"]["solvers"]["conflicts"])})
-    if res.unsatisfiable:
-        out.satisfiable = False
+    return SolveResult(models=models, optimal_models=len(models) if proven else 0,
+                       proven_optimal=proven, capped=capped,
+                       satisfiable=bool(models) or not res.unsatisfiable, timing=timing,
+                       stats={"rules": int(stats["problem"]["lpStep"]["rules"]),
+                              "atoms": int(stats["problem"]["lpStep"]["atoms"]),
+                              "choices": int(stats["solving"]["solvers"]["choices"]),
+                              "conflicts": int(stats["solving"]["solvers"]["conflicts"])})
+
+
+def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = None,
+          config: SolverConfig | None = None, clingo_args: list[str] | None = None) -> SolveResult:
+    """Ground and solve; enumerate optimal models up to ``config.max_models``."""
+    cfg, args = _args(config or SolverConfig(), constants, clingo_args)
+    log = _Log()
+    t0 = time.perf_counter()
+    ctl = _control(args, log)
+    _load(ctl, modules, facts, log)
+    _ground(ctl, [("base", [])], log)
+    out = _search(ctl, cfg, t0, time.perf_counter() - t0)
+    if not out.satisfiable:
         out.unexplained = diagnose(modules, facts, constants, clingo_args)
     return out
+
+
+class _Windowed(clingo.ast.Transformer):
+    """Gives every atom of an encoding the window number ``w`` as its first argument."""
+
+    def visit_SymbolicAtom(self, atom):
+        return clingo.ast.SymbolicAtom(self._term(atom.symbol))
+
+    def _term(self, sym):
+        T = clingo.ast.ASTType
+        if sym.ast_type == T.Function and sym.name:
+            return clingo.ast.Function(sym.location, sym.name, [_W(sym.location), *sym.arguments],
+                                       sym.external)
+        if sym.ast_type == T.Pool:  # p(a;b) is parsed as the pool p(a);p(b)
+            return clingo.ast.Pool(sym.location, [self._term(x) for x in sym.arguments])
+        if sym.ast_type == T.UnaryOperation:  # classical negation -p(X)
+            return clingo.ast.UnaryOperation(sym.location, sym.operator_type,
+                                             self._term(sym.argument))
+        raise VxpError(f"{sym.location.begin.filename}:{sym.location.begin.line}: atom {sym} "
+                       "cannot be given a window argument for multi-shot solving")
+
+
+def _W(loc):
+    return clingo.ast.Function(loc, "w", [], False)
+
+
+def _active(loc):
+    return clingo.ast.Literal(loc, clingo.ast.Sign.NoSign, clingo.ast.SymbolicAtom(
+        clingo.ast.Function(loc, "active", [_W(loc)], False)))
+
+
+_FACT_START = re.compile(r"(^|\. )([a-z_]\w*)(\(|\.)", re.M)
+
+
+class MultiShotSolver:
+    """Windowed abduction on one Control (multi-shot solving), the alternative to a fresh
+    Control per window that issue 7 asks to measure (``benchmarks/bench_commit.py``).
+
+    The encodings are parsed once into a part ``window(w)`` whose every atom carries the
+    window number, so the windows' atoms never clash; each window adds its facts (committed
+    decisions included) as a part of their own, grounds both for its number, and solves with
+    the external ``active(w)`` true; then ``active(w)`` is released, which switches the
+    window's choices, constraints and weak constraints off for good. vxp does not use it by
+    default: it was slower (see the benchmark and README).
+    """
+
+    def __init__(self, modules: list[Path], constants: dict[str, int] | None = None,
+                 config: SolverConfig | None = None, clingo_args: list[str] | None = None,
+                 extra: str = ""):
+        self.cfg, args = _args(config or SolverConfig(), constants, clingo_args)
+        self.modules, self.constants, self.clingo_args = modules, constants, clingo_args
+        self.log = _Log()
+        self.ctl = _control(args, self.log)
+        self.k = 0
+        tr = _Windowed()
+        with clingo.ast.ProgramBuilder(self.ctl) as b:
+            def add(st):
+                T, loc = clingo.ast.ASTType, st.location
+                if st.ast_type == T.Program:
+                    st = clingo.ast.Program(loc, "window", [clingo.ast.Id(loc, "w")])
+                elif st.ast_type == T.Rule:
+                    st = tr(st)
+                    if st.head.ast_type != T.Literal or st.head.atom.ast_type == T.BooleanConstant:
+                        st.body = [*st.body, _active(loc)]  # choices and constraints
+                elif st.ast_type == T.Minimize:
+                    st = tr(st)
+                    st.terms = [*st.terms, _W(loc)]
+                    st.body = [*st.body, _active(loc)]
+                elif st.ast_type == T.ShowSignature:
+                    if not st.name:
+                        b.add(st)
+                        return
+                    # #show p/n. becomes #show p(X1..Xn) : p(w,X1..Xn), active(w).
+                    xs = [clingo.ast.Variable(loc, f"X{i}") for i in range(st.arity)]
+                    atom = clingo.ast.Literal(loc, clingo.ast.Sign.NoSign, clingo.ast.SymbolicAtom(
+                        clingo.ast.Function(loc, st.name, [_W(loc), *xs], False)))
+                    st = clingo.ast.ShowTerm(loc, clingo.ast.Function(loc, st.name, xs, False),
+                                             [atom, _active(loc)])
+                elif st.ast_type == T.ShowTerm:
+                    st = tr(st)
+                    st.body = [*st.body, _active(loc)]
+                elif st.ast_type == T.Defined:
+                    st = clingo.ast.Defined(loc, st.name, st.arity + 1, st.positive)
+                b.add(st)
+
+            clingo.ast.parse_files([str(m) for m in modules], add)
+            clingo.ast.parse_string("#program window(w). #external active(w). #show.\n" + extra, add)
+
+    def solve(self, facts: str) -> SolveResult:
+        """One window: its facts (vxp's own fact text, one or more facts a line), grounded and
+        solved on the Control."""
+        self.k += 1
+        k = self.k
+        t0 = time.perf_counter()
+        part = f"data{k}"
+        text = _FACT_START.sub(lambda m: f"{m[1]}{m[2]}({k}{',' if m[3] == '(' else ')'}"
+                               + ("" if m[3] == "(" else "."), facts)
+        try:
+            self.ctl.add(part, [], text)
+        except RuntimeError:
+            raise VxpError("bad facts for multi-shot solving (clingo)") from None
+        _ground(self.ctl, [("window", [clingo.Number(k)]), (part, [])], self.log)
+        active = clingo.Function("active", [clingo.Number(k)])
+        self.ctl.assign_external(active, True)
+        out = _search(self.ctl, self.cfg, t0, time.perf_counter() - t0)
+        self.ctl.release_external(active)
+        if not out.satisfiable:
+            out.unexplained = diagnose(self.modules, facts, self.constants, self.clingo_args)
+        return out
 
 
 def require_model(res: SolveResult, time_limit: float, where: str = "") -> Model:

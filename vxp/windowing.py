@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import clingo
 import numpy as np
 
-from vxp.abduction import SolverConfig, SolveResult, require_model, solve
+from vxp.abduction import MultiShotSolver, SolverConfig, SolveResult, require_model, solve
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
@@ -45,6 +45,11 @@ class WindowConfig(Settings):
 
     length: int = 300
     overlap: int = 100
+    #: how decisions reach the next window: "facts" in a fresh Control per window, or
+    #: "multishot", one Control for all windows (measured slower: benchmarks/bench_commit.py)
+    commit: str = "facts"
+
+    CHOICES = {"commit": ("facts", "multishot")}
 
 
 
@@ -102,8 +107,11 @@ class Committer:
 
     def __init__(self, info: SeqInfo, modules, constants: dict, fcfg: FactConfig,
                  scfg: SolverConfig, conf_rank=None, class_names=None, clingo_args=None,
-                 prior: list[tuple[int, int]] | None = None, first: int = 1):
+                 prior: list[tuple[int, int]] | None = None, first: int = 1,
+                 commit: str = "facts"):
         self.info, self.modules, self.constants = info, modules, constants
+        self.shots = (MultiShotSolver(modules, constants, scfg, clingo_args, extra=TRACE)
+                      if commit == "multishot" else None)
         self.fcfg, self.scfg, self.conf_rank, self.class_names = fcfg, scfg, conf_rank, class_names
         self.clingo_args, self.prior, self.first = clingo_args, prior, first
         self.committed: list[Hypothesis] = []
@@ -126,8 +134,9 @@ class Committer:
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
                            window=(a, horizon), extra=_committed_facts(self.committed, ids),
                            prior=self.prior)
-        res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
-                                 self.clingo_args)
+        res: SolveResult = (self.shots.solve(facts.text) if self.shots else
+                             solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
+                                   self.clingo_args))
         best = require_model(res, self.scfg.time_limit, f" for frames {a}-{b}")
         hyps: dict[str, Hypothesis] = {}
         shown = []
@@ -195,7 +204,8 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
 
         warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap "
              f"{fcfg.max_gap}): links across window ends may be missed")
-    c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior, first)
+    c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior,
+                  first, wcfg.commit)
     t0 = time.perf_counter()
     for k, (a, b) in enumerate(spans):
         nxt = spans[k + 1][0] if k + 1 < len(spans) else last + 1

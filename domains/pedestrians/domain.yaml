@@ -64,3 +64,4 @@ solver:
 window:
   length: 300
   overlap: 150
+  commit: facts   # or multishot: one clingo Control for all windows (slower, see README)
