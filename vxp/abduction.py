@@ -344,7 +344,7 @@ def diagnose(modules: list[Path], facts: str, constants: dict[str, int] | None,
     found: list[tuple[int, str]] = []
 
     def on_model(m):
-        found[:] = [(s.arguments[0].number, s.arguments[1].name) for s in m.symbols(shown=True)
+        found[:] = [(s.arguments[0].number, str(s.arguments[1])) for s in m.symbols(shown=True)
                     if s.name == "violated" and len(s.arguments) == 2]
 
     with ctl.solve(on_model=on_model, async_=True) as h:

@@ -128,6 +128,23 @@ def _meet(a: np.ndarray, b: np.ndarray) -> bool:
     return (a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3])
 
 
+def _cover(hidden: np.ndarray, occluder: np.ndarray) -> int:
+    """Largest share (per cent) of the hidden boxes (n,4 ltwh) the occluder's (n,4) cover."""
+    w = np.minimum(hidden[:, 0] + hidden[:, 2], occluder[:, 0] + occluder[:, 2]) - np.maximum(
+        hidden[:, 0], occluder[:, 0])
+    h = np.minimum(hidden[:, 1] + hidden[:, 3], occluder[:, 1] + occluder[:, 3]) - np.maximum(
+        hidden[:, 1], occluder[:, 1])
+    share = np.clip(w, 0, None) * np.clip(h, 0, None) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
+    return int(round(100 * float(share.max()))) if len(share) else 0
+
+
+def inner_gaps(t: Tracklet) -> list[tuple[int, int]]:
+    """(last detected frame, next detected frame) around each gap the tracker bridged in t."""
+    obs = np.flatnonzero(t.observed)
+    at = np.flatnonzero(np.diff(obs) > 1)
+    return [(int(t.frames[obs[k]]), int(t.frames[obs[k + 1]])) for k in at]
+
+
 @dataclass
 class Facts:
     """The generated program text and what Python needs to read the answer back."""
@@ -186,7 +203,24 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
     n_occ = 0
-    # occluders: tracks that span the gap and meet both ends of it
+    # gaps the tracker bridged inside a track, and the tracks that may hide it there
+    for i, t in enumerate(tracklets):
+        for t1, t2 in inner_gaps(t):
+            out.append(f"inner_gap({t.id},{t1},{t2}).")
+            boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
+            boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
+            hidden = t.boxes[t1 - t.start + 1:t2 - t.start]
+            for k in np.flatnonzero((s.start <= t1) & (s.end >= t2)):
+                c = tracklets[k]
+                if k == i or not (_meet(t.boxes[t1 - t.start], _box_at(c, t1))
+                                  and _meet(t.boxes[t2 - t.start], _box_at(c, t2))):
+                    continue
+                p = _cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])
+                out.append(f"gap_occluder({t.id},{t1},{c.id},{p}).")
+                boxes.add((c.id, t1, *_ibox(_box_at(c, t1))))
+                boxes.add((c.id, t2, *_ibox(_box_at(c, t2))))
+                n_occ += 1
+    # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
         out.append(f"link_candidate({a.id},{b.id}).")
@@ -199,6 +233,11 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             c1, c2 = _box_at(c, t1), _box_at(c, t2)
             if _meet(a.boxes[-1], c1) and _meet(b.boxes[0], c2):
                 out.append(f"occluder_candidate({a.id},{b.id},{c.id}).")
+                # the hidden box, interpolated over the gap
+                w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
+                hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]
+                out.append(f"occluder_cover({a.id},{b.id},{c.id},"
+                           f"{_cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])}).")
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((c.id, t2, *_ibox(c2)))
                 n_occ += 1

@@ -116,6 +116,35 @@ class OccluderCandidate(Predicate):
         name = "occluder_candidate"
 
 
+class OccluderCover(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "occluder_cover"
+
+
+class InnerGap(Predicate):
+    trk = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "inner_gap"
+
+
+class GapOccluder(Predicate):
+    trk = IntegerField
+    t1 = IntegerField
+    trk3 = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "gap_occluder"
+
+
 class CoVisible(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -171,7 +200,8 @@ class Window(Predicate):
 
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
-          LinkCandidate, TrackerLink, OccluderCandidate, CoVisible, Sample, SampleStep, FrameSize, Video)
+          LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
+          CoVisible, Sample, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
 

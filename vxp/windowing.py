@@ -85,7 +85,10 @@ def windows(first: int, last: int, cfg: WindowConfig) -> list[tuple[int, int]]:
 
 
 def _side_time(tr: dict[int, Tracklet], side: str, trk: int) -> int:
+    """The frame of a start, an end, or an inner gap (``gap(T1)``) of a track."""
     t = tr[trk]
+    if side.startswith("gap("):
+        return int(side[4:-1])
     return t.start if side == "start" else t.end
 
 
@@ -145,7 +148,7 @@ class Committer:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0]))
             elif s.name == "explains" and len(s.arguments) == 3:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).explains.append(
-                    (s.arguments[1].name, s.arguments[2].number))
+                    (str(s.arguments[1]), s.arguments[2].number))
             elif s.name == "links" and len(s.arguments) == 3:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).links.append(
                     (s.arguments[1].number, s.arguments[2].number))

@@ -22,6 +22,7 @@ modules:
   - costs/noise
   - costs/tracker_prior
 constants:
+  occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
   border_margin: 20
   cost_enters: 10
   cost_exits: 10

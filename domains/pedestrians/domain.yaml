@@ -20,6 +20,7 @@ modules:
   - costs/noise
   - costs/tracker_prior
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV)
+  occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
   border_margin: 20
   cost_enters: 10
   cost_exits: 0

@@ -6,6 +6,8 @@
 %   links(E,Trk1,Trk2).         (optional) E makes Trk2 the continuation of Trk1
 %   kind(E,K).                  (optional) E is of event type K, charged weight(K,W)
 %   cost(E,Component,W).        (optional) E costs W (integer) when it happens
+%   tie_break(E).               (optional) E's costs count below all others (priority 0)
+% Side is start, end, or gap(T1) for a gap the tracker bridged inside Trk (inner_gap/3).
 % The core chooses which candidates happen, such that every start and end that needs it has
 % exactly one explanation and no start or end has two.
 
@@ -50,7 +52,16 @@ Set only when vxp diagnoses an unsatisfiable program (persistence becomes a pref
 *%
 #defined relaxed/0.
 % No start or end is explained twice (so a track has at most one predecessor and successor).
-:- track(Trk), side(S), 2 { happens(E) : explains(E,S,Trk) }.
+:- explains(_,S,Trk), 2 { happens(E) : explains(E,S,Trk) }.
+
+%*! tie_break(E)
+(optional) E's costs only rank it against the other explanations of the same observation,
+which is explained whatever the rest of the explanation is (e.g. the cause of a gap the
+tracker bridged): they count at priority 0, below all other costs (priority 1), so that they
+never tip decisions such as noise or links.
+*%
+#defined tie_break/1.
 
 % Preference: the explanation with the least total cost.
-:~ happens(E), cost(E,C,W). [W@1,E,C]
+:~ happens(E), cost(E,C,W), not tie_break(E). [W@1,E,C]
+:~ happens(E), cost(E,C,W), tie_break(E). [W@0,E,C]

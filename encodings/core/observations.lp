@@ -41,6 +41,17 @@ is explained); always a link_candidate too.
 %*! occluder_candidate(Trk1,Trk2,Trk3)
 Trk3 spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at the gap's ends.
 *%
+%*! occluder_cover(Trk1,Trk2,Trk3,P)
+At some frame of the gap of link_candidate(Trk1,Trk2), the box of Trk3 covers P per cent of
+the hidden object's box (interpolated between the end of Trk1 and the start of Trk2).
+*%
+%*! inner_gap(Trk,T1,T2)
+The tracker bridged a gap of Trk: detected at T1 and T2, only predicted strictly between.
+*%
+%*! gap_occluder(Trk,T1,Trk3,P)
+Trk3 spans the inner gap of Trk that starts at T1, its box meets Trk's at both ends of the
+gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
+*%
 %*! co_visible(Trk1,Trk2)
 Trk1 < Trk2 are visible at once and come close at some sampled frame (emitted only when the
 domain asks for co-visibility, for complex events and part-whole beliefs).
@@ -71,6 +82,9 @@ The video runs from frame T0 to frame T1.
 #defined height/3.
 #defined link_candidate/2.
 #defined occluder_candidate/3.
+#defined occluder_cover/4.
+#defined inner_gap/3.
+#defined gap_occluder/4.
 #defined tracker_link/2.
 #defined co_visible/2.
 #defined sample/2.
@@ -78,8 +92,6 @@ The video runs from frame T0 to frame T1.
 #defined frame_size/2.
 #defined video/2.
 #defined frame_rate/1.
-
-side(start;end).
 
 %*! window(A,B)
 The frames whose track starts and ends this solve decides (the whole video, or one window of
@@ -95,10 +107,12 @@ windowed :- window(_,_).
 
 %*! needs(Trk,Side)
 The start or end (Side) of Trk must be explained: starts after the first frame and ends before
-the last frame of the video (object persistence), within the window being decided.
+the last frame of the video (object persistence), within the window being decided. So must
+each gap the tracker bridged inside Trk (Side = gap(T1), the gap's first frame T1).
 *%
 needs(Trk,start) :- track_start(Trk,T), video(T0,_), T > T0, decided(A,B), A <= T, T <= B.
 needs(Trk,end)   :- track_end(Trk,T),   video(_,T1), T < T1, decided(A,B), A <= T, T <= B.
+needs(Trk,gap(T)) :- inner_gap(Trk,T,_), decided(A,B), A <= T, T <= B.
 
 %*! at(Trk,T)
 Region term: the box of Trk at frame T (see space/).

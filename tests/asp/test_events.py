@@ -114,3 +114,43 @@ def test_eleven_track_scene_is_explained_as_built(fx):
     assert {a for m in models for a in m if a.startswith(("enters(left,10", "enters(top,10",
             "exits(right,11", "exits(bottom,11"))} == {
         "enters(left,10,120)", "enters(top,10,120)", "exits(right,11,70)", "exits(bottom,11,70)"}
+
+
+# Track 1 (frames 1..100) was not detected in frames 41..49 (the tracker bridged the gap);
+# track 3 stands where track 1 was at both ends of the gap.
+INNER = SCENE + (
+    track_facts(1, 1, 100, (100, 200, 140, 300), (600, 200, 620, 300), n=91)
+    + "inner_gap(1,40,50). box(1,40,300,200,340,300). box(1,50,350,200,390,300).\n"
+    + track_facts(3, 1, 100, (330, 190, 380, 310), (330, 190, 380, 310))
+    + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n")
+
+
+def test_gap_inside_a_track_is_explained_by_occlusion_when_the_occluder_covers_it():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(INNER + "gap_occluder(1,40,3,80).\n", contains=["occludes(1,1,3,40,50)"],
+                      excludes=["missing_det(1,1,40,50)", "same_object(1,1)"], count=1)
+
+
+def test_gap_inside_a_track_is_a_missed_detection_when_the_occluder_covers_too_little():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(INNER + "gap_occluder(1,40,3,30).\n", contains=["missing_det(1,1,40,50)"],
+                      excludes=["occludes(1,1,3,40,50)"], count=1)
+    fx.assert_optimal(INNER, contains=["missing_det(1,1,40,50)"], count=1)
+
+
+def test_gap_inside_a_track_costs_never_tip_noise(fx):
+    # a short, unsure track is noise with or without a gap the tracker bridged inside it: the
+    # gap's cause is ranked below every other cost (tie_break/1)
+    facts = SCENE + track_facts(1, 40, 46, (300, 200, 340, 300), (302, 200, 342, 300), n=5, conf=300)
+    gap = "inner_gap(1,41,44). box(1,41,300,200,340,300). box(1,44,301,200,341,300).\n"
+    fx.assert_optimal(facts + gap, contains=["noise(1)"], excludes=["missing_det(1,1,41,44)"])
+    long = SCENE + track_facts(1, 10, 90, (300, 200, 340, 300), (302, 200, 342, 300), n=78, conf=900)
+    fx.assert_optimal(long + gap.replace("41", "50").replace("44", "54"),
+                      contains=["missing_det(1,1,50,54)", "appears(1,10)"], excludes=["noise(1)"])
+
+
+def test_link_occlusion_needs_the_occluder_to_cover_enough_when_asked():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(OCCLUSION + "occluder_cover(1,2,3,90).\n", contains=["occludes(1,2,3,40,50)"])
+    fx.assert_optimal(OCCLUSION + "occluder_cover(1,2,3,20).\n", contains=["missing_det(1,2,40,50)"],
+                      excludes=["occludes(1,2,3,40,50)"])
