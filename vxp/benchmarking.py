@@ -202,6 +202,10 @@ def bar_chart(report: dict, path: Path) -> Path:
 
 #: frames by which a predicted event's start and end may differ from the true ones
 EVENT_TOLERANCE = 5
+#: durative events (intervals of behaviour, not instants or gaps) match when their frame
+#: intervals overlap by this temporal IoU instead: a tolerance of a few frames at both ends of
+#: a 200-frame walk would judge its ends, not the event
+DURATIVE = {"moving_together": 0.5}
 
 
 def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
@@ -269,6 +273,13 @@ def _match(pred: list[dict], true: list[dict], tol: int) -> int:
                 continue
             if p["frames"] is None or t.get("frames") is None:
                 d = 0
+            elif p["type"] in DURATIVE:
+                (a1, b1), (a2, b2) = p["frames"], t["frames"]
+                inter = min(b1, b2) - max(a1, a2) + 1
+                iou = max(inter, 0) / (max(b1, b2) - min(a1, a2) + 1)
+                if iou < DURATIVE[p["type"]]:
+                    continue
+                d = 1 - iou
             else:
                 d = max(abs(p["frames"][0] - t["frames"][0]), abs(p["frames"][1] - t["frames"][1]))
                 if d > tol:

@@ -252,10 +252,28 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 for f in frames:
                     out.append("sample(%d,%d)." % (t.id, f))
                     boxes.add((t.id, int(f), *_ibox(t.boxes[f - t.start])))
+                    v = _sample_velocity(t, f, k)
+                    if v is not None:
+                        out.append("sample_velocity(%d,%d,%d,%d)." % (
+                            t.id, f, int(round(fps * v[0])), int(round(fps * v[1]))))
     out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
     if extra:
         out.append(extra)
     return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ, n_pairs)
+
+
+def _sample_velocity(t: Tracklet, f: int, k: int) -> np.ndarray | None:
+    """Velocity (px/frame) of t's box centre at frame f, fitted over its observed frames in
+    [f-2k, f+2k]: a least-squares fit, since two jittered boxes k frames apart give a velocity
+    too noisy to compare (measured on simulated scenes with 3 % box jitter)."""
+    lo, hi = max(f - 2 * k, t.start) - t.start, min(f + 2 * k, t.end) - t.start
+    idx = np.arange(lo, hi + 1)
+    idx = idx[t.observed[idx]]
+    if len(idx) < 3:
+        return None
+    c = t.boxes[idx, :2] + t.boxes[idx, 2:] / 2
+    v = _fit_velocity(t.frames[idx].astype(float), c)
+    return v if np.isfinite(v).all() else None
 
 
 def co_visible_pairs(tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig):

@@ -145,6 +145,16 @@ class GapOccluder(Predicate):
         name = "gap_occluder"
 
 
+class SampleVelocity(Predicate):
+    trk = IntegerField
+    t = IntegerField
+    vx = IntegerField
+    vy = IntegerField
+
+    class Meta:
+        name = "sample_velocity"
+
+
 class CoVisible(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -201,7 +211,7 @@ class Window(Predicate):
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
-          CoVisible, Sample, SampleStep, FrameSize, Video)
+          CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
 

@@ -4,29 +4,32 @@
 #const together_min_samples = 3.  % at least this many consecutive sampled frames
 #const together_speed = 35.       % velocities differ by at most this % of box height per second
 #const together_min_speed = 15.   % and both move at least this % of box height per second
+#const together_bridge = 3.       % sampled frames in a row that may fail inside an interval
 
 orient_query(at(A,T),at(B,T)) :- co_visible(A,B), sample(A,T), sample(B,T).
 
-%*! centre2(Trk,T,X,Y)
-Twice the centre of the box of Trk at sampled frame T (integers, no rounding).
-*%
-centre2(Trk,T,X1+X2,Y1+Y2) :- sample(Trk,T), box(Trk,T,X1,Y1,X2,Y2).
-
 %*! step_velocity(Trk,T,VX,VY,H)
-Velocity of Trk from sampled frame T-K to T, in pixels per second, and its box height at T.
+Velocity of Trk at sampled frame T (sample_velocity/4, px per second) and its box height at T.
 *%
-step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample(Trk,T), sample(Trk,T-K), sample_step(K), frame_rate(F),
-    centre2(Trk,T,X,Y), centre2(Trk,T-K,XP,YP), box(Trk,T,_,Y1,_,Y2),
-    VX = F*(X-XP)/(2*K), VY = F*(Y-YP)/(2*K).
+step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample_velocity(Trk,T,VX,VY), box(Trk,T,_,Y1,_,Y2).
+#defined sample_velocity/4.
 
-%*! together_at(A,B,T)
+%*! together_seen(A,B,T)
 At sampled frame T (and the one before) tracks A and B are near each other and move alike.
 *%
-together_at(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
+together_seen(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
     near(at(A,T-K),at(B,T-K)),
     step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
     100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
     100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
+
+%*! together_at(A,B,T)
+A and B move together at sampled frame T: seen so, or inside a break of at most
+together_bridge sampled frames between two such frames (box jitter spoils single samples).
+*%
+together_at(A,B,T) :- together_seen(A,B,T).
+together_at(A,B,T) :- together_seen(A,B,T1), together_seen(A,B,T2), sample_step(K),
+    T1 < T2, T2 - T1 <= (together_bridge+1)*K, sample(A,T), sample(B,T), T1 < T, T < T2.
 
 together_start(A,B,T) :- together_at(A,B,T), sample_step(K), not together_at(A,B,T-K).
 together_end(A,B,T)   :- together_at(A,B,T), sample_step(K), not together_at(A,B,T+K).

@@ -59,6 +59,10 @@ domain asks for co-visibility, for complex events and part-whole beliefs).
 %*! sample(Trk,T)
 Frame T is a sampled frame of Trk within a co-visible pair; box(Trk,T,...) holds its box.
 *%
+%*! sample_velocity(Trk,T,VX,VY)
+Velocity of Trk's box centre at sampled frame T, pixels per second, fitted over its observed
+frames within two sample steps either side.
+*%
 %*! sample_step(K)
 Sampled frames are the multiples of K.
 *%
@@ -88,6 +92,7 @@ The video runs from frame T0 to frame T1.
 #defined tracker_link/2.
 #defined co_visible/2.
 #defined sample/2.
+#defined sample_velocity/4.
 #defined sample_step/1.
 #defined frame_size/2.
 #defined video/2.

@@ -40,7 +40,8 @@ def together(dx_b, vb):
     for t in range(5, 201, 5):
         xa, xb = 100 + (t - 1) * 4, 100 + dx_b + (t - 1) * vb
         lines.append(f"sample(1,{t}). box(1,{t},{xa},300,{xa + 80},500). "
-                     f"sample(2,{t}). box(2,{t},{xb},300,{xb + 80},500).\n")
+                     f"sample(2,{t}). box(2,{t},{xb},300,{xb + 80},500). "
+                     f"sample_velocity(1,{t},{4 * 25},0). sample_velocity(2,{t},{vb * 25},0).\n")
     return "".join(lines)
 
 

@@ -103,6 +103,17 @@ def test_event_matching_by_type_objects_and_frames():
     assert _match(two, true, 5) == 1
 
 
+def test_durative_events_match_by_temporal_overlap():
+    true = [{"type": "moving_together", "objects": [1, 2], "frames": [1, 200]}]
+
+    def walk(a, b):
+        return [{"type": "moving_together", "objects": [1, 2], "frames": [a, b]}]
+
+    assert _match(walk(20, 180), true, 5) == 1  # ends 20 frames off, IoU 0.8
+    assert _match(walk(1, 90), true, 5) == 0  # IoU 0.45
+    assert _match(walk(150, 400), true, 5) == 0
+
+
 def test_score_events_on_a_hand_made_explanation(tmp_path):
     sim = tmp_path / "s"
     (sim / "gt").mkdir(parents=True)
