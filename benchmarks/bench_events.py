@@ -24,16 +24,16 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind"
          "belongs_to")
 
 
-def one(tmp: Path, cfg: SimConfig) -> dict:
-    p = write_scene(simulate(cfg), cfg, tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}")
+def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "") -> dict:
+    p = write_scene(simulate(cfg), cfg, tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}")
     seq = read_sequence(p)
     domain = get_domain(cfg.domain)
-    run = solve_sequence(seq, domain)
+    run = solve_sequence(seq, domain, tracker_overrides=tracker)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
     _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
     ev = score_events(p, e)
-    return {"domain": cfg.domain, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
+    return {"domain": cfg.domain + label, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
             "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
             "events": ev, "seconds": run.timing["total"]}
 
@@ -49,6 +49,12 @@ def main() -> None:
         print(k, rows[-1]["MOTA"], file=sys.stderr)
     rows.append(one(tmp, SimConfig(domain="movies", seed=13, frames=600, objects=10)))
     rows.append(one(tmp, SimConfig(domain="faces", seed=14, frames=300, objects=8)))
+    # what the confidence threshold costs: the default scene of seeds 11, 21, 31 with the
+    # domain's abduction tracker (rank 0.5) and with every detection given to abduction
+    for seed in (11, 21, 31):
+        for mc in (0.5, 0.0):
+            rows.append(one(tmp, SimConfig(seed=seed, frames=600, objects=20), {"min_conf": mc},
+                            f" (seed {seed}, abduction min_conf {mc})"))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"

@@ -206,6 +206,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
+            if not window[0] <= t1 <= window[1]:
+                continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
