@@ -9,8 +9,10 @@ Procedure (rerunnable, seeded):
 Each evaluation runs the pipeline as deployed (windowed abduction) on the five sequences, with
 a 3 s limit per window: a point not solved to proven optimality in time loses, so the chosen
 constants also keep the solver fast.
-Objective: MOTA + IDF1 of the five sequences combined (TrackEval). For each held-out sequence
-the best point on the other four is reported with its held-out scores.
+Objective: MOTA + IDF1 of the five sequences combined (TrackEval), minus REGRESSION_PENALTY
+per point by which a sequence's MOTA or IDF1 falls below tracking alone (`vxp track`, the
+domain's tracker). For each held-out sequence the best point on the other four is reported
+with its held-out scores.
 
     python benchmarks/tune_abduction.py [N] [DET]   # writes benchmarks/results/tune_abduction*.json
 """
@@ -25,7 +27,7 @@ import time
 
 from common import MOT15, RESULTS, SEQS, need
 
-from vxp.api import solve_sequence
+from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
@@ -49,6 +51,7 @@ SPACE = {  # constant: (low, high, step)
     "keep_conf": (0, 1000, 100),
     "keep_per_frame": (0, 20, 2),
     "border_margin": (5, 60, 5),
+    "cost_unsure_alone": (0, 300, 20),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],
@@ -56,7 +59,12 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "abduction_tracker.min_conf": [0.2, 0.3, 0.4, 0.5],
     "abduction_tracker.max_lost": [15, 30, 60],
     "facts.split_gaps": [0, 1, 5],
+    "abduction_tracker.leftovers": [False, True],
+    "abduction_tracker.low_lost": [0, 5, 15],
 }
+#: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
+#: (issue 6 asks abduction to help on every sequence, not only on the sum)
+REGRESSION_PENALTY = 2.0
 
 
 def ordered(c: dict) -> dict:
@@ -96,13 +104,19 @@ def main() -> None:
         evaluated.append((dict(consts), fkey, raws))
         return objective(raws)
 
+    alone = {}
+    for s, q in seqs.items():
+        alone[s] = combine({s: evaluate_raw(s, q.gt, track_only(q, tracker_config(base)), q.info.length)})
+
     def objective(raws: dict) -> float:
         c = combine(raws)
-        return c["MOTA"] + c["IDF1"]
+        worse = sum(max(0.0, alone[s][m] - combine({s: r})[m]) for s, r in raws.items()
+                    for m in ("MOTA", "IDF1"))
+        return c["MOTA"] + c["IDF1"] - REGRESSION_PENALTY * worse
 
     t0 = time.time()
     start = ordered({k: base.constants[k] for k in SPACE})
-    fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[-1]) for k, v in FACTS.items())
+    fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[0]) for k, v in FACTS.items())
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
         c = ordered({k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()})
@@ -141,7 +155,8 @@ def main() -> None:
         folds[held] = {"constants": c, "facts": dict(zip(FACTS, f)),
                        "held_out": combine({held: raws[held]}).values}
     c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
-    out = {"det": det, "objective": "MOTA + IDF1, combined", "evaluations": len(evaluated),
+    out = {"det": det, "objective": f"MOTA + IDF1, combined, - {REGRESSION_PENALTY} x per-sequence "
+                                    "points below tracking alone", "evaluations": len(evaluated),
            "seconds": elapsed, "best": {"constants": c, "facts": dict(zip(FACTS, f)),
                                         "combined": combine(raws).values,
                                         "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},

@@ -95,7 +95,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
                                      fcfg.split_gaps)
-    ranks = rank_confidence(seq.dets.conf)
+    ranks = rank_confidence(seq.dets.conf, seq.dets.cls)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
     wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
@@ -195,7 +195,7 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
                                      fcfg.split_gaps)
-    facts = make_facts(tracklets, seq.info, fcfg, rank_confidence(seq.dets.conf),
+    facts = make_facts(tracklets, seq.info, fcfg, rank_confidence(seq.dets.conf, seq.dets.cls),
                        domain.class_ids, prior=prior)
     return tracklets, facts
 

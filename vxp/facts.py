@@ -187,6 +187,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         out.append(f"track({tid}). track_class({tid},{class_names.get(t.cls, 'c' + str(t.cls))}). "
                    f"track_start({tid},{t.start}). track_end({tid},{t.end}). "
                    f"track_len({tid},{n_obs}). track_conf({tid},{c}).")
+        if t.unsure:
+            out.append(f"track_unsure({tid}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
@@ -212,7 +214,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
             hidden = t.boxes[t1 - t.start + 1:t2 - t.start]
-            for k in np.flatnonzero((s.start <= t1) & (s.end >= t2)):
+            # occluders are of the hidden track's class: a person's own box covers its face
+            for k in np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == t.cls)):
                 c = tracklets[k]
                 if k == i or not (_meet(t.boxes[t1 - t.start], _box_at(c, t1))
                                   and _meet(t.boxes[t2 - t.start], _box_at(c, t2))):
@@ -227,7 +230,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         a, b = tracklets[i], tracklets[j]
         out.append(f"link_candidate({a.id},{b.id}).")
         t1, t2 = a.end, b.start
-        span = np.flatnonzero((s.start <= t1) & (s.end >= t2))
+        span = np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == a.cls))
         for k in span:
             if k == i or k == j:
                 continue

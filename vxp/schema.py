@@ -116,6 +116,13 @@ class OccluderCandidate(Predicate):
         name = "occluder_candidate"
 
 
+class TrackUnsure(Predicate):
+    trk = IntegerField
+
+    class Meta:
+        name = "track_unsure"
+
+
 class OccluderCover(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -209,7 +216,7 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, Box, Velocity, Height,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackUnsure, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 

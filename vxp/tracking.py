@@ -54,6 +54,12 @@ class TrackerConfig(Settings):
     std_pos: float = 0.05  #: measurement noise, fraction of box height
     std_vel: float = 0.00625  #: process noise on velocity, fraction of box height
     keep_tentative: bool = False  #: also return tracks that were never confirmed
+    #: then track the detections the tracks left unused (below the thresholds, or unmatched)
+    #: once more among themselves, and return those tracklets marked ``unsure``: abduction
+    #: judges them (noise, or fragments of real objects) without their competing with the
+    #: confident detections for the tracks
+    leftovers: bool = False
+    low_lost: int = 0  #: uncertain detections also continue tracks lost up to this many frames
     write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
 
 
@@ -70,6 +76,7 @@ class Tracklet:
     det_index: np.ndarray  # int64 (n,), row in the input Boxes, -1 where predicted
     cls: int = 1
     confirmed: bool = True
+    unsure: bool = False  #: made of leftover detections only (``TrackerConfig.leftovers``)
 
     @property
     def start(self) -> int:
@@ -97,12 +104,20 @@ def tracklets_to_boxes(tracklets: list[Tracklet], observed_only: bool = False) -
                  np.full(len(frame), -1, np.int64))
 
 
-def rank_confidence(conf: np.ndarray) -> np.ndarray:
-    """Each confidence's rank in its sequence, in (0, 1]: a scale-free confidence.
+def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
+    """Each confidence's rank in its sequence (within its class, if ``cls`` is given), in
+    (0, 1]: a scale-free confidence.
 
     ACF scores are unbounded, Faster R-CNN's lie in 0..1; thresholds on ranks mean the same
-    for both.
+    for both. Classes are ranked apart because their detectors' scales differ too (the faces
+    domain's HOG people and Haar faces).
     """
+    if cls is not None and len(conf):
+        out = np.empty(len(conf))
+        for c in np.unique(cls):
+            m = cls == c
+            out[m] = rank_confidence(conf[m])
+        return out
     if len(conf) == 0:
         return conf.astype(np.float64)
     order = np.argsort(conf, kind="stable")
@@ -226,7 +241,7 @@ class Tracker:
 
     def scores(self, dets: Boxes) -> np.ndarray:
         """The confidences the thresholds apply to (raw, or ranks in the sequence)."""
-        return rank_confidence(dets.conf) if self.cfg.confidence == "rank" else dets.conf
+        return rank_confidence(dets.conf, dets.cls) if self.cfg.confidence == "rank" else dets.conf
 
     def run(self, dets: Boxes, classes: list[int] | None = None) -> list[Tracklet]:
         """Track every class (or those in ``classes``) separately; tracklets ordered by id."""
@@ -239,6 +254,16 @@ class Tracker:
             idx = np.flatnonzero(dets.cls == c)
             tl, next_id = self._run_class(dets, idx, score, int(c), next_id)
             out.extend(tl)
+            if self.cfg.leftovers:
+                used = np.concatenate([t.det_index for t in tl] + [np.zeros(0, np.int64)])
+                rest = _not_duplicates(dets, np.setdiff1d(idx, used[used >= 0]), used[used >= 0])
+                again = Tracker(TrackerConfig(**{**self.cfg.__dict__, "min_conf": 0.0,
+                                                 "low_conf": None, "keep_tentative": True,
+                                                 "leftovers": False}))
+                tl, next_id = again._run_class(dets, rest, score, int(c), next_id)
+                for t in tl:
+                    t.unsure = True
+                out.extend(tl)
         out.sort(key=lambda t: t.id)
         for n, t in enumerate(out, 1):  # ids 1..n: dropped tentative tracks leave no holes
             t.id = n
@@ -253,6 +278,21 @@ class Tracker:
         for chunk in np.split(idx, bounds) if len(idx) else []:
             next_id = state.step(int(dets.frame[chunk[0]]), chunk, dets, score, next_id)
         return state.tracklets(), next_id
+
+
+def _not_duplicates(dets: Boxes, rest: np.ndarray, used: np.ndarray, max_iou: float = 0.3) -> np.ndarray:
+    """The rows of ``rest`` that overlap no used detection of their frame by more than
+    ``max_iou``: a second response to a tracked object is not a leftover worth tracking."""
+    if len(rest) == 0 or len(used) == 0:
+        return rest
+    keep = np.ones(len(rest), bool)
+    order = np.argsort(dets.frame[used], kind="stable")
+    uf = dets.frame[used][order]
+    for n, r in enumerate(rest):
+        a, b = np.searchsorted(uf, dets.frame[r]), np.searchsorted(uf, dets.frame[r], side="right")
+        if b > a and iou_matrix(dets.box[r][None], dets.box[used[order[a:b]]]).max() > max_iou:
+            keep[n] = False
+    return rest[keep]
 
 
 class ClassState:
@@ -290,8 +330,10 @@ class ClassState:
             t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
             unmatched_t.remove(est[r])
             matched_d.add(d)
-        # round 2: uncertain detections only continue confirmed tracks seen last frame
-        est = [i for i in unmatched_t if live[i].state is State.CONFIRMED and live[i].lost == 0]
+        # round 2: uncertain detections only continue confirmed tracks seen last frame (or
+        # lost for at most low_lost frames)
+        est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE
+               and live[i].lost <= cfg.low_lost]
         for r, k in _match(cost(preds[est], boxes[lo]), cfg.low_gate):
             t, d = live[est[r]], lo[k]
             t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
@@ -351,7 +393,7 @@ def split_at_gaps(tracklets: list[Tracklet], min_gap: int) -> tuple[list[Trackle
     for n, (t, a, b) in enumerate(pieces, 1):
         sl = slice(a, b + 1)
         out.append(Tracklet(n, t.frames[sl], t.boxes[sl], t.conf[sl], t.observed[sl],
-                            t.det_index[sl], t.cls, t.confirmed))
+                            t.det_index[sl], t.cls, t.confirmed, t.unsure))
         if t.id in prev_of:
             links.append((prev_of[t.id], n))
         prev_of[t.id] = n

@@ -247,7 +247,7 @@ class OnlineExplainer:
         self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
         self.next_id = 1
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
-        self.seen = np.zeros(0)
+        self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
         self.ranks: list[float] = []
         self.frame = 0
         self.boundary = 1
@@ -266,11 +266,12 @@ class OnlineExplainer:
         """One frame's detections (a Boxes table of that frame); returns newly final hypotheses."""
         start = len(self.rows)
         for k in range(len(dets)):
-            c = float(dets.conf[k])
-            # rank among everything seen so far, ties high, as rank_confidence does offline
-            pos = int(np.searchsorted(self.seen, c, side="right"))
-            self.seen = np.insert(self.seen, pos, c)
-            self.ranks.append((pos + 1) / len(self.seen) if self.tracker.cfg.confidence == "rank" else c)
+            c, k_cls = float(dets.conf[k]), int(dets.cls[k])
+            # rank among its class seen so far, ties high, as rank_confidence does offline
+            seen = self.seen.get(k_cls, np.zeros(0))
+            pos = int(np.searchsorted(seen, c, side="right"))
+            self.seen[k_cls] = seen = np.insert(seen, pos, c)
+            self.ranks.append((pos + 1) / len(seen) if self.tracker.cfg.confidence == "rank" else c)
             self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
         self.frame = frame
         if len(self.rows) > start:

@@ -19,28 +19,29 @@ modules:
   - costs/motion
   - costs/noise
   - costs/tracker_prior
-constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV)
+  - costs/unsure
+constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV,
+  # objective MOTA + IDF1 minus a penalty for each sequence that falls below tracking alone)
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
   border_margin: 20
-  cost_enters: 10
-  cost_exits: 0
-  # the search's best had both at 10; at 5 (set by hand) the objective is as good or better
-  # (MOTA 47.6, IDF1 54.4 measured) and Venice-2's explanation shows every core event type
-  cost_missing_det: 5
-  cost_occludes: 5
-  cost_appears: 40
-  cost_vanishes: 50
+  cost_enters: 15
+  cost_exits: 5
+  cost_missing_det: 0
+  cost_occludes: 0
+  cost_appears: 30
+  cost_vanishes: 30
   gap_detector: 2
   gap_occlusion: 1
-  cost_velocity: 20
-  cost_size: 10
-  cost_position: 5
-  cost_untracked: 0
-  noise_per_frame: 7
+  cost_velocity: 10
+  cost_size: 0
+  cost_position: 0
+  cost_untracked: 5
+  noise_per_frame: 8
   noise_len_cap: 40
-  noise_conf_floor: 200
+  noise_conf_floor: 100
   keep_conf: 0
   keep_per_frame: 0
+  cost_unsure_alone: 100  # used with abduction_tracker.leftovers (the search left it off)
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: rank
   min_conf: 0.5
@@ -55,7 +56,7 @@ abduction_tracker:
   min_conf: 0.5
   max_lost: 60
 facts:
-  max_gap: 60
+  max_gap: 100
   link_gate: 1.5
   split_gaps: 0
   max_links_per_track: 4

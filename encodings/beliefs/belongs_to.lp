@@ -2,14 +2,16 @@
 % Needs co-visibility facts (facts: co_visibility: true), beliefs/objects and space/rcc8.
 
 #const upper_part = 50.           % a face lies in the upper upper_part % of its person's box
+#const upper_margin = 10.         % or up to this % of its height above it (boxes cut heads)
 #const cost_missing_person = 40.  % a face whose person is not detected at all
 #const cost_face_unlinked = 15.   % a person track the face fits but is not assigned to
 
 %*! upper(P,T)
-Region term: the upper part of the box of person track P at sampled frame T.
+Region term: the upper part of the box of person track P at sampled frame T, reaching
+upper_margin per cent of the box height above its top.
 *%
-region(upper(P,T),X1,Y1,X2,Y1+(Y2-Y1)*upper_part/100) :- sample(P,T), track_class(P,person),
-    box(P,T,X1,Y1,X2,Y2).
+region(upper(P,T),X1,Y1-(Y2-Y1)*upper_margin/100,X2,Y1+(Y2-Y1)*upper_part/100) :-
+    sample(P,T), track_class(P,person), box(P,T,X1,Y1,X2,Y2).
 
 %*! face_person_sample(F,P,T)
 Face track F and person track P are both visible at sampled frame T.

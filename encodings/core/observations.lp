@@ -19,6 +19,9 @@ Trk holds N observed (detected) frames.
 %*! track_conf(Trk,C)
 C is the mean detection confidence of Trk as a rank in the sequence, 0..1000.
 *%
+%*! track_unsure(Trk)
+Trk was tracked from the detections the confident tracks left over (tracker.leftovers).
+*%
 %*! box(Trk,T,X1,Y1,X2,Y2)
 The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
 frames that events look at (track starts and ends, and candidate occluders there).
@@ -39,7 +42,8 @@ The tracker itself continued Trk1 by Trk2 (vxp cut one of its tracks at a gap so
 is explained); always a link_candidate too.
 *%
 %*! occluder_candidate(Trk1,Trk2,Trk3)
-Trk3 spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at the gap's ends.
+Trk3 (of their class) spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at
+the gap's ends.
 *%
 %*! occluder_cover(Trk1,Trk2,Trk3,P)
 At some frame of the gap of link_candidate(Trk1,Trk2), the box of Trk3 covers P per cent of
@@ -49,8 +53,8 @@ the hidden object's box (interpolated between the end of Trk1 and the start of T
 The tracker bridged a gap of Trk: detected at T1 and T2, only predicted strictly between.
 *%
 %*! gap_occluder(Trk,T1,Trk3,P)
-Trk3 spans the inner gap of Trk that starts at T1, its box meets Trk's at both ends of the
-gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
+Trk3 (of Trk's class) spans the inner gap of Trk that starts at T1, its box meets Trk's at
+both ends of the gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
 *%
 %*! co_visible(Trk1,Trk2)
 Trk1 < Trk2 are visible at once and come close at some sampled frame (emitted only when the
@@ -81,6 +85,7 @@ The video runs from frame T0 to frame T1.
 #defined track_end/2.
 #defined track_len/2.
 #defined track_conf/2.
+#defined track_unsure/1.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.

@@ -154,3 +154,20 @@ def test_link_occlusion_needs_the_occluder_to_cover_enough_when_asked():
     fx.assert_optimal(OCCLUSION + "occluder_cover(1,2,3,90).\n", contains=["occludes(1,2,3,40,50)"])
     fx.assert_optimal(OCCLUSION + "occluder_cover(1,2,3,20).\n", contains=["missing_det(1,2,40,50)"],
                       excludes=["occludes(1,2,3,40,50)"])
+
+
+# Track 2 is made of leftover detections (track_unsure/1); as confident detections it would be kept.
+UNSURE = track_facts(2, 43, 70, (310, 200, 350, 300), (440, 200, 480, 300), conf=800,
+                     v_start=(125, 0), v_end=(125, 0)) + "track_unsure(2).\n"
+
+
+def test_unsure_track_alone_is_noise(fx):
+    fx.assert_optimal(SCENE + UNSURE, contains=["noise(2)"])
+    # the same track from confident detections is kept
+    fx.assert_optimal(SCENE + UNSURE.replace("track_unsure(2).", ""), excludes=["noise(2)"])
+
+
+def test_unsure_track_continuing_a_confident_one_is_kept_as_the_same_object(fx):
+    facts = (SCENE + track_facts(1, 1, 40, (100, 200, 140, 300), (295, 200, 335, 300), v_end=(125, 0))
+             + UNSURE + "link_candidate(1,2).\n")
+    fx.assert_optimal(facts, contains=["same_object(1,2)"], excludes=["noise(2)"])

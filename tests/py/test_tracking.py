@@ -88,3 +88,35 @@ def test_centre_cost_tracks_too():
 
 def test_no_detections_no_tracks():
     assert Tracker(CFG).run(Boxes.empty()) == []
+
+
+def test_leftover_detections_become_unsure_tracklets_without_changing_the_tracks():
+    # a confident walker; a low-confidence one the thresholds ignore; a duplicate response
+    # to the walker, low and overlapping it
+    rows = (walker(10, 5, range(1, 21)) + walker(400, -5, range(5, 15), y=300, conf=0.2)
+            + [(f, 12 + 5 * (f - 1), 102, 40, 100, 0.1) for f in range(3, 9)])
+    plain = Tracker(CFG).run(boxes(sorted(rows)))
+    cfg = TrackerConfig(**{**CFG.__dict__, "leftovers": True, "keep_tentative": True})
+    tl = Tracker(cfg).run(boxes(sorted(rows)))
+    sure = [t for t in tl if not t.unsure]
+    assert [(t.start, t.end) for t in sure] == [(t.start, t.end) for t in plain] == [(1, 20)]
+    [low] = [t for t in tl if t.unsure]  # the duplicates are not tracked again
+    assert (low.start, low.end) == (5, 14) and low.observed.all()
+    assert np.allclose(low.boxes[:, 1], 300)
+
+
+def test_uncertain_detections_may_continue_a_lost_track_when_asked():
+    # the walker is detected only with low confidence in frames 12..16 after a miss at 11
+    rows = [r if not 12 <= r[0] <= 16 else (*r[:5], 0.2) for r in walker(10, 5, range(1, 31), skip=[11])]
+    byte = TrackerConfig(**{**CFG.__dict__, "low_conf": 0.0})
+    [t] = Tracker(byte).run(boxes(rows))
+    assert not t.observed[(t.frames >= 11) & (t.frames <= 16)].any()  # lost: low ones unused
+    [t] = Tracker(TrackerConfig(**{**byte.__dict__, "low_lost": 3})).run(boxes(rows))
+    assert t.observed[(t.frames >= 12) & (t.frames <= 16)].all()
+
+
+def test_confidence_ranks_are_taken_within_each_class():
+    conf = np.array([0.9, 0.1, 0.5, 0.05, 0.2])
+    cls = np.array([1, 1, 1, 2, 2])
+    assert rank_confidence(conf, cls).tolist() == [1.0, 1 / 3, 2 / 3, 0.5, 1.0]
+    assert rank_confidence(conf, np.ones(5, int)).tolist() == rank_confidence(conf).tolist()

@@ -23,7 +23,7 @@ def test_one_window_over_the_video_is_exactly_the_global_explanation():
     d = get_domain("pedestrians")
     seq = read_sequence(EXAMPLE)
     tl = track_for_abduction(seq, d)
-    ranks = rank_confidence(seq.dets.conf)
+    ranks = rank_confidence(seq.dets.conf, seq.dets.cls)
     fcfg = FactConfig.from_dict(d.facts)
     facts = make_facts(tl, seq.info, fcfg, ranks, d.class_ids)
     glob = solve(d.modules, facts.text, d.constants, SolverConfig(max_models=1))
