@@ -11,7 +11,8 @@ a 3 s limit per window: a point not solved to proven optimality in time loses, s
 constants also keep the solver fast.
 Objective: MOTA + IDF1 of the five sequences combined (TrackEval), minus REGRESSION_PENALTY
 per point by which a sequence's MOTA or IDF1 falls below tracking alone (`vxp track`, the
-domain's tracker). For each held-out sequence the best point on the other four is reported
+domain's tracker), an identity switch more than tracking alone counting IDSW_WEIGHT points:
+abduction should do no harm on any sequence. For each held-out sequence the best point on the other four is reported
 with its held-out scores.
 
     python benchmarks/tune_abduction.py [N] [DET]   # writes benchmarks/results/tune_abduction*.json
@@ -52,6 +53,7 @@ SPACE = {  # constant: (low, high, step)
     "keep_per_frame": (0, 20, 2),
     "border_margin": (5, 60, 5),
     "cost_unsure_alone": (0, 300, 20),
+    "noise_confirmed": (0, 200, 20),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],
@@ -65,6 +67,7 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)
 REGRESSION_PENALTY = 2.0
+IDSW_WEIGHT = 0.5  #: an identity switch more than tracking alone counts as half a point
 
 
 def ordered(c: dict) -> dict:
@@ -110,8 +113,11 @@ def main() -> None:
 
     def objective(raws: dict) -> float:
         c = combine(raws)
-        worse = sum(max(0.0, alone[s][m] - combine({s: r})[m]) for s, r in raws.items()
-                    for m in ("MOTA", "IDF1"))
+        worse = 0.0
+        for s, r in raws.items():
+            c_s = combine({s: r})
+            worse += sum(max(0.0, alone[s][m] - c_s[m]) for m in ("MOTA", "IDF1"))
+            worse += IDSW_WEIGHT * max(0, c_s["IDSW"] - alone[s]["IDSW"])
         return c["MOTA"] + c["IDF1"] - REGRESSION_PENALTY * worse
 
     t0 = time.time()
@@ -156,7 +162,7 @@ def main() -> None:
                        "held_out": combine({held: raws[held]}).values}
     c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
     out = {"det": det, "objective": f"MOTA + IDF1, combined, - {REGRESSION_PENALTY} x per-sequence "
-                                    "points below tracking alone", "evaluations": len(evaluated),
+                                    f"points below tracking alone (an extra IDSW: {IDSW_WEIGHT})", "evaluations": len(evaluated),
            "seconds": elapsed, "best": {"constants": c, "facts": dict(zip(FACTS, f)),
                                         "combined": combine(raws).values,
                                         "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},

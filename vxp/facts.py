@@ -189,6 +189,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                    f"track_len({tid},{n_obs}). track_conf({tid},{c}).")
         if t.unsure:
             out.append(f"track_unsure({tid}).")
+        elif t.confirmed:
+            out.append(f"track_confirmed({tid}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):

@@ -11,7 +11,7 @@ from vxp.errors import VxpError
 EVENT = '''% {name}: a domain-local event, registered through the hypothesis interface
 % (encodings/README.md). Replace it with your own.
 
-#const cost_stops = 20.
+#const cost_stops = 5.
 
 %*! stops(Trk,T)
 The object of Trk stands still when its detections end at frame T (its end velocity is below

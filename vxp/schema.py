@@ -116,6 +116,13 @@ class OccluderCandidate(Predicate):
         name = "occluder_candidate"
 
 
+class TrackConfirmed(Predicate):
+    trk = IntegerField
+
+    class Meta:
+        name = "track_confirmed"
+
+
 class TrackUnsure(Predicate):
     trk = IntegerField
 
@@ -216,7 +223,7 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackUnsure, Box, Velocity, Height,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 

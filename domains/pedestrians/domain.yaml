@@ -20,28 +20,29 @@ modules:
   - costs/noise
   - costs/tracker_prior
   - costs/unsure
-constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV,
-  # objective MOTA + IDF1 minus a penalty for each sequence that falls below tracking alone)
+constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
+  # objective MOTA + IDF1 with a penalty wherever a sequence does worse than tracking alone)
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
-  border_margin: 20
-  cost_enters: 15
-  cost_exits: 5
+  cost_appears: 20
+  cost_vanishes: 20
+  cost_enters: 10
+  cost_exits: 10
   cost_missing_det: 0
   cost_occludes: 0
-  cost_appears: 30
-  cost_vanishes: 30
   gap_detector: 2
   gap_occlusion: 1
-  cost_velocity: 10
+  cost_velocity: 20
   cost_size: 0
   cost_position: 0
-  cost_untracked: 5
-  noise_per_frame: 8
+  cost_untracked: 0
+  noise_per_frame: 7
   noise_len_cap: 40
   noise_conf_floor: 100
   keep_conf: 0
   keep_per_frame: 0
+  border_margin: 30
   cost_unsure_alone: 100  # used with abduction_tracker.leftovers (the search left it off)
+  noise_confirmed: 40
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: rank
   min_conf: 0.5
@@ -57,7 +58,7 @@ abduction_tracker:
   max_lost: 60
 facts:
   max_gap: 100
-  link_gate: 1.5
+  link_gate: 1.0
   split_gaps: 0
   max_links_per_track: 4
 solver:

@@ -19,6 +19,10 @@ Trk holds N observed (detected) frames.
 %*! track_conf(Trk,C)
 C is the mean detection confidence of Trk as a rank in the sequence, 0..1000.
 *%
+%*! track_confirmed(Trk)
+The tracker confirmed Trk (enough confident detections in a row); the others are tentative
+tracks or leftovers, which tracking alone would drop.
+*%
 %*! track_unsure(Trk)
 Trk was tracked from the detections the confident tracks left over (tracker.leftovers).
 *%
@@ -86,6 +90,7 @@ The video runs from frame T0 to frame T1.
 #defined track_len/2.
 #defined track_conf/2.
 #defined track_unsure/1.
+#defined track_confirmed/1.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.

@@ -5,6 +5,7 @@
 #const noise_per_frame = 6.      % per observed frame at the top confidence rank
 #const noise_len_cap = 40.       % frames beyond this add nothing
 #const noise_conf_floor = 200.   % a track of rank 0 still costs floor/(floor+1000) per frame
+#const noise_confirmed = 0.      % extra, for a track the tracker confirmed
 
 %*! noise_len(Trk,L)
 The observed length of Trk, capped at noise_len_cap frames (min written with |.|).
@@ -13,6 +14,9 @@ noise_len(Trk,(N + noise_len_cap - |N - noise_len_cap|)/2) :- track_len(Trk,N).
 
 cost(noise(Trk),noise,W) :- candidate(noise(Trk)), noise_len(Trk,L), track_conf(Trk,C),
     W = noise_base + noise_per_frame*L*(noise_conf_floor + C)/(noise_conf_floor + 1000), W > 0.
+cost(noise(Trk),confirmed,noise_confirmed) :- candidate(noise(Trk)), track_confirmed(Trk),
+    noise_confirmed > 0.
+#defined track_confirmed/1.
 
 % The other side of the trade-off: keeping an unsure track costs too. Below keep_conf (a
 % confidence rank per mille) each kept frame costs in proportion to how far below it is, so
