@@ -9,11 +9,11 @@ Procedure (rerunnable, seeded):
 Each evaluation runs the pipeline as deployed (windowed abduction) on the five sequences, with
 a 3 s limit per window: a point not solved to proven optimality in time loses, so the chosen
 constants also keep the solver fast.
-Objective: MOTA + IDF1 of the five sequences combined (TrackEval), minus REGRESSION_PENALTY
-per point by which a sequence's MOTA or IDF1 falls below tracking alone (`vxp track`, the
-domain's tracker), an identity switch more than tracking alone counting IDSW_WEIGHT points:
-abduction should do no harm on any sequence. For each held-out sequence the best point on the other four is reported
-with its held-out scores.
+Objective: MOTA + IDF1 - IDSW_WEIGHT x IDSW of the five sequences combined (TrackEval), minus
+REGRESSION_PENALTY per point by which a sequence's MOTA or IDF1 falls below tracking alone
+(`vxp track`, the domain's tracker), an identity switch more than tracking alone counting
+IDSW_WEIGHT points: abduction should do no harm on any sequence. For each held-out sequence
+the best point on the other four is reported with its held-out scores.
 
     python benchmarks/tune_abduction.py [N] [DET]   # writes benchmarks/results/tune_abduction*.json
 """
@@ -67,7 +67,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)
 REGRESSION_PENALTY = 2.0
-IDSW_WEIGHT = 0.5  #: an identity switch more than tracking alone counts as half a point
+#: an identity switch costs half a point (MOTA alone barely counts them, and they are what
+#: linking fragments is for); one more than tracking alone on a sequence costs that again
+IDSW_WEIGHT = 0.5
 
 
 def ordered(c: dict) -> dict:
@@ -118,7 +120,7 @@ def main() -> None:
             c_s = combine({s: r})
             worse += sum(max(0.0, alone[s][m] - c_s[m]) for m in ("MOTA", "IDF1"))
             worse += IDSW_WEIGHT * max(0, c_s["IDSW"] - alone[s]["IDSW"])
-        return c["MOTA"] + c["IDF1"] - REGRESSION_PENALTY * worse
+        return c["MOTA"] + c["IDF1"] - IDSW_WEIGHT * c["IDSW"] - REGRESSION_PENALTY * worse
 
     t0 = time.time()
     start = ordered({k: base.constants[k] for k in SPACE})
@@ -161,8 +163,9 @@ def main() -> None:
         folds[held] = {"constants": c, "facts": dict(zip(FACTS, f)),
                        "held_out": combine({held: raws[held]}).values}
     c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
-    out = {"det": det, "objective": f"MOTA + IDF1, combined, - {REGRESSION_PENALTY} x per-sequence "
-                                    f"points below tracking alone (an extra IDSW: {IDSW_WEIGHT})", "evaluations": len(evaluated),
+    out = {"det": det, "objective": f"MOTA + IDF1 - {IDSW_WEIGHT} IDSW, combined, - {REGRESSION_PENALTY} x "
+                                    f"per-sequence points below tracking alone (an extra IDSW: "
+                                    f"{IDSW_WEIGHT})", "evaluations": len(evaluated),
            "seconds": elapsed, "best": {"constants": c, "facts": dict(zip(FACTS, f)),
                                         "combined": combine(raws).values,
                                         "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},

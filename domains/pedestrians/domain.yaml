@@ -21,17 +21,18 @@ modules:
   - costs/tracker_prior
   - costs/unsure
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
-  # objective MOTA + IDF1 with a penalty wherever a sequence does worse than tracking alone)
+  # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
+  # tracking alone)
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
-  cost_appears: 20
-  cost_vanishes: 20
+  cost_appears: 40
+  cost_vanishes: 30
   cost_enters: 10
-  cost_exits: 10
-  cost_missing_det: 0
+  cost_exits: 15
+  cost_missing_det: 5
   cost_occludes: 0
   gap_detector: 2
   gap_occlusion: 1
-  cost_velocity: 20
+  cost_velocity: 25
   cost_size: 0
   cost_position: 0
   cost_untracked: 0

@@ -1,5 +1,7 @@
 """Windowed abduction: one covering window is the global program; windows agree closely."""
 
+import re
+
 from helpers import EXAMPLE
 from vxp.abduction import SolverConfig, solve
 from vxp.api import solve_sequence, track_for_abduction
@@ -103,7 +105,10 @@ def test_multishot_windows_reach_the_same_optima_as_fresh_controls(monkeypatch):
         fresh = solve(d.modules, t, d.constants, SolverConfig(max_models=1))
         multi = shots.solve(t[: -len(W.TRACE)])
         assert multi.best.cost == fresh.best.cost
+        # every explained track is one of this window's (its own or its committed decisions')
         tracks = {s.arguments[2].number for s in multi.best.symbols if s.name == "explains"}
-        assert tracks <= {int(x[6:-2]) for x in t.split() if x.startswith("track(") and x.count(",") == 0}
+        known = {int(x) for x in re.findall(r"(?:^|\s)track\((\d+)\)\.", t)}
+        known |= {int(x) for x in re.findall(r"committed_explains\(.*?,(\d+)\)\.", t)}
+        assert tracks <= known
     m = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20, "commit": "multishot"})
     assert len(m.explanation.windows) == len(texts)
