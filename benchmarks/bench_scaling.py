@@ -14,6 +14,7 @@ global, batch speed-up. Run on an otherwise idle machine.
 from __future__ import annotations
 
 import json
+import statistics
 import shutil
 import subprocess
 import sys
@@ -76,7 +77,11 @@ def main() -> None:
         t, r = end_to_end(p, d)
         frames.append({"frames": n, "objects": cfg.objects, "seconds": t, "per_frame_ms": 1000 * t / n,
                        "windows": len(r.explanation.windows),
-                       "max_window_rules": max((w["rules"] or 0) for w in r.explanation.windows)})
+                       "max_window_rules": max((w["rules"] or 0) for w in r.explanation.windows),
+                       # the simulated crowd is not equally dense at every length
+                       "detections_per_frame": len(r.sequence.dets.frame) / n,
+                       "track_ms_per_frame": 1000 * r.timing["track"] / n,
+                       "median_window_solve_s": statistics.median(w["solve"] for w in r.explanation.windows)})
         print(frames[-1], file=sys.stderr)
     out["frames"] = frames
 
