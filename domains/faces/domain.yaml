@@ -46,6 +46,9 @@ tracker:
   low_conf: 0.0
   hits_to_confirm: 3
   max_lost: 30
+abduction_tracker:  # chosen by benchmarks/tune_faces.py (grid on simulated faces scenes)
+  hits_to_confirm: 1
+  min_conf: 0.1
 facts:
   max_gap: 90
   co_visibility: true
