@@ -21,6 +21,9 @@ face_person_sample(F,P,T) :- co_visible(F,P), track_class(F,face), track_class(P
 face_person_sample(F,P,T) :- co_visible(P,F), track_class(F,face), track_class(P,person),
     sample(F,T), sample(P,T).
 rcc_query(at(F,T),upper(P,T)) :- face_person_sample(F,P,T).
+%*! inside_at(F,P,T)
+At sampled frame T the box of face track F is part of the upper region of person track P.
+*%
 inside_at(F,P,T) :- face_person_sample(F,P,T), part_of(at(F,T),upper(P,T)).
 
 #const fit_share = 80.  % per cent of the shared sampled frames (box jitter spoils a few)
@@ -38,6 +41,9 @@ person object: the person tracks it belongs to are fragments of one object (face
 links fragmented person tracks).
 *%
 { belongs_to(F,P) } :- fits(F,P).
+%*! has_person(F)
+Face track F belongs to some person track.
+*%
 has_person(F) :- belongs_to(F,_).
 
 %*! missing_person(Face)

@@ -31,6 +31,12 @@ together_at(A,B,T) :- together_seen(A,B,T).
 together_at(A,B,T) :- together_seen(A,B,T1), together_seen(A,B,T2), sample_step(K),
     T1 < T2, T2 - T1 <= (together_bridge+1)*K, sample(A,T), sample(B,T), T1 < T, T < T2.
 
+%*! together_start(A,B,T)
+T is the first sampled frame of a run in which A and B move together.
+*%
+%*! together_end(A,B,T)
+T is the last sampled frame of such a run.
+*%
 together_start(A,B,T) :- together_at(A,B,T), sample_step(K), not together_at(A,B,T-K).
 together_end(A,B,T)   :- together_at(A,B,T), sample_step(K), not together_at(A,B,T+K).
 %*! together_interval(A,B,T1,T2)

@@ -20,6 +20,10 @@ link_height(E,(HA+HB)/2) :- links(E,A,B), height(A,end,HA), height(B,start,HB).
 
 % velocity change on each side of the gap; a side whose tracklet is too short to have a
 % velocity estimate adds nothing
+%*! dv(E,Side,D)
+The velocity change D (px/s, L1) between the gap's mean velocity under hypothesis E and the
+linked track's own velocity at its Side next to the gap.
+*%
 dv(E,end,  |VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,A,_), velocity(A,end,VX,VY).
 dv(E,start,|VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,_,B), velocity(B,start,VX,VY).
 cost(E,velocity(S),W) :- dv(E,S,D), link_height(E,H), H > 0, W = cost_velocity*D/H, W > 0.

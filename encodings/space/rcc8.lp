@@ -24,15 +24,23 @@ rcc8(A,B,dc) :- rcc_query(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,
 rcc8(A,B,ec) :- rcc_query(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
                 AX2 >= BX1, BX2 >= AX1, AY2 >= BY1, BY2 >= AY1,
                 1 { AX2 = BX1; BX2 = AX1; AY2 = BY1; BY2 = AY1 }.
-% interiors meet
+%*! interior_meet(A,B)
+Helper: the interiors of the queried regions A and B share a point.
+*%
 interior_meet(A,B) :- rcc_query(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
                       AX1 < BX2, BX1 < AX2, AY1 < BY2, BY1 < AY2.
 rcc8(A,B,eq) :- rcc_query(A,B), region(A,X1,Y1,X2,Y2), region(B,X1,Y1,X2,Y2).
+%*! inside(A,B)
+Helper: region A lies in region B and differs from it (tpp or ntpp).
+*%
 inside(A,B) :- interior_meet(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
                BX1 <= AX1, AX2 <= BX2, BY1 <= AY1, AY2 <= BY2, not rcc8(A,B,eq).
 rcc8(A,B,ntpp) :- inside(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
                   BX1 < AX1, AX2 < BX2, BY1 < AY1, AY2 < BY2.
 rcc8(A,B,tpp) :- inside(A,B), not rcc8(A,B,ntpp).
+%*! contains(A,B)
+Helper: region A contains region B and differs from it (tppi or ntppi).
+*%
 contains(A,B) :- interior_meet(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
                  AX1 <= BX1, BX2 <= AX2, AY1 <= BY1, BY2 <= AY2, not rcc8(A,B,eq).
 rcc8(A,B,ntppi) :- contains(A,B), region(A,AX1,AY1,AX2,AY2), region(B,BX1,BY1,BX2,BY2),
