@@ -301,8 +301,9 @@ class MultiShotSolver:
         k = self.k
         t0 = time.perf_counter()
         part = f"data{k}"
-        text = _FACT_START.sub(lambda m: f"{m[1]}{m[2]}({k}{',' if m[3] == '(' else ')'}"
-                               + ("" if m[3] == "(" else "."), facts)
+        # p(a,b). -> p(k,a,b).   q. -> q(k).
+        text = _FACT_START.sub(lambda m: f"{m[1]}{m[2]}({k}," if m[3] == "(" else
+                               f"{m[1]}{m[2]}({k}).", facts)
         try:
             self.ctl.add(part, [], text)
         except RuntimeError:
