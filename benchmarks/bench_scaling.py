@@ -3,7 +3,8 @@ global, batch speed-up. Run on an otherwise idle machine.
 
 1. Venice-2 end to end (read, track, abduce, interpolate, write), wall time, best of 3.
 2. Venice-2 doubled (its detections repeated, shifted by 600 frames): time ratio.
-3. Simulated scenes of 1k, 2k, 4k, 8k frames (20 objects per 600 frames): time per frame.
+3. Simulated scenes of 1k, 2k, 4k, 8k frames, made of independent 1000-frame scenes of 33
+   objects one after the other (equally crowded at every length): time per frame.
 4. Simulated scenes with 10, 20, 40, 80, 160 objects (600 frames): total and per-window solve.
 5. Windowed against global abduction on the five MOT15 sequences: MOTA and IDF1.
 6. vxp batch over the five sequences with --jobs 1 and --jobs 2.
@@ -59,6 +60,18 @@ def doubled(src: Path, dst: Path) -> Path:
     return dst
 
 
+def tiled(n: int, dst: Path, block: int = 1000) -> Path:
+    """A simulated scene of n frames made of independent 1000-frame scenes (33 objects each,
+    seeds 7, 8, ...) one after the other: equally crowded at every length, which one long
+    simulation is not (its first frames hold fewer people)."""
+    rows = []
+    for i in range(n // block):
+        cfg = SimConfig(seed=7 + i, frames=block, objects=33)
+        rows += [(f + i * block, *rest) for f, *rest in simulate(cfg)["det"]]
+    cfg = SimConfig(seed=7, frames=n, objects=33 * n // block)
+    return write_scene({"det": rows, "gt": [], "fp": [], "faces": [], "events": []}, cfg, dst)
+
+
 def main() -> None:
     need(MOT15)
     d = get_domain("pedestrians")
@@ -72,13 +85,11 @@ def main() -> None:
 
     frames = []
     for n in (1000, 2000, 4000, 8000):
-        cfg = SimConfig(seed=7, frames=n, objects=max(1, 20 * n // 600))
-        p = write_scene(simulate(cfg), cfg, tmp / f"sim{n}")
+        p = tiled(n, tmp / f"sim{n}")
         t, r = end_to_end(p, d)
-        frames.append({"frames": n, "objects": cfg.objects, "seconds": t, "per_frame_ms": 1000 * t / n,
+        frames.append({"frames": n, "objects": 33 * n // 1000, "seconds": t, "per_frame_ms": 1000 * t / n,
                        "windows": len(r.explanation.windows),
                        "max_window_rules": max((w["rules"] or 0) for w in r.explanation.windows),
-                       # the simulated crowd is not equally dense at every length
                        "detections_per_frame": len(r.sequence.dets.frame) / n,
                        "track_ms_per_frame": 1000 * r.timing["track"] / n,
                        "median_window_solve_s": statistics.median(w["solve"] for w in r.explanation.windows)})

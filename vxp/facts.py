@@ -14,7 +14,7 @@ import numpy as np
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import Tracklet
+from vxp.tracking import Tracklet, box_intersection
 
 
 @dataclass
@@ -130,12 +130,22 @@ def _meet(a: np.ndarray, b: np.ndarray) -> bool:
 
 def _cover(hidden: np.ndarray, occluder: np.ndarray) -> int:
     """Largest share (per cent) of the hidden boxes (n,4 ltwh) the occluder's (n,4) cover."""
-    w = np.minimum(hidden[:, 0] + hidden[:, 2], occluder[:, 0] + occluder[:, 2]) - np.maximum(
-        hidden[:, 0], occluder[:, 0])
-    h = np.minimum(hidden[:, 1] + hidden[:, 3], occluder[:, 1] + occluder[:, 3]) - np.maximum(
-        hidden[:, 1], occluder[:, 1])
-    share = np.clip(w, 0, None) * np.clip(h, 0, None) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
+    share = box_intersection(hidden, occluder) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
     return int(round(100 * float(share.max()))) if len(share) else 0
+
+
+def _occluders(tracklets: list[Tracklet], s: "TrackSummary", before: np.ndarray,
+               after: np.ndarray, hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
+    """Tracks that may hide an object unseen strictly between t1 and t2: of its class (a
+    person's own box covers its face), spanning [t1, t2], meeting its box ``before`` at t1 and
+    ``after`` at t2. Yields (track, box at t1, box at t2, per cent of ``hidden`` covered)."""
+    for k in np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == cls)):
+        if k in skip:
+            continue
+        c = tracklets[k]
+        c1, c2 = _box_at(c, t1), _box_at(c, t2)
+        if _meet(before, c1) and _meet(after, c2):
+            yield c, c1, c2, _cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])
 
 
 def inner_gaps(t: Tracklet) -> list[tuple[int, int]]:
@@ -215,39 +225,26 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"inner_gap({t.id},{t1},{t2}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
-            hidden = t.boxes[t1 - t.start + 1:t2 - t.start]
-            # occluders are of the hidden track's class: a person's own box covers its face
-            for k in np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == t.cls)):
-                c = tracklets[k]
-                if k == i or not (_meet(t.boxes[t1 - t.start], _box_at(c, t1))
-                                  and _meet(t.boxes[t2 - t.start], _box_at(c, t2))):
-                    continue
-                p = _cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])
+            for c, c1, c2, p in _occluders(tracklets, s, t.boxes[t1 - t.start], t.boxes[t2 - t.start],
+                                           t.boxes[t1 - t.start + 1:t2 - t.start], t1, t2, t.cls, {i}):
                 out.append(f"gap_occluder({t.id},{t1},{c.id},{p}).")
-                boxes.add((c.id, t1, *_ibox(_box_at(c, t1))))
-                boxes.add((c.id, t2, *_ibox(_box_at(c, t2))))
+                boxes.add((c.id, t1, *_ibox(c1)))
+                boxes.add((c.id, t2, *_ibox(c2)))
                 n_occ += 1
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
         out.append(f"link_candidate({a.id},{b.id}).")
         t1, t2 = a.end, b.start
-        span = np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == a.cls))
-        for k in span:
-            if k == i or k == j:
-                continue
-            c = tracklets[k]
-            c1, c2 = _box_at(c, t1), _box_at(c, t2)
-            if _meet(a.boxes[-1], c1) and _meet(b.boxes[0], c2):
-                out.append(f"occluder_candidate({a.id},{b.id},{c.id}).")
-                # the hidden box, interpolated over the gap
-                w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
-                hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]
-                out.append(f"occluder_cover({a.id},{b.id},{c.id},"
-                           f"{_cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])}).")
-                boxes.add((c.id, t1, *_ibox(c1)))
-                boxes.add((c.id, t2, *_ibox(c2)))
-                n_occ += 1
+        w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
+        hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
+        for c, c1, c2, p in _occluders(tracklets, s, a.boxes[-1], b.boxes[0], hidden, t1, t2,
+                                       a.cls, {i, j}):
+            out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
+                       f"occluder_cover({a.id},{b.id},{c.id},{p}).")
+            boxes.add((c.id, t1, *_ibox(c1)))
+            boxes.add((c.id, t2, *_ibox(c2)))
+            n_occ += 1
     n_pairs = 0
     if cfg.co_visibility:
         k = max(cfg.sample_every, 1)

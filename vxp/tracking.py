@@ -20,7 +20,7 @@ the box was observed or predicted (gap frames bridged by the filter).
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from filterpy.kalman import KalmanFilter
@@ -130,13 +130,16 @@ def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarr
     return best[inv]
 
 
+def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Intersection areas of boxes ``a`` and ``b`` (ltwh in the last axis), broadcast."""
+    iw = np.minimum(a[..., 0] + a[..., 2], b[..., 0] + b[..., 2]) - np.maximum(a[..., 0], b[..., 0])
+    ih = np.minimum(a[..., 1] + a[..., 3], b[..., 1] + b[..., 3]) - np.maximum(a[..., 1], b[..., 1])
+    return np.clip(iw, 0, None) * np.clip(ih, 0, None)
+
+
 def iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """IoU of every box in ``a`` (n,4 ltwh) with every box in ``b`` (m,4)."""
-    ax2, ay2 = a[:, 0] + a[:, 2], a[:, 1] + a[:, 3]
-    bx2, by2 = b[:, 0] + b[:, 2], b[:, 1] + b[:, 3]
-    iw = np.minimum(ax2[:, None], bx2[None]) - np.maximum(a[:, 0][:, None], b[:, 0][None])
-    ih = np.minimum(ay2[:, None], by2[None]) - np.maximum(a[:, 1][:, None], b[:, 1][None])
-    inter = np.clip(iw, 0, None) * np.clip(ih, 0, None)
+    inter = box_intersection(a[:, None], b[None])
     union = (a[:, 2] * a[:, 3])[:, None] + (b[:, 2] * b[:, 3])[None] - inter
     return inter / np.maximum(union, 1e-9)
 
@@ -257,9 +260,8 @@ class Tracker:
             if self.cfg.leftovers:
                 used = np.concatenate([t.det_index for t in tl] + [np.zeros(0, np.int64)])
                 rest = _not_duplicates(dets, np.setdiff1d(idx, used[used >= 0]), used[used >= 0])
-                again = Tracker(TrackerConfig(**{**self.cfg.__dict__, "min_conf": 0.0,
-                                                 "low_conf": None, "keep_tentative": True,
-                                                 "leftovers": False}))
+                again = Tracker(replace(self.cfg, min_conf=0.0, low_conf=None,
+                                        keep_tentative=True, leftovers=False))
                 tl, next_id = again._run_class(dets, rest, score, int(c), next_id)
                 for t in tl:
                     t.unsure = True

@@ -56,7 +56,7 @@ class WindowConfig(Settings):
 @dataclass
 class Hypothesis:
     term: clingo.Symbol
-    explains: list[tuple[str, int]] = field(default_factory=list)
+    explains: list[tuple[clingo.Symbol, int]] = field(default_factory=list)  # (side, track)
     links: list[tuple[int, int]] = field(default_factory=list)
 
 
@@ -84,12 +84,11 @@ def windows(first: int, last: int, cfg: WindowConfig) -> list[tuple[int, int]]:
         a += step
 
 
-def _side_time(tr: dict[int, Tracklet], side: str, trk: int) -> int:
+def _side_time(tr: dict[int, Tracklet], side: clingo.Symbol, trk: int) -> int:
     """The frame of a start, an end, or an inner gap (``gap(T1)``) of a track."""
-    t = tr[trk]
-    if side.startswith("gap("):
-        return int(side[4:-1])
-    return t.start if side == "start" else t.end
+    if side.name == "gap":
+        return side.arguments[0].number
+    return tr[trk].start if side.name == "start" else tr[trk].end
 
 
 def _committed_facts(hyps: list[Hypothesis], ids: set[int]) -> str:
@@ -148,7 +147,7 @@ class Committer:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0]))
             elif s.name == "explains" and len(s.arguments) == 3:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).explains.append(
-                    (str(s.arguments[1]), s.arguments[2].number))
+                    (s.arguments[1], s.arguments[2].number))
             elif s.name == "links" and len(s.arguments) == 3:
                 hyps.setdefault(str(s.arguments[0]), Hypothesis(s.arguments[0])).links.append(
                     (s.arguments[1].number, s.arguments[2].number))
