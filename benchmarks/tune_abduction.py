@@ -54,13 +54,19 @@ SPACE = {  # constant: (low, high, step)
     "border_margin": (5, 60, 5),
     "cost_unsure_alone": (0, 300, 20),
     "noise_confirmed": (0, 200, 20),
+    "cost_scale_keep": (0, 30, 5),
+    "scale_tolerance": (100, 400, 50),
+    "cost_scale_noise": (0, 10, 1),
+    "velocity_min_gap": (1, 10, 1),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],
     "facts.link_gate": [1.0, 1.5, 2.5],
-    "abduction_tracker.min_conf": [0.2, 0.3, 0.4, 0.5],
+    "abduction_tracker.confidence": ["rank", "mixture"],
+    "abduction_tracker.min_conf": [0.3, 0.4, 0.5, 0.7, 0.9, 0.95],
     "abduction_tracker.max_lost": [15, 30, 60],
-    "facts.split_gaps": [0, 1, 5],
+    "facts.split_gaps": [0, 2, 3, 5, 8],
+    "facts.split_encounters": [0.0, 0.3, 0.4],
     "abduction_tracker.leftovers": [False, True],
     "abduction_tracker.low_lost": [0, 5, 15],
 }

@@ -3,8 +3,10 @@ cross-validation on the MOT15 sequences (ACF detections).
 
 Objective: MOTA + IDF1 over the training sequences combined (TrackEval). For each fold the best
 grid point on four sequences is scored on the fifth (held-out figures); the parameter set
-written to the results is the best on all five. Thresholds are on per-sequence confidence
-ranks, so the same numbers mean the same for ACF (unbounded) and Faster R-CNN (0..1) scores.
+written to the results is the best on all five. Thresholds are on a per-sequence scale, so
+the same numbers mean the same for ACF (unbounded) and Faster R-CNN (0..1) scores: confidence
+ranks, or the probability of the detector's upper mode (``confidence: mixture``); the grid
+tries both.
 
     python benchmarks/tune_tracker.py            # writes benchmarks/results/tune_tracker.json
 """
@@ -24,12 +26,12 @@ from vxp.scoring import combine, evaluate_raw
 from vxp.tracking import TrackerConfig
 
 GRID = {
-    "min_conf": [0.4, 0.5, 0.6, 0.7],
+    "confidence": ["rank", "mixture"],
+    "min_conf": [0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95],
     "low_conf": [0.0, 0.1],
     "hits_to_confirm": [2, 3, 4],
-    "max_lost": [30, 60, 100],
+    "max_lost": [30, 60],
     "gate": [0.8, 0.9],
-    "write_bridged": [True, False],
 }
 
 
@@ -42,7 +44,7 @@ def main() -> None:
     t0 = time.time()
     for values in itertools.product(*GRID.values()):
         params = dict(zip(keys, values))
-        cfg = TrackerConfig(confidence="rank", **params)
+        cfg = TrackerConfig(**params)
         table.append((params, {s: evaluate_raw(s, q.gt, track_only(q, cfg), q.info.length)
                                for s, q in seqs.items()}))
     print(f"{len(table)} grid points in {time.time() - t0:.0f} s", file=sys.stderr)

@@ -25,7 +25,7 @@ from vxp.tracking import (
     TrackerConfig,
     Tracklet,
     rank_confidence,
-    split_at_gaps,
+    split_tracklets,
     tracklets_to_boxes,
 )
 
@@ -61,7 +61,7 @@ class Run:
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
                 ranks: np.ndarray, classes) -> dict:
     """Where every input detection went: kept, noise, filtered or unmatched."""
-    score = ranks if cfg.confidence == "rank" else seq.dets.conf  # what the threshold saw
+    score = Tracker(cfg).scores(seq.dets)  # what the threshold saw
     n = len(seq.dets)
     used = np.zeros(n, bool)
     in_noise = np.zeros(n, bool)
@@ -93,8 +93,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     t0 = time.perf_counter()
     tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     fcfg = FactConfig.from_dict(domain.facts)
-    tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
-                                     fcfg.split_gaps)
+    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
+                                       fcfg.split_gaps, fcfg.split_encounters)
     ranks = rank_confidence(seq.dets.conf, seq.dets.cls)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
@@ -193,8 +193,8 @@ def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict |
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
     fcfg = FactConfig.from_dict(domain.facts)
-    tracklets, prior = split_at_gaps(track_for_abduction(seq, domain, tracker_overrides),
-                                     fcfg.split_gaps)
+    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
+                                       fcfg.split_gaps, fcfg.split_encounters)
     facts = make_facts(tracklets, seq.info, fcfg, rank_confidence(seq.dets.conf, seq.dets.cls),
                        domain.class_ids, prior=prior)
     return tracklets, facts

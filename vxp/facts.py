@@ -33,7 +33,16 @@ class FactConfig(Settings):
     co_visibility: bool = False  #: emit co_visible pairs with sampled boxes (complex events)
     sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
+    #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
+    split_encounters: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
+    #: ground-plane fit (scale_error/2): at least this many observed boxes of a class, from
+    #: tracks of at least scale_track_frames observed frames
+    scale_min_boxes: int = 50
+    scale_track_frames: int = 5
+    #: the spread never counts as less than this (log height): a scene whose people all stand
+    #: at one depth (TUD-Campus) fits almost exactly and would make every box an outlier
+    scale_sigma_floor: float = 0.05
 
 
 
@@ -113,6 +122,44 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
 
 
+def ground_plane(tracklets: list[Tracklet], cfg: FactConfig) -> dict[int, tuple[float, float, float]]:
+    """Per class, the scene's height model: box height linear in the box's foot row
+    (``h = a * y_bottom + b``, what a camera over a ground plane sees), fitted by least squares
+    with outliers trimmed, and the robust spread sigma of log(h / fitted h).
+
+    Returns ``{cls: (a, b, sigma)}`` for the classes with enough boxes. A few lines of numpy:
+    a robust linear fit of two parameters needs no library."""
+    out = {}
+    for c in {t.cls for t in tracklets}:
+        ts = [t for t in tracklets if t.cls == c and int(t.observed.sum()) >= cfg.scale_track_frames]
+        if not ts:
+            continue
+        b = np.concatenate([t.boxes[t.observed] for t in ts])
+        if len(b) < cfg.scale_min_boxes:
+            continue
+        y, h = b[:, 1] + b[:, 3], b[:, 3]
+        a_mat = np.c_[y, np.ones(len(y))]
+        keep = np.ones(len(y), bool)
+        sigma = None
+        for _ in range(4):  # trimmed least squares: refit without the boxes beyond 2.5 sigma
+            coef = np.linalg.lstsq(a_mat[keep], h[keep], rcond=None)[0]
+            res = np.log(h / np.maximum(a_mat @ coef, 1.0))
+            sigma = max(1.4826 * float(np.median(np.abs(res[keep]))), cfg.scale_sigma_floor)
+            keep = np.abs(res) <= 2.5 * sigma
+            if keep.sum() < cfg.scale_min_boxes // 2:
+                break
+        out[int(c)] = (float(coef[0]), float(coef[1]), sigma)
+    return out
+
+
+def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
+    """Median |log(h / fitted h)| of t's observed boxes in hundredths of the model's sigma."""
+    a, b0, sigma = model
+    bx = t.boxes[t.observed]
+    fit = np.maximum(a * (bx[:, 1] + bx[:, 3]) + b0, 1.0)
+    return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
+
+
 def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
     x1, y1 = int(round(b[0])), int(round(b[1]))
     x2, y2 = max(int(round(b[0] + b[2])), x1 + 1), max(int(round(b[1] + b[3])), y1 + 1)
@@ -185,6 +232,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                       f"{schema.Window.meta.name}({window[0]},{window[1]}).",
                       f"{schema.FrameRate.meta.name}({fps})."]
     s = summarise(tracklets, cfg)
+    plane = ground_plane(tracklets, cfg)
     boxes: set[tuple] = set()
     for i, t in enumerate(tracklets):
         obs = t.observed
@@ -201,6 +249,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"track_unsure({tid}).")
         elif t.confirmed:
             out.append(f"track_confirmed({tid}).")
+        if n_obs and t.cls in plane:
+            out.append(f"scale_error({tid},{scale_error(t, plane[t.cls])}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):

@@ -130,6 +130,14 @@ class TrackUnsure(Predicate):
         name = "track_unsure"
 
 
+class ScaleError(Predicate):
+    trk = IntegerField
+    z = IntegerField
+
+    class Meta:
+        name = "scale_error"
+
+
 class OccluderCover(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -223,7 +231,7 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, Box, Velocity, Height,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 

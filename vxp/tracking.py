@@ -26,6 +26,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from scipy.optimize import linear_sum_assignment
 
+from vxp.errors import VxpError
 from vxp.observations import Boxes
 from vxp.settings import Settings
 
@@ -41,11 +42,13 @@ class State(enum.Enum):
 class TrackerConfig(Settings):
     """Tracker parameters; domains set them in YAML (``tracker:``), the CLI can override."""
 
-    CHOICES = {"confidence": ("raw", "rank"), "cost": ("iou", "centre")}
+    CHOICES = {"confidence": ("raw", "rank", "mixture"), "cost": ("iou", "centre")}
 
     min_conf: float = 0.0  #: detections at or above this start and continue tracks
     low_conf: float | None = None  #: detections in [low_conf, min_conf) only continue tracks
-    confidence: str = "raw"  #: "raw" or "rank" (thresholds on the per-sequence rank in 0..1)
+    #: "raw", "rank" (thresholds on the per-sequence rank in 0..1) or "mixture" (on the
+    #: probability that a detection belongs to the detector's upper mode, see ConfidenceMixture)
+    confidence: str = "raw"
     cost: str = "iou"  #: "iou" (1 - IoU) or "centre" (centre distance / mean box height)
     gate: float = 0.7  #: maximum assignment cost (IoU cost: 1 - minimum IoU)
     low_gate: float = 0.5  #: gate for the second round (uncertain detections)
@@ -128,6 +131,72 @@ def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarr
     best = np.zeros(len(uniq))
     np.maximum.at(best, inv, ranks)
     return best[inv]
+
+
+class ConfidenceMixture:
+    """A detector's scores in one sequence as two modes, false and true responses: a
+    two-component Gaussian mixture on the raw scores, fitted by EM. ``score(c)`` is the
+    probability that a detection of score ``c`` belongs to the upper mode, made non-decreasing
+    in ``c`` (it is read off between the two means, with a running maximum).
+
+    A threshold on it adapts to the sequence: ranks keep a fixed share of the detections,
+    which is right for a detector with about that share of false responses and wrong for
+    others (a detector with 5 % false positives loses half its true detections at rank 0.5).
+    The mixture is invariant to the score's scale and offset, like ranks.
+
+    Written out (20 lines of numpy) rather than taken from OpenCV's ``cv2.ml.EM``: that one
+    starts from k-means drawn with OpenCV's global random state and took 0.4 s on 4,000
+    scores; here the start is fixed by quantiles, so fits are deterministic and fast.
+    """
+
+    GRID = 256
+    MIN_SCORES = 20  #: fewer scores: no fit (``fit`` returns None)
+
+    def __init__(self, means: np.ndarray, sds: np.ndarray, weights: np.ndarray):
+        self.means, self.sds, self.weights = means, sds, weights
+        lo, hi = float(means.min()), float(means.max())
+        self.grid = np.linspace(lo, hi, self.GRID)
+        self.table = np.maximum.accumulate(self._posterior(self.grid))
+
+    @classmethod
+    def fit(cls, conf: np.ndarray, iterations: int = 100) -> "ConfidenceMixture | None":
+        x = np.asarray(conf, float)
+        if len(x) < cls.MIN_SCORES or np.ptp(x) <= 0:
+            return None
+        mu = np.quantile(x, [0.1, 0.7])
+        sd = np.full(2, x.std() / 2)
+        w = np.array([0.3, 0.7])
+        floor = 1e-3 * np.ptp(x)  # no component collapses onto one repeated score
+        for _ in range(iterations):
+            r = w * np.exp(-0.5 * ((x[:, None] - mu) / sd) ** 2) / sd
+            r /= np.maximum(r.sum(1, keepdims=True), 1e-300)
+            n = np.maximum(r.sum(0), 1e-9)
+            w, mu = n / len(x), (r * x[:, None]).sum(0) / n
+            sd = np.maximum(np.sqrt((r * (x[:, None] - mu) ** 2).sum(0) / n), floor)
+        if abs(mu[1] - mu[0]) <= floor:
+            return None
+        order = np.argsort(mu)  # component 1 is the upper mode
+        return cls(mu[order], sd[order], w[order])
+
+    def _posterior(self, x: np.ndarray) -> np.ndarray:
+        d = self.weights * np.exp(-0.5 * ((x[:, None] - self.means) / self.sds) ** 2) / self.sds
+        return d[:, 1] / np.maximum(d.sum(1), 1e-300)
+
+    def score(self, conf: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(conf, float), self.grid, self.table)
+
+
+def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
+    """Each detection's :class:`ConfidenceMixture` score, fitted per class in its sequence;
+    a class too small for a fit gets its ranks instead."""
+    if cls is None:
+        cls = np.zeros(len(conf), np.int64)
+    out = np.empty(len(conf))
+    for c in np.unique(cls):
+        m = cls == c
+        model = ConfidenceMixture.fit(conf[m])
+        out[m] = model.score(conf[m]) if model is not None else rank_confidence(conf[m])
+    return out
 
 
 def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -243,8 +312,12 @@ class Tracker:
         self._cost = {"iou": lambda a, b: 1.0 - iou_matrix(a, b), "centre": centre_cost}[self.cfg.cost]
 
     def scores(self, dets: Boxes) -> np.ndarray:
-        """The confidences the thresholds apply to (raw, or ranks in the sequence)."""
-        return rank_confidence(dets.conf, dets.cls) if self.cfg.confidence == "rank" else dets.conf
+        """The confidences the thresholds apply to (raw, ranks, or mixture scores)."""
+        if self.cfg.confidence == "rank":
+            return rank_confidence(dets.conf, dets.cls)
+        if self.cfg.confidence == "mixture":
+            return mixture_confidence(dets.conf, dets.cls)
+        return dets.conf
 
     def run(self, dets: Boxes, classes: list[int] | None = None) -> list[Tracklet]:
         """Track every class (or those in ``classes``) separately; tracklets ordered by id."""
@@ -370,29 +443,97 @@ class ClassState:
         return tl if self.cfg.keep_tentative else [t for t in tl if t.confirmed]
 
 
-def split_at_gaps(tracklets: list[Tracklet], min_gap: int) -> tuple[list[Tracklet], list[tuple[int, int]]]:
-    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted.
+def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5) -> dict[int, list[int]]:
+    """Frames at which to cut tracks where two of them meet: per pair of tracks of one class
+    whose observed boxes overlap by ``min_iou`` or more, the frame of their largest overlap in
+    each run of such frames (runs broken by more than ``spacing`` frames). Both tracks are cut
+    there, so that abduction can decide who continues whom: a tracker swaps identities where
+    boxes meet. Returns ``{track index: [frames]}`` (cuts closer than ``spacing`` merged)."""
+    if min_iou <= 0 or len(tracklets) < 2:
+        return {}
+    rows = [(int(f), i, b) for i, t in enumerate(tracklets)
+            for f, b in zip(t.frames[t.observed], t.boxes[t.observed])]
+    if not rows:
+        return {}
+    frame = np.array([r[0] for r in rows])
+    who = np.array([r[1] for r in rows])
+    box = np.array([r[2] for r in rows]).reshape(-1, 4)
+    cls = np.array([tracklets[i].cls for i in who])
+    order = np.argsort(frame, kind="stable")
+    frame, who, box, cls = frame[order], who[order], box[order], cls[order]
+    bounds = np.r_[0, np.flatnonzero(np.diff(frame)) + 1, len(frame)]
+    meets: dict[tuple[int, int], list[tuple[int, float]]] = {}
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        if b - a < 2:
+            continue
+        iou = iou_matrix(box[a:b], box[a:b])
+        same = cls[a:b, None] == cls[None, a:b]
+        for x, y in zip(*np.nonzero(np.triu((iou >= min_iou) & same, 1))):
+            i, j = sorted((int(who[a + x]), int(who[a + y])))
+            meets.setdefault((i, j), []).append((int(frame[a]), float(iou[x, y])))
+    cuts: dict[int, list[int]] = {}
+    for (i, j), fs in meets.items():
+        run: list[tuple[int, float]] = []
+        for f, v in fs + [(10 ** 9, 0.0)]:  # a sentinel closes the last run
+            if run and f - run[-1][0] > spacing:
+                peak = max(run, key=lambda r: r[1])[0]
+                for k in (i, j):
+                    cuts.setdefault(k, []).append(peak)
+                run = []
+            run.append((f, v))
+    for k, fs in cuts.items():
+        kept: list[int] = []
+        for f in sorted(set(fs)):
+            if not kept or f - kept[-1] > spacing:
+                kept.append(f)
+        cuts[k] = kept
+    return cuts
 
-    Abduction then explains every such gap (occlusion or missed detection) instead of the
-    tracker bridging it silently; the tracker's own continuations are returned as
-    ``(before, after)`` pairs, a prior for the links. Pieces are renumbered 1..n in order of
-    their original track and start, so ids stay deterministic.
+
+#: stable piece ids (online mode): piece k of track t is t * PIECES + k
+PIECES = 10000
+
+
+def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: float = 0.0,
+                    stable_ids: bool = False) -> tuple[list[Tracklet], list[tuple[int, int]]]:
+    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, and where
+    two tracks meet (``encounter_iou``, see :func:`encounter_cuts`).
+
+    Abduction then explains every such cut (an occlusion or missed detection across a gap,
+    the object continuing, or another one, where tracks met) instead of the tracker deciding
+    it silently; the tracker's own continuations are returned as ``(before, after)`` pairs, a
+    prior for the links. Pieces are renumbered 1..n in order of their original track and
+    start, so ids stay deterministic; with ``stable_ids`` piece k of track t is
+    ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed.
     """
-    if min_gap <= 0:
+    meets = encounter_cuts(tracklets, encounter_iou)
+    if min_gap <= 0 and not meets and not stable_ids:
         return tracklets, []
     pieces: list[tuple[Tracklet, int, int]] = []  # (track, first index, last index)
-    for t in tracklets:
+    for i, t in enumerate(tracklets):
         obs = np.flatnonzero(t.observed)
         if len(obs) == 0:
             continue
-        cuts = np.flatnonzero(np.diff(obs) > min_gap)
-        starts = np.r_[obs[0], obs[cuts + 1]]
-        ends = np.r_[obs[cuts], obs[-1]]
-        for a, b in zip(starts, ends):
-            pieces.append((t, int(a), int(b)))
+        starts = set()  # observed indices that begin a new piece
+        if min_gap > 0:
+            starts.update(obs[np.flatnonzero(np.diff(obs) > min_gap) + 1].tolist())
+        for f in meets.get(i, []):
+            k = int(np.searchsorted(obs, f - t.start))  # first observed index at or after f
+            if 0 < k < len(obs):
+                starts.add(int(obs[k]))
+        firsts = [int(obs[0])] + sorted(starts)
+        for a, nxt in zip(firsts, firsts[1:] + [None]):
+            b = int(obs[obs < nxt][-1]) if nxt is not None else int(obs[-1])
+            pieces.append((t, a, b))
     out, links = [], []
     prev_of: dict[int, int] = {}
+    count: dict[int, int] = {}
     for n, (t, a, b) in enumerate(pieces, 1):
+        if stable_ids:
+            k = count[t.id] = count.get(t.id, -1) + 1
+            if k >= PIECES:
+                raise VxpError(f"track {t.id} cut into more than {PIECES} pieces (stable ids)")
+            n = t.id * PIECES + k
         sl = slice(a, b + 1)
         out.append(Tracklet(n, t.frames[sl], t.boxes[sl], t.conf[sl], t.observed[sl],
                             t.det_index[sl], t.cls, t.confirmed, t.unsure))

@@ -247,12 +247,33 @@ class OnlineExplainer:
         self.next_id = 1
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
-        self.ranks: list[float] = []
+        self.ranks: list[float] = []  # each detection's rank when it arrived (for the facts)
+        self.scores: list[float] = []  # what the tracker's thresholds saw
+        self.mixture: dict[int, tuple[int, object]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
         self.boundary = 1
         self.committer = Committer(info, domain.modules, {**domain.constants}, self.fcfg, self.scfg,
                                    None, domain.class_ids, clingo_args)
         self.t0 = time.perf_counter()
+
+    def _score(self, cls: int, conf: float, rank: float) -> float:
+        """The threshold scale of one arriving detection: raw, its rank so far, or the score
+        under the mixture fitted on its class so far (refitted as the class grows by a
+        quarter, so fitting stays linear overall; ranks until there are enough scores)."""
+        mode = self.tracker.cfg.confidence
+        if mode == "raw":
+            return conf
+        if mode == "mixture":
+            from vxp.tracking import ConfidenceMixture
+
+            seen = self.seen[cls]
+            n, model = self.mixture.get(cls, (0, None))
+            if len(seen) >= max(ConfidenceMixture.MIN_SCORES, 1.25 * n):
+                model = ConfidenceMixture.fit(seen)
+                self.mixture[cls] = (len(seen), model)
+            if model is not None:
+                return float(model.score(np.array([conf]))[0])
+        return rank
 
     def _boxes(self):
         from vxp.observations import Boxes
@@ -270,12 +291,13 @@ class OnlineExplainer:
             seen = self.seen.get(k_cls, np.zeros(0))
             pos = int(np.searchsorted(seen, c, side="right"))
             self.seen[k_cls] = seen = np.insert(seen, pos, c)
-            self.ranks.append((pos + 1) / len(seen) if self.tracker.cfg.confidence == "rank" else c)
+            self.ranks.append((pos + 1) / len(seen))
+            self.scores.append(self._score(k_cls, c, self.ranks[-1]))
             self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
         self.frame = frame
         if len(self.rows) > start:
             table = self._boxes()
-            score = np.asarray(self.ranks)
+            score = np.asarray(self.scores)
             low = self.tracker.cfg.min_conf if self.tracker.cfg.low_conf is None else min(
                 self.tracker.cfg.low_conf, self.tracker.cfg.min_conf)
             for c, st in self.states.items():
@@ -288,7 +310,14 @@ class OnlineExplainer:
         return []
 
     def _tracklets(self) -> list[Tracklet]:
-        return sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
+        """The tracker's tracklets so far, cut as the offline pipeline cuts them (with ids that
+        stay stable as the stream grows); the tracker's own links become the prior."""
+        from vxp.tracking import split_tracklets
+
+        tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
+        tl, self.committer.prior = split_tracklets(tl, self.fcfg.split_gaps,
+                                                   self.fcfg.split_encounters, stable_ids=True)
+        return tl
 
     def _explain(self, final: bool) -> list[Hypothesis]:
         tl = self._tracklets()

@@ -13,6 +13,7 @@ modules:
   - events/appears
   - events/vanishes
   - beliefs/same_object
+  - beliefs/continues
   - beliefs/noise
   - beliefs/objects
   - beliefs/belongs_to

@@ -14,6 +14,7 @@ modules:
   - events/appears
   - events/vanishes
   - beliefs/same_object
+  - beliefs/continues
   - beliefs/noise
   - beliefs/objects
   - complex/passing_behind

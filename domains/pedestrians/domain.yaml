@@ -13,6 +13,7 @@ modules:
   - events/appears
   - events/vanishes
   - beliefs/same_object
+  - beliefs/continues
   - beliefs/noise
   - costs/events
   - costs/gap
@@ -20,6 +21,7 @@ modules:
   - costs/noise
   - costs/tracker_prior
   - costs/unsure
+  - costs/scale
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
   # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
   # tracking alone)
@@ -28,10 +30,10 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   cost_vanishes: 30
   cost_enters: 10
   cost_exits: 15
-  cost_missing_det: 5
+  cost_missing_det: 0
   cost_occludes: 0
-  gap_detector: 2
-  gap_occlusion: 1
+  gap_detector: 1
+  gap_occlusion: 0
   cost_velocity: 25
   cost_size: 0
   cost_position: 0
@@ -44,6 +46,10 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   border_margin: 30
   cost_unsure_alone: 100  # used with abduction_tracker.leftovers (the search left it off)
   noise_confirmed: 40
+  cost_scale_keep: 10
+  scale_tolerance: 200
+  cost_scale_noise: 0
+  velocity_min_gap: 1
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: rank
   min_conf: 0.5
@@ -60,7 +66,8 @@ abduction_tracker:
 facts:
   max_gap: 100
   link_gate: 1.0
-  split_gaps: 0
+  split_gaps: 3
+  split_encounters: 0.0
   max_links_per_track: 4
 solver:
   time_limit: 60

@@ -26,6 +26,12 @@ tracks or leftovers, which tracking alone would drop.
 %*! track_unsure(Trk)
 Trk was tracked from the detections the confident tracks left over (tracker.leftovers).
 *%
+%*! scale_error(Trk,Z)
+How far Trk's box heights stray from the scene's ground plane (the height a box of that
+foot row has, fitted over all tracks of the class in the window): the median of
+|log(height / fitted height)| over Trk's observed boxes, in hundredths of the scene's robust
+spread of that quantity (100 = one sigma). Absent when the scene gives no fit.
+*%
 %*! box(Trk,T,X1,Y1,X2,Y2)
 The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
 frames that events look at (track starts and ends, and candidate occluders there).
@@ -91,6 +97,7 @@ The video runs from frame T0 to frame T1.
 #defined track_conf/2.
 #defined track_unsure/1.
 #defined track_confirmed/1.
+#defined scale_error/2.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.

@@ -5,11 +5,20 @@
 #const cost_velocity = 10.  % per box height per second of velocity change
 #const cost_size = 10.      % per 100 % change of box height
 
+#const velocity_min_gap = 5. % frames; across shorter gaps box jitter swamps the gap velocity
+
+%*! short_link(E)
+Linking hypothesis E bridges fewer than velocity_min_gap frames: its gap velocity would
+measure box jitter (a 5 px jitter across one frame reads as 125 px/s at 25 fps), so the two
+tracks' own fitted velocities are compared instead.
+*%
+short_link(E) :- links(E,A,B), track_end(A,T1), track_start(B,T2), T2 - T1 < velocity_min_gap.
+
 %*! gap_velocity(E,VX,VY)
 The velocity (pixels per second) that linking hypothesis E implies across its gap, from the
-end box of Trk1 to the start box of Trk2.
+end box of Trk1 to the start box of Trk2 (not for short links).
 *%
-gap_velocity(E,VX,VY) :- links(E,A,B), track_end(A,T1), track_start(B,T2), frame_rate(F),
+gap_velocity(E,VX,VY) :- links(E,A,B), not short_link(E), track_end(A,T1), track_start(B,T2), frame_rate(F),
     box(A,T1,AX1,AY1,AX2,AY2), box(B,T2,BX1,BY1,BX2,BY2),
     VX = F*((BX1+BX2)-(AX1+AX2))/(2*(T2-T1)), VY = F*((BY1+BY2)-(AY1+AY2))/(2*(T2-T1)).
 
@@ -22,10 +31,13 @@ link_height(E,(HA+HB)/2) :- links(E,A,B), height(A,end,HA), height(B,start,HB).
 % velocity estimate adds nothing
 %*! dv(E,Side,D)
 The velocity change D (px/s, L1) between the gap's mean velocity under hypothesis E and the
-linked track's own velocity at its Side next to the gap.
+linked track's own velocity at its Side next to the gap; for a short link (Side=across),
+between the end velocity of Trk1 and the start velocity of Trk2, counted for both sides.
 *%
 dv(E,end,  |VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,A,_), velocity(A,end,VX,VY).
 dv(E,start,|VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,_,B), velocity(B,start,VX,VY).
+dv(E,across,2*(|AX-BX|+|AY-BY|)) :- short_link(E), links(E,A,B),
+    velocity(A,end,AX,AY), velocity(B,start,BX,BY).
 cost(E,velocity(S),W) :- dv(E,S,D), link_height(E,H), H > 0, W = cost_velocity*D/H, W > 0.
 
 cost(E,size,W) :- links(E,A,B), height(A,end,HA), height(B,start,HB),

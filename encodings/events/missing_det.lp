@@ -4,7 +4,7 @@ gap (T1 the last frame of Trk1, T2 the first of Trk2), or Trk1 = Trk2 and the ga
 the track, bridged by the tracker (inner_gap/3).
 *%
 candidate(missing_det(Trk1,Trk2,T1,T2)) :- link_candidate(Trk1,Trk2),
-    track_end(Trk1,T1), track_start(Trk2,T2), T1 < T2.
+    track_end(Trk1,T1), track_start(Trk2,T2), T1+1 < T2.
 explains(missing_det(A,B,T1,T2),end,A)   :- candidate(missing_det(A,B,T1,T2)), A != B.
 explains(missing_det(A,B,T1,T2),start,B) :- candidate(missing_det(A,B,T1,T2)), A != B.
 links(missing_det(A,B,T1,T2),A,B)        :- candidate(missing_det(A,B,T1,T2)), A != B.

@@ -171,3 +171,46 @@ def test_unsure_track_continuing_a_confident_one_is_kept_as_the_same_object(fx):
     facts = (SCENE + track_facts(1, 1, 40, (100, 200, 140, 300), (295, 200, 335, 300), v_end=(125, 0))
              + UNSURE + "link_candidate(1,2).\n")
     fx.assert_optimal(facts, contains=["same_object(1,2)"], excludes=["noise(2)"])
+
+
+# ------------------------------------------------------------------ the ground plane (costs/scale)
+
+def test_track_off_the_ground_plane_is_noise_and_one_on_it_is_kept():
+    # two identical mid-video tracks; only the scale error differs (300 = 3 sigma)
+    fx = Fixture.domain("pedestrians", tuned=False, cost_scale_keep=10, scale_tolerance=200)
+    track = track_facts(1, 10, 60, (300, 200, 340, 300), (302, 200, 342, 300), conf=500)
+    fx.assert_optimal(SCENE + track + "scale_error(1,300).\n", contains=["noise(1)"])
+    fx.assert_optimal(SCENE + track + "scale_error(1,80).\n", excludes=["noise(1)"])
+    fx.assert_optimal(SCENE + track, excludes=["noise(1)"])  # no ground plane: no evidence
+
+
+def test_a_track_that_fits_the_ground_plane_costs_more_to_drop():
+    fx = Fixture.domain("pedestrians", tuned=False, cost_scale_noise=50)
+    short = track_facts(1, 40, 42, (300, 200, 340, 300), (302, 200, 342, 300), conf=100)
+    fx.assert_optimal(SCENE + short, contains=["noise(1)"])
+    fx.assert_optimal(SCENE + short + "scale_error(1,50).\n", excludes=["noise(1)"])
+
+
+# ------------------------------------------------- tracks cut where they meet (beliefs/continues)
+
+# Two people cross at frame 50; the tracker swapped them there: its track 1 (moving right)
+# continues as 2 (moving left), and 3 (moving left) as 4 (moving right).
+CROSSING = SCENE + (
+    track_facts(1, 10, 49, (100, 200, 140, 300), (290, 200, 330, 300), v_end=(125, 0))
+    + track_facts(2, 50, 90, (300, 200, 340, 300), (100, 200, 140, 300), v_start=(-125, 0))
+    + track_facts(3, 10, 49, (500, 200, 540, 300), (310, 200, 350, 300), v_end=(-125, 0))
+    + track_facts(4, 50, 90, (295, 200, 335, 300), (500, 200, 540, 300), v_start=(125, 0))
+    + "tracker_link(1,2). tracker_link(3,4).\n"
+    + "link_candidate(1,2). link_candidate(3,4). link_candidate(1,4). link_candidate(3,2).\n")
+
+
+def test_constant_velocity_undoes_a_swap_where_tracks_met(fx):
+    fx.assert_optimal(CROSSING, contains=["continues(1,4)", "continues(3,2)", "same_object(1,4)",
+                                          "identity_switch(1,2,4)", "identity_switch(3,4,2)"],
+                      excludes=["same_object(1,2)", "missing_det(1,4,49,50)"])
+
+
+def test_without_motion_evidence_the_tracker_link_stands(fx):
+    facts = CROSSING.replace("velocity(1,end,125,0).", "").replace("velocity(3,end,-125,0).", "")
+    fx.assert_optimal(facts, contains=["continues(1,2)", "continues(3,4)"],
+                      excludes=["identity_switch(1,2,4)"])

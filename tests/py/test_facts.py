@@ -42,3 +42,59 @@ def test_inner_gap_facts_name_the_occluder_and_its_cover():
         assert re.search(rf"box\(1,{f},", text) and re.search(rf"box\(2,{f},", text)
     far = make_facts(list(_scene(500)), info, FactConfig()).text
     assert "inner_gap(1,10,15)." in far and "gap_occluder" not in far
+
+
+# ------------------------------------------------------------------ the ground plane
+
+def test_ground_plane_fit_flags_boxes_of_the_wrong_size():
+    from vxp.facts import ground_plane, scale_error
+
+    # people whose height grows with the foot row (h = 0.4 y_bottom - 20), one "person" 3x
+    # too small for where it stands (a false detection on a shop window, say)
+    rng = np.random.default_rng(0)
+    people = []
+    for k in range(6):
+        y0 = 150 + 40 * k
+        rows = []
+        for f in range(30):
+            yb = y0 + f
+            h = (0.4 * yb - 20) * (1 + 0.02 * rng.standard_normal())
+            rows.append([50 + 10 * k, yb - h, h / 2.5, h])
+        people.append(_track(k + 1, 1, rows, [True] * 30))
+    fake = _track(9, 1, [[400, 300 - 20, 8, 20]] * 10, [True] * 10)
+    model = ground_plane(people + [fake], FactConfig())
+    a, b, sigma = model[1]
+    assert abs(a - 0.4) < 0.05 and sigma < 0.05 + 1e-9
+    assert all(scale_error(t, model[1]) < 150 for t in people)
+    assert scale_error(fake, model[1]) > 1000
+    text = make_facts(people + [fake], SeqInfo("s", 640, 480, 30), FactConfig()).text
+    assert re.search(r"scale_error\(9,\d{4,}\)\.", text)
+    # too few boxes for a fit: no evidence at all
+    assert ground_plane(people[:1], FactConfig()) == {}
+    assert "scale_error" not in make_facts(people[:1], SeqInfo("s", 640, 480, 30), FactConfig()).text
+
+
+# ------------------------------------------------------------------ cuts where tracks meet
+
+def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
+    from vxp.tracking import PIECES, encounter_cuts, split_tracklets
+
+    # 1 walks right, 2 walks left; they overlap most at frame 21 (same x)
+    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    b = _track(2, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    far = _track(3, 1, [[600, 10, 20, 50]] * 40, [True] * 40)
+    assert encounter_cuts([a, b, far], 0.3) == {0: [21], 1: [21]}
+    pieces, prior = split_tracklets([a, b, far], encounter_iou=0.3)
+    assert [(t.id, t.start, t.end) for t in pieces] == [(1, 1, 20), (2, 21, 40), (3, 1, 20),
+                                                         (4, 21, 40), (5, 1, 40)]
+    assert prior == [(1, 2), (3, 4)]
+    stable, prior = split_tracklets([a, b, far], encounter_iou=0.3, stable_ids=True)
+    assert [t.id for t in stable] == [PIECES, PIECES + 1, 2 * PIECES, 2 * PIECES + 1, 3 * PIECES]
+    assert prior == [(PIECES, PIECES + 1), (2 * PIECES, 2 * PIECES + 1)]
+    # gaps: cut where 3 or more frames in a row were only predicted
+    obs = [True] * 10 + [False] * 4 + [True] * 6
+    g = _track(1, 1, [[100, 200, 40, 100]] * 20, obs)
+    pieces, prior = split_tracklets([g], min_gap=3)
+    assert [(t.start, t.end) for t in pieces] == [(1, 10), (15, 20)] and prior == [(1, 2)]
+    pieces, prior = split_tracklets([g], min_gap=5)  # a 4-frame gap stays bridged
+    assert [(t.start, t.end) for t in pieces] == [(1, 20)] and prior == []

@@ -82,7 +82,12 @@ def check_invariants(run, seq):
             assert near[r["border"]], r
         if r["type"] == "occludes":
             a, b, occ = by_id[r["trk1"]], by_id[r["trk2"]], by_id[r["trk3"]]
-            assert occ.start <= r["t1"] and occ.end >= r["t2"] and a.end == r["t1"] and b.start == r["t2"]
+            assert occ.start <= r["t1"] and occ.end >= r["t2"]
+            if a.id == b.id:  # a gap inside the track: seen at both ends, only predicted between
+                i, j = r["t1"] - a.start, r["t2"] - a.start
+                assert a.observed[i] and a.observed[j] and not a.observed[i + 1:j].any(), r
+            else:
+                assert a.end == r["t1"] and b.start == r["t2"], r
             for trk, fr in ((a, r["t1"]), (b, r["t2"])):
                 bx, ob = trk.boxes[fr - trk.start], occ.boxes[fr - occ.start]
                 assert bx[0] < ob[0] + ob[2] + 1 and ob[0] < bx[0] + bx[2] + 1, r

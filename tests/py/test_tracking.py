@@ -120,3 +120,38 @@ def test_confidence_ranks_are_taken_within_each_class():
     cls = np.array([1, 1, 1, 2, 2])
     assert rank_confidence(conf, cls).tolist() == [1.0, 1 / 3, 2 / 3, 0.5, 1.0]
     assert rank_confidence(conf, np.ones(5, int)).tolist() == rank_confidence(conf).tolist()
+
+
+def test_confidence_mixture_finds_the_false_mode_whatever_the_scale():
+    from vxp.tracking import ConfidenceMixture, mixture_confidence
+
+    rng = np.random.default_rng(3)
+    false = rng.normal(0.3, 0.1, 100)  # 5 % false responses, low scores
+    true = rng.normal(0.85, 0.05, 1900)
+    conf = np.r_[false, true]
+    m = ConfidenceMixture.fit(conf)
+    assert abs(m.means[0] - 0.3) < 0.05 and abs(m.means[1] - 0.85) < 0.02
+    assert abs(m.weights[0] - 0.05) < 0.02
+    s = mixture_confidence(conf)
+    assert np.all(np.diff(s[np.argsort(conf)]) >= -1e-12)  # non-decreasing in the score
+    # a threshold of 0.5 keeps almost all true detections and drops almost all false ones,
+    # where a rank threshold of 0.5 would drop half of the true ones
+    assert (s[100:] >= 0.5).mean() > 0.98 and (s[:100] >= 0.5).mean() < 0.1
+    # the same scores on another scale (ACF-like, unbounded) give the same mixture scores
+    assert np.allclose(mixture_confidence(40 * conf - 7), s, atol=1e-6)
+    # too few scores, or all equal: no fit, and mixture_confidence falls back to ranks
+    assert ConfidenceMixture.fit(conf[:10]) is None and ConfidenceMixture.fit(np.ones(50)) is None
+    assert np.allclose(mixture_confidence(conf[:10]), rank_confidence(conf[:10]))
+
+
+def test_mixture_thresholds_track_and_stream():
+    from vxp.api import solve_online, track_only, tracker_config
+    from vxp.domains import get_domain
+
+    seq = read_sequence(EXAMPLE)
+    d = get_domain("pedestrians")
+    for section in (d.tracker, d.abduction_tracker):
+        section.update(confidence="mixture", min_conf=0.5)
+    assert len(track_only(seq, tracker_config(d))) > 0
+    run = solve_online(seq, d, delay=20, step=10)
+    assert len(run.corrected) > 0

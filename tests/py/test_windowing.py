@@ -9,7 +9,7 @@ from vxp.domains import get_domain
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
-from vxp.tracking import rank_confidence
+from vxp.tracking import rank_confidence, split_tracklets
 from vxp.windowing import WindowConfig, solve_windowed, windows
 
 
@@ -63,8 +63,12 @@ def test_online_mode_commits_within_the_delay_and_stays_close():
     seq = read_sequence(EXAMPLE)
     step = 5
     assert OnlineExplainer(d, seq.info, 20, step).delay == 61  # at least max_lost + 1
-    # one class: the online tracker numbers tracks in birth order, as the offline one does
-    spans = {t.id: (t.start, t.end) for t in track_for_abduction(seq, d)}
+    # one class: the online tracker numbers tracks in birth order, as the offline one does, and
+    # cuts them as the offline pipeline does (piece ids stable as the stream grows)
+    fc = FactConfig.from_dict(d.facts)
+    pieces, _ = split_tracklets(track_for_abduction(seq, d), fc.split_gaps, fc.split_encounters,
+                                stable_ids=True)
+    spans = {t.id: (t.start, t.end) for t in pieces}
     lat = []
 
     def final(frame, hyps):
