@@ -65,6 +65,8 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "abduction_tracker.confidence": ["rank", "mixture"],
     "abduction_tracker.min_conf": [0.3, 0.4, 0.5, 0.7, 0.9, 0.95],
     "abduction_tracker.max_lost": [15, 30, 60],
+    "abduction_tracker.hits_to_confirm": [2, 3, 4],
+    "abduction_tracker.low_conf": [0.0, 0.1],
     "facts.split_gaps": [0, 2, 3, 5, 8],
     "facts.split_encounters": [0.0, 0.3, 0.4],
     "abduction_tracker.leftovers": [False, True],

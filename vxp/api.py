@@ -18,13 +18,12 @@ from vxp.correction import correct
 from vxp.domains import Domain
 from vxp.errors import VxpError
 from vxp.explanation import Explanation
-from vxp.facts import FactConfig, Facts, make_facts
+from vxp.facts import FactConfig, Facts, fact_confidence, make_facts
 from vxp.observations import Boxes, Sequence
 from vxp.tracking import (
     Tracker,
     TrackerConfig,
     Tracklet,
-    rank_confidence,
     split_tracklets,
     tracklets_to_boxes,
 )
@@ -95,7 +94,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
                                        fcfg.split_gaps, fcfg.split_encounters)
-    ranks = rank_confidence(seq.dets.conf, seq.dets.cls)
+    ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
     wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
@@ -195,7 +194,7 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
                                        fcfg.split_gaps, fcfg.split_encounters)
-    facts = make_facts(tracklets, seq.info, fcfg, rank_confidence(seq.dets.conf, seq.dets.cls),
+    facts = make_facts(tracklets, seq.info, fcfg, fact_confidence(seq.dets, fcfg),
                        domain.class_ids, prior=prior)
     return tracklets, facts
 

@@ -14,7 +14,8 @@ import clingo
 
 from vxp import schema
 
-BELIEF_TYPES = ("same_object", "noise", "belongs_to", "missing_person")
+BELIEF_TYPES = ("same_object", "continues", "identity_switch", "noise", "belongs_to",
+                "missing_person")
 
 
 def _value(sym: clingo.Symbol):
@@ -139,6 +140,11 @@ class Explanation:
                 lines.append(f"face track {r['face']} belongs to {who(r['person'])}")
             elif r["type"] == "missing_person":
                 lines.append(f"face track {r['face']} belongs to a person the detector never saw")
+            elif r["type"] == "identity_switch":
+                t = info.get(r["trk1"], {}).get("end", "?")
+                lines.append(f"after frame {t} the tracker continued track {r['trk1']} by track "
+                             f"{r['trk2']}, but {who(r['trk1'])} continues as track {r['trk3']}: "
+                             f"an identity switch undone")
         noise = [r["trk"] for r in self.beliefs if r["type"] == "noise"]
         if noise:
             def desc(t):

@@ -14,13 +14,19 @@ import numpy as np
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import Tracklet, box_intersection
+from vxp.tracking import Tracklet, box_intersection, mixture_confidence, rank_confidence
 
 
 @dataclass
 class FactConfig(Settings):
     """How candidate hypotheses are pre-gated (domain YAML ``facts:``)."""
 
+    CHOICES = {"confidence": ("rank", "mixture")}
+
+    #: the scale of track_conf/2 (0..1000): per-sequence ranks, or the probability of the
+    #: detector's upper mode (tracking.ConfidenceMixture), which puts a detector's false mode
+    #: near 0 whatever share of the detections it holds
+    confidence: str = "rank"
     max_gap: int = 60  #: longest gap (frames) a link may bridge
     link_gate: float = 1.5  #: max distance of the extrapolated end to the start, in box heights
     link_gate_growth: float = 0.05  #: the gate widens by this many heights per gap frame
@@ -67,6 +73,13 @@ def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
     if denom == 0:
         return np.array([np.nan, np.nan])
     return (f[:, None] * (centres - centres.mean(axis=0))).sum(axis=0) / denom
+
+
+def fact_confidence(dets, cfg: FactConfig) -> np.ndarray:
+    """Each detection's confidence as the facts carry it (``FactConfig.confidence``)."""
+    if cfg.confidence == "mixture":
+        return mixture_confidence(dets.conf, dets.cls)
+    return rank_confidence(dets.conf, dets.cls)
 
 
 def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:

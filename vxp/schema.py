@@ -301,6 +301,23 @@ class SameObject(Predicate):
         name = "same_object"
 
 
+class Continues(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "continues"
+
+
+class IdentitySwitch(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+
+    class Meta:
+        name = "identity_switch"
+
+
 class Noise(Predicate):
     trk = IntegerField
 
@@ -345,5 +362,6 @@ class MissingPerson(Predicate):
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Noise,
+           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Continues,
+            IdentitySwitch, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

@@ -247,7 +247,7 @@ class OnlineExplainer:
         self.next_id = 1
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
-        self.ranks: list[float] = []  # each detection's rank when it arrived (for the facts)
+        self.ranks: list[float] = []  # the facts' confidence of each detection when it arrived
         self.scores: list[float] = []  # what the tracker's thresholds saw
         self.mixture: dict[int, tuple[int, object]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
@@ -256,11 +256,10 @@ class OnlineExplainer:
                                    None, domain.class_ids, clingo_args)
         self.t0 = time.perf_counter()
 
-    def _score(self, cls: int, conf: float, rank: float) -> float:
-        """The threshold scale of one arriving detection: raw, its rank so far, or the score
-        under the mixture fitted on its class so far (refitted as the class grows by a
-        quarter, so fitting stays linear overall; ranks until there are enough scores)."""
-        mode = self.tracker.cfg.confidence
+    def _score(self, cls: int, conf: float, rank: float, mode: str) -> float:
+        """One arriving detection's confidence on a scale (``mode``): raw, its rank so far, or
+        its score under the mixture fitted on its class so far (refitted as the class grows
+        by a quarter, so fitting stays linear overall; ranks until there are enough scores)."""
         if mode == "raw":
             return conf
         if mode == "mixture":
@@ -291,8 +290,9 @@ class OnlineExplainer:
             seen = self.seen.get(k_cls, np.zeros(0))
             pos = int(np.searchsorted(seen, c, side="right"))
             self.seen[k_cls] = seen = np.insert(seen, pos, c)
-            self.ranks.append((pos + 1) / len(seen))
-            self.scores.append(self._score(k_cls, c, self.ranks[-1]))
+            rank = (pos + 1) / len(seen)
+            self.scores.append(self._score(k_cls, c, rank, self.tracker.cfg.confidence))
+            self.ranks.append(self._score(k_cls, c, rank, self.fcfg.confidence))
             self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
         self.frame = frame
         if len(self.rows) > start:

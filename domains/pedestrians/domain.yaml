@@ -51,17 +51,18 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   cost_scale_noise: 0
   velocity_min_gap: 1
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
-  confidence: rank
-  min_conf: 0.5
-  low_conf: 0.0
+  confidence: mixture
+  min_conf: 0.8
+  low_conf: 0.1
   cost: iou
-  gate: 0.8
+  gate: 0.9
   low_gate: 0.5
-  hits_to_confirm: 3
+  hits_to_confirm: 4
   max_lost: 60
   write_bridged: true
 abduction_tracker:
-  min_conf: 0.5
+  confidence: mixture
+  min_conf: 0.9
   max_lost: 60
 facts:
   max_gap: 100

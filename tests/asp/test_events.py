@@ -214,3 +214,17 @@ def test_without_motion_evidence_the_tracker_link_stands(fx):
     facts = CROSSING.replace("velocity(1,end,125,0).", "").replace("velocity(3,end,-125,0).", "")
     fx.assert_optimal(facts, contains=["continues(1,2)", "continues(3,4)"],
                       excludes=["identity_switch(1,2,4)"])
+
+
+def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    [m] = fx.optimal(CROSSING)
+    e = Explanation.from_model([clingo.parse_term(a) for a in m], [], objects=[], optimal_models=1,
+                               proven_optimal=True, models_capped=False, cost=[0], timing={},
+                               tracks=[{"id": 1, "end": 49}, {"id": 3, "end": 49}])
+    assert {"type": "identity_switch", "trk1": 1, "trk2": 2, "trk3": 4} in e.beliefs
+    assert any("after frame 49 the tracker continued track 1 by track 2" in s and "track 4" in s
+               for s in e.narrative())

@@ -31,7 +31,7 @@ def test_track_then_eval(tmp_path):
 def test_track_overrides_from_cli(tmp_path):
     a, b = tmp_path / "a.txt", tmp_path / "b.txt"
     assert vxp("track", EXAMPLE, "--out", a).returncode == 0
-    assert vxp("track", EXAMPLE, "--out", b, "--min-conf", "0.9").returncode == 0
+    assert vxp("track", EXAMPLE, "--out", b, "--confidence", "rank", "--min-conf", "0.95").returncode == 0
     assert len(b.read_text().splitlines()) < len(a.read_text().splitlines())
 
 

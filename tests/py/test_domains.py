@@ -62,7 +62,7 @@ def test_entry_point_domains(tmp_path):
     (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
     (lambda y: re.sub(r"time_limit: \d+", "time_limit: [1]", y), "'solver.time_limit'"),
     (lambda y: re.sub(r"length: \d+", "length: long", y), "'window.length'"),
-    (lambda y: y.replace("confidence: rank", "confidence: ranked"), "'tracker.confidence: 'ranked', expected one of"),
+    (lambda y: y.replace("confidence: mixture", "confidence: ranked", 1), "'tracker.confidence: 'ranked', expected one of"),
     (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
     (lambda y: y + "  bad: [\n", "invalid YAML"),
 ])

@@ -98,3 +98,18 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
     assert [(t.start, t.end) for t in pieces] == [(1, 10), (15, 20)] and prior == [(1, 2)]
     pieces, prior = split_tracklets([g], min_gap=5)  # a 4-frame gap stays bridged
     assert [(t.start, t.end) for t in pieces] == [(1, 20)] and prior == []
+
+
+def test_fact_confidence_is_ranks_or_mixture_scores():
+    from vxp.facts import fact_confidence
+    from vxp.observations import Boxes
+    from vxp.tracking import mixture_confidence, rank_confidence
+
+    rng = np.random.default_rng(1)
+    conf = np.r_[rng.normal(10, 3, 60), rng.normal(60, 10, 400)]
+    n = len(conf)
+    dets = Boxes(np.arange(n), np.full(n, -1), np.ones((n, 4)), conf, np.ones(n, np.int64), np.arange(n))
+    assert np.allclose(fact_confidence(dets, FactConfig()), rank_confidence(conf))
+    mix = fact_confidence(dets, FactConfig(confidence="mixture"))
+    assert np.allclose(mix, mixture_confidence(conf))
+    assert mix[:60].mean() < 0.1 < 0.9 < mix[60:].mean()

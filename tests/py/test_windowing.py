@@ -2,6 +2,8 @@
 
 import re
 
+import numpy as np
+
 from helpers import EXAMPLE
 from vxp.abduction import SolverConfig, solve
 from vxp.api import solve_sequence, track_for_abduction
@@ -73,7 +75,8 @@ def test_online_mode_commits_within_the_delay_and_stays_close():
 
     def final(frame, hyps):
         for h in hyps:
-            times = [spans[t][0 if side == "start" else 1] for side, t in h.explains]
+            times = [side.arguments[0].number if side.name == "gap" else
+                     spans[t][0 if side.name == "start" else 1] for side, t in h.explains]
             lat.append(frame - min(times))
 
     run = solve_online(seq, d, delay=20, step=step, on_final=final)
@@ -116,3 +119,19 @@ def test_multishot_windows_reach_the_same_optima_as_fresh_controls(monkeypatch):
         assert tracks <= known
     m = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20, "commit": "multishot"})
     assert len(m.explanation.windows) == len(texts)
+
+
+def test_online_facts_confidence_stays_on_the_facts_scale_whatever_the_tracker_scale():
+    from vxp.windowing import OnlineExplainer
+
+    d = get_domain("pedestrians")
+    d.tracker.update(confidence="raw", min_conf=0.0)
+    d.abduction_tracker.update(confidence="raw", min_conf=0.0)
+    seq = read_sequence(EXAMPLE)
+    ox = OnlineExplainer(d, seq.info, 20, 10)
+    for f in range(1, 31):
+        ox.push(f, seq.dets.subset(seq.dets.frame == f))
+    ranks, scores = np.asarray(ox.ranks), np.asarray(ox.scores)
+    assert len(ranks) == int((seq.dets.frame <= 30).sum())
+    assert ranks.min() > 0 and ranks.max() <= 1  # ranks (or mixture scores), never raw ACF
+    assert np.allclose(scores, seq.dets.conf[np.argsort(seq.dets.frame, kind="stable")][:len(scores)])
