@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from vxp.abduction import SolverConfig, require_model, solve
-from vxp.correction import correct
+from vxp.correction import correct, weave_sightings
 from vxp.domains import Domain
 from vxp.errors import VxpError
 from vxp.explanation import Explanation
@@ -132,7 +132,10 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
              if s.name == "same_object" and len(s.arguments) == 2]
     noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
-    corrected, objects = correct(tracklets, links, noise)
+    seen = [tuple(a.number for a in s.arguments) for s in symbols
+            if s.name == "seen_in_gap" and len(s.arguments) == 3]
+    woven, hidden = weave_sightings(tracklets, links, seen)
+    corrected, objects = correct(tracklets, woven, noise | hidden)
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,

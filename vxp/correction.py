@@ -1,7 +1,8 @@
 """Stage 6: MT_VXP, corrected tracks grounded in the explanation.
 
 ``same_object`` chains become one identity, the frames between two linked tracks are filled
-by linear interpolation, and tracks believed to be ``noise`` are dropped.
+by linear interpolation (or pass through the weak sightings ``seen_in_gap`` found there), and
+tracks believed to be ``noise`` are dropped.
 """
 
 from __future__ import annotations
@@ -42,6 +43,34 @@ def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
         chains.append(chain)
     chains.sort(key=lambda c: (starts[c[0]], c[0]))
     return [CorrectedObject(c[0], c, starts[c[0]], 0) for c in chains]
+
+
+def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
+                    sightings: list[tuple[int, int, int]]) -> tuple[list[tuple[int, int]], set[int]]:
+    """Links with the leftover tracklets seen in their gaps (``seen_in_gap(L,A,B)``) put in
+    between, so that the object passes through their boxes; and the sightings inside a track's
+    own bridged gap (A = B), which the track already covers: those are left out.
+
+    Returns the new links and the tracklets to leave out of the output."""
+    by_id = {t.id: t for t in tracklets}
+    inside: dict[tuple[int, int], list[int]] = {}
+    hidden = set()
+    for u, a, b in sightings:
+        if a == b:
+            hidden.add(u)
+        else:
+            inside.setdefault((a, b), []).append(u)
+    out = []
+    for a, b in links:
+        chain = [a]
+        for u in sorted(inside.get((a, b), []), key=lambda u: by_id[u].start):
+            if by_id[u].start > by_id[chain[-1]].end:  # sightings that overlap are left out
+                chain.append(u)
+            else:
+                hidden.add(u)
+        chain.append(b)
+        out.extend(zip(chain, chain[1:]))
+    return out, hidden
 
 
 def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int]

@@ -14,8 +14,8 @@ import clingo
 
 from vxp import schema
 
-BELIEF_TYPES = ("same_object", "continues", "identity_switch", "noise", "belongs_to",
-                "missing_person")
+BELIEF_TYPES = ("same_object", "continues", "identity_switch", "seen_in_gap", "noise",
+                "belongs_to", "missing_person")
 
 
 def _value(sym: clingo.Symbol):

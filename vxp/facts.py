@@ -49,6 +49,9 @@ class FactConfig(Settings):
     #: the spread never counts as less than this (log height): a scene whose people all stand
     #: at one depth (TUD-Campus) fits almost exactly and would make every box an outlier
     scale_sigma_floor: float = 0.05
+    #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
+    #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
+    gap_detection_iou: float = 0.3
 
 
 
@@ -173,6 +176,23 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
 
 
+def _sightings(unsure: list[Tracklet], t1: int, t2: int, hidden: np.ndarray, cls: int,
+               min_iou: float) -> list[Tracklet]:
+    """Leftover tracklets lying strictly inside the gap (t1, t2) whose observed boxes overlap
+    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
+    out = []
+    for u in unsure:
+        if u.cls != cls or u.start <= t1 or u.end >= t2:
+            continue
+        obs = u.observed
+        h = hidden[u.frames[obs] - t1 - 1]
+        iou = box_intersection(u.boxes[obs], h)
+        union = u.boxes[obs, 2] * u.boxes[obs, 3] + h[:, 2] * h[:, 3] - iou
+        if len(iou) and float(np.mean(iou / np.maximum(union, 1e-9))) >= min_iou:
+            out.append(u)
+    return out
+
+
 def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
     x1, y1 = int(round(b[0])), int(round(b[1]))
     x2, y2 = max(int(round(b[0] + b[2])), x1 + 1), max(int(round(b[1] + b[3])), y1 + 1)
@@ -280,12 +300,16 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
     n_occ = 0
+    unsure = [t for t in tracklets if t.unsure]
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
             if not window[0] <= t1 <= window[1]:
                 continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
+            for u in _sightings(unsure, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start], t.cls,
+                                cfg.gap_detection_iou):
+                out.append(f"gap_detection({t.id},{t.id},{u.id}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
             for c, c1, c2, p in _occluders(tracklets, s, t.boxes[t1 - t.start], t.boxes[t2 - t.start],
@@ -301,6 +325,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         t1, t2 = a.end, b.start
         w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
         hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
+        for u in _sightings(unsure, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
+            out.append(f"gap_detection({a.id},{b.id},{u.id}).")
         for c, c1, c2, p in _occluders(tracklets, s, a.boxes[-1], b.boxes[0], hidden, t1, t2,
                                        a.cls, {i, j}):
             out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "

@@ -138,6 +138,15 @@ class ScaleError(Predicate):
         name = "scale_error"
 
 
+class GapDetection(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+
+    class Meta:
+        name = "gap_detection"
+
+
 class OccluderCover(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -231,7 +240,7 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, Box, Velocity, Height,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
@@ -309,6 +318,15 @@ class Continues(Predicate):
         name = "continues"
 
 
+class SeenInGap(Predicate):
+    trk = IntegerField
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "seen_in_gap"
+
+
 class IdentitySwitch(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -363,5 +381,5 @@ class MissingPerson(Predicate):
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
            (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Continues,
-            IdentitySwitch, Noise,
+            IdentitySwitch, SeenInGap, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

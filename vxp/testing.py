@@ -17,6 +17,10 @@ from vxp.abduction import SolverConfig, solve
 from vxp.domains import ENCODINGS, Domain, get_domain, load_domain
 
 
+def _module(name: str | Path) -> Path:
+    return Path(name) if str(name).endswith(".lp") else ENCODINGS / f"{name}.lp"
+
+
 @dataclass
 class Fixture:
     """A set of encoding modules and constants to solve fixture facts against."""
@@ -35,11 +39,11 @@ class Fixture:
     @classmethod
     def of(cls, *names: str, **constants: int) -> "Fixture":
         """Built-in modules by name (``"space/rcc8"``) or paths to ``.lp`` files."""
-        mods = [Path(n) if n.endswith(".lp") else ENCODINGS / f"{n}.lp" for n in names]
-        return cls(mods, constants)
+        return cls([_module(n) for n in names], constants)
 
-    def with_modules(self, *paths: str | Path) -> "Fixture":
-        return Fixture(self.modules + [Path(p) for p in paths], dict(self.constants))
+    def with_modules(self, *names: str | Path) -> "Fixture":
+        """These modules too: built-in names (``"beliefs/seen_in_gap"``) or ``.lp`` paths."""
+        return Fixture(self.modules + [_module(n) for n in names], dict(self.constants))
 
     def optimal(self, facts: str, max_models: int = 0) -> list[frozenset[str]]:
         """All optimal models (shown atoms) of the modules plus ``facts``."""

@@ -32,6 +32,11 @@ foot row has, fitted over all tracks of the class in the window): the median of
 |log(height / fitted height)| over Trk's observed boxes, in hundredths of the scene's robust
 spread of that quantity (100 = one sigma). Absent when the scene gives no fit.
 *%
+%*! gap_detection(Trk1,Trk2,L)
+Leftover tracklet L (track_unsure) lies strictly inside the gap between the end of Trk1 and
+the start of Trk2 (a link candidate), or inside a gap the tracker bridged in Trk1 = Trk2, and
+its boxes overlap the hidden object's interpolated or predicted boxes there.
+*%
 %*! box(Trk,T,X1,Y1,X2,Y2)
 The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
 frames that events look at (track starts and ends, and candidate occluders there).
@@ -98,6 +103,7 @@ The video runs from frame T0 to frame T1.
 #defined track_unsure/1.
 #defined track_confirmed/1.
 #defined scale_error/2.
+#defined gap_detection/3.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.

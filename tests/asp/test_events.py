@@ -228,3 +228,20 @@ def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
     assert {"type": "identity_switch", "trk1": 1, "trk2": 2, "trk3": 4} in e.beliefs
     assert any("after frame 49 the tracker continued track 1 by track 2" in s and "track 4" in s
                for s in e.narrative())
+
+
+# --------------------------------------------- leftover detections in a gap (beliefs/seen_in_gap)
+
+def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_in_gap")
+    # 1 walks right and is lost at 40, 2 takes over at 60; 3 is a short leftover tracklet
+    # (weak detections) on their path at 48..50
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+    fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
+                      excludes=["noise(3)"])
+    # without the gap's evidence the leftover is a false detection
+    fx.assert_optimal(facts.replace("gap_detection(1,2,3).", ""), contains=["noise(3)"])

@@ -113,3 +113,24 @@ def test_fact_confidence_is_ranks_or_mixture_scores():
     mix = fact_confidence(dets, FactConfig(confidence="mixture"))
     assert np.allclose(mix, mixture_confidence(conf))
     assert mix[:60].mean() < 0.1 < 0.9 < mix[60:].mean()
+
+
+def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_through_them():
+    from vxp.correction import correct, weave_sightings
+
+    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    b = _track(2, 21, [[200 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    on_path = _track(3, 14, [[165 + 5 * k, 200, 40, 100] for k in range(3)], [True] * 3)
+    off_path = _track(4, 14, [[500, 10, 40, 100]] * 3, [True] * 3)
+    for t in (on_path, off_path):
+        t.unsure = True
+    text = make_facts([a, b, on_path, off_path], SeqInfo("s", 640, 480, 40), FactConfig()).text
+    assert "gap_detection(1,2,3)." in text and "gap_detection(1,2,4)" not in text
+    links, hidden = weave_sightings([a, b, on_path, off_path], [(1, 2)], [(3, 1, 2)])
+    assert links == [(1, 3), (3, 2)] and hidden == set()
+    rows, objects = correct([a, b, on_path, off_path], links, {4} | hidden)
+    assert [o.tracks for o in objects] == [[1, 3, 2]]
+    at = rows.box[rows.frame == 15][0]
+    assert np.allclose(at, on_path.boxes[1])  # the sighting's box, not an interpolated one
+    # a sighting inside a track's own bridged gap is covered by the track: left out
+    assert weave_sightings([a, on_path], [], [(3, 1, 1)]) == ([], {3})

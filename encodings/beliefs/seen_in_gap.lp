@@ -1,0 +1,24 @@
+% Leftover detections inside a gap: the hidden object, seen weakly. With the tracker's
+% leftovers (track_unsure/1), detections the confident tracking did not use become tracklets
+% of their own; one that lies in a gap of an object and on its path (gap_detection/3, from
+% vxp.facts) is that object, half occluded or poorly detected, rather than a false detection.
+% Needs beliefs/same_object; use with costs/unsure.
+
+%*! seen_in_gap(L,Trk1,Trk2)
+Belief: leftover tracklet L shows the object hidden in the gap from Trk1 to Trk2 (a link that
+happens), or in the gap the tracker bridged inside Trk1 = Trk2. L is then neither noise nor
+an object of its own; the corrected track passes through its boxes (or keeps Trk1's own).
+*%
+candidate(seen_in_gap(L,A,B)) :- gap_detection(A,B,L).
+explains(seen_in_gap(L,A,B),start,L) :- candidate(seen_in_gap(L,A,B)).
+explains(seen_in_gap(L,A,B),end,L)   :- candidate(seen_in_gap(L,A,B)).
+explains(seen_in_gap(L,A,B),gap(T),L) :- candidate(seen_in_gap(L,A,B)), inner_gap(L,T,_).
+:- happens(seen_in_gap(L,A,B)), A != B, not same_object(A,B).
+:- happens(seen_in_gap(L,A,A)), noise(A).
+seen_in_gap(L,A,B) :- happens(seen_in_gap(L,A,B)).
+% part of an object: not an unsure track kept alone (costs/unsure.lp)
+chained(L) :- seen_in_gap(L,_,_).
+
+#defined gap_detection/3.
+#defined noise/1.
+#show seen_in_gap/3.
