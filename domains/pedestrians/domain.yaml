@@ -26,30 +26,30 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
   # tracking alone)
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
-  cost_appears: 40
-  cost_vanishes: 30
-  cost_enters: 10
-  cost_exits: 15
+  cost_appears: 80
+  cost_vanishes: 130
+  cost_enters: 15
+  cost_exits: 10
   cost_missing_det: 0
   cost_occludes: 0
-  gap_detector: 1
-  gap_occlusion: 0
-  cost_velocity: 25
-  cost_size: 0
-  cost_position: 0
-  cost_untracked: 0
-  noise_per_frame: 7
-  noise_len_cap: 40
-  noise_conf_floor: 100
-  keep_conf: 0
-  keep_per_frame: 0
-  border_margin: 30
-  cost_unsure_alone: 100  # used with abduction_tracker.leftovers (the search left it off)
-  noise_confirmed: 40
-  cost_scale_keep: 10
+  gap_detector: 3
+  gap_occlusion: 2
+  cost_velocity: 50
+  cost_size: 30
+  cost_position: 15
+  cost_untracked: 5
+  noise_per_frame: 11
+  noise_len_cap: 20
+  noise_conf_floor: 200
+  keep_conf: 500
+  keep_per_frame: 12
+  border_margin: 35
+  cost_unsure_alone: 160  # used with abduction_tracker.leftovers (the search left it off)
+  noise_confirmed: 0
+  cost_scale_keep: 5
   scale_tolerance: 200
-  cost_scale_noise: 0
-  velocity_min_gap: 1
+  cost_scale_noise: 1
+  velocity_min_gap: 6
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: mixture
   min_conf: 0.8
@@ -60,15 +60,19 @@ tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequenc
   hits_to_confirm: 4
   max_lost: 60
   write_bridged: true
-abduction_tracker:
+abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   confidence: mixture
   min_conf: 0.9
-  max_lost: 60
+  max_lost: 30
+  hits_to_confirm: 2
+  low_conf: 0.1
+  leftovers: false
+  low_lost: 15
 facts:
-  max_gap: 100
-  link_gate: 1.0
+  max_gap: 30
+  link_gate: 1.5
   split_gaps: 3
-  split_encounters: 0.0
+  split_encounters: 0.3
   max_links_per_track: 4
 solver:
   time_limit: 60
