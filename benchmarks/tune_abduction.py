@@ -15,7 +15,10 @@ REGRESSION_PENALTY per point by which a sequence's MOTA or IDF1 falls below trac
 IDSW_WEIGHT points: abduction should do no harm on any sequence. For each held-out sequence
 the best point on the other four is reported with its held-out scores.
 
-    python benchmarks/tune_abduction.py [N] [DET]   # writes benchmarks/results/tune_abduction*.json
+With several detection files (``det/det.txt,det_frcnn/det.txt``) every point is run on each
+and the objectives are summed: one parameter set that must serve both detectors.
+
+    python benchmarks/tune_abduction.py [N] [DET[,DET...]]   # writes benchmarks/results/tune_abduction*.json
 """
 
 from __future__ import annotations
@@ -94,10 +97,10 @@ def ordered(c: dict) -> dict:
 def main() -> None:
     need(MOT15)
     n_random = int(sys.argv[1]) if len(sys.argv) > 1 else 80
-    det = sys.argv[2] if len(sys.argv) > 2 else "det/det.txt"
+    dets = (sys.argv[2] if len(sys.argv) > 2 else "det/det.txt").split(",")
     rng = random.Random(2018)
     base = get_domain("pedestrians")
-    seqs = {s: read_sequence(MOT15 / s, det) for s in SEQS}
+    seqs = {(det, s): read_sequence(MOT15 / s, det) for det in dets for s in SEQS}
     evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, structure key, raw per sequence)
 
     def run(consts: dict, fkey: tuple) -> float:
@@ -108,27 +111,33 @@ def main() -> None:
         d.constants.update(consts)
         d.solver.update(time_limit=3, max_models=1)
         raws = {}
-        for s, q in seqs.items():
+        for key, q in seqs.items():
             run_ = solve_sequence(q, d)  # as deployed: windowed, committed decisions
             if not run_.explanation.proven_optimal:  # too hard in time: this point loses
-                print(f"not solved in time on {s}: {consts} {fkey}", file=sys.stderr)
+                print(f"not solved in time on {key}: {consts} {fkey}", file=sys.stderr)
                 return -1e9
-            raws[s] = evaluate_raw(s, q.gt, run_.corrected, q.info.length)
+            raws[key] = evaluate_raw(key[1], q.gt, run_.corrected, q.info.length)
         evaluated.append((dict(consts), fkey, raws))
         return objective(raws)
 
     alone = {}
-    for s, q in seqs.items():
-        alone[s] = combine({s: evaluate_raw(s, q.gt, track_only(q, tracker_config(base)), q.info.length)})
+    for key, q in seqs.items():
+        alone[key] = combine({key[1]: evaluate_raw(key[1], q.gt, track_only(q, tracker_config(base)),
+                                                   q.info.length)})
 
     def objective(raws: dict) -> float:
-        c = combine(raws)
-        worse = 0.0
-        for s, r in raws.items():
-            c_s = combine({s: r})
-            worse += sum(max(0.0, alone[s][m] - c_s[m]) for m in ("MOTA", "IDF1"))
-            worse += IDSW_WEIGHT * max(0, c_s["IDSW"] - alone[s]["IDSW"])
-        return c["MOTA"] + c["IDF1"] - IDSW_WEIGHT * c["IDSW"] - REGRESSION_PENALTY * worse
+        total = 0.0
+        for det in {k[0] for k in raws}:
+            c = combine({k[1]: r for k, r in raws.items() if k[0] == det})
+            worse = 0.0
+            for k, r in raws.items():
+                if k[0] != det:
+                    continue
+                c_s = combine({k[1]: r})
+                worse += sum(max(0.0, alone[k][m] - c_s[m]) for m in ("MOTA", "IDF1"))
+                worse += IDSW_WEIGHT * max(0, c_s["IDSW"] - alone[k]["IDSW"])
+            total += c["MOTA"] + c["IDF1"] - IDSW_WEIGHT * c["IDSW"] - REGRESSION_PENALTY * worse
+        return total
 
     t0 = time.time()
     start = ordered({k: base.constants[k] for k in SPACE})
@@ -163,28 +172,35 @@ def main() -> None:
                 score = run(best[1], tuple(f))
                 if score > best[0]:
                     best = (score, best[1], tuple(f))
+                    print(f"descent: {score:.2f} {k}={v}", file=sys.stderr)
     elapsed = time.time() - t0
+
+    def per_det(raws: dict) -> dict:
+        return {det: {"combined": combine({k[1]: r for k, r in raws.items() if k[0] == det}).values,
+                      "per_sequence": {k[1]: combine({k[1]: r}).values for k, r in raws.items()
+                                       if k[0] == det}} for det in dets}
 
     folds = {}
     for held in SEQS:
-        c, f, raws = max(evaluated, key=lambda e: objective({k: v for k, v in e[2].items() if k != held}))
+        c, f, raws = max(evaluated, key=lambda e: objective({k: v for k, v in e[2].items() if k[1] != held}))
         folds[held] = {"constants": c, "facts": dict(zip(FACTS, f)),
-                       "held_out": combine({held: raws[held]}).values}
+                       "held_out": {det: combine({held: raws[(det, held)]}).values for det in dets}}
     c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
-    out = {"det": det, "objective": f"MOTA + IDF1 - {IDSW_WEIGHT} IDSW, combined, - {REGRESSION_PENALTY} x "
-                                    f"per-sequence points below tracking alone (an extra IDSW: "
-                                    f"{IDSW_WEIGHT})", "evaluations": len(evaluated),
-           "seconds": elapsed, "best": {"constants": c, "facts": dict(zip(FACTS, f)),
-                                        "combined": combine(raws).values,
-                                        "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},
-           "start": {"combined": combine(evaluated[0][2]).values},
-           "cross_validation": folds}
+    out = {"det": dets, "objective": f"per detection file: MOTA + IDF1 - {IDSW_WEIGHT} IDSW, combined, - "
+                                     f"{REGRESSION_PENALTY} x per-sequence points below tracking alone (an "
+                                     f"extra IDSW: {IDSW_WEIGHT}); summed over the detection files",
+           "evaluations": len(evaluated), "seconds": elapsed,
+           "best": {"constants": c, "facts": dict(zip(FACTS, f)), **per_det(raws)},
+           "start": per_det(evaluated[0][2]), "cross_validation": folds}
     RESULTS.mkdir(exist_ok=True)
-    name = "tune_abduction.json" if det == "det/det.txt" else f"tune_abduction_{det.split('/')[0]}.json"
+    name = "tune_abduction.json" if dets == ["det/det.txt"] else \
+        "tune_abduction_" + "+".join(d.split("/")[0] for d in dets) + ".json"
     (RESULTS / name).write_text(json.dumps(out, indent=1))
-    cb = out["best"]["combined"]
     print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
-    print(f"MOTA {cb['MOTA']:.1f} IDF1 {cb['IDF1']:.1f} IDSW {cb['IDSW']} after {len(evaluated)} evaluations")
+    for det in dets:
+        cb = out["best"][det]["combined"]
+        print(f"{det}: MOTA {cb['MOTA']:.1f} IDF1 {cb['IDF1']:.1f} IDSW {cb['IDSW']}")
+    print(f"after {len(evaluated)} evaluations")
 
 
 if __name__ == "__main__":

@@ -443,12 +443,15 @@ class ClassState:
         return tl if self.cfg.keep_tentative else [t for t in tl if t.confirmed]
 
 
-def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5) -> dict[int, list[int]]:
+def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
+                   until: int | None = None) -> dict[int, list[int]]:
     """Frames at which to cut tracks where two of them meet: per pair of tracks of one class
     whose observed boxes overlap by ``min_iou`` or more, the frame of their largest overlap in
     each run of such frames (runs broken by more than ``spacing`` frames). Both tracks are cut
     there, so that abduction can decide who continues whom: a tracker swaps identities where
-    boxes meet. Returns ``{track index: [frames]}`` (cuts closer than ``spacing`` merged)."""
+    boxes meet. Returns ``{track index: [frames]}`` (cuts closer than ``spacing`` merged).
+    ``until`` (a stream's current frame): only runs over by then are cut, so that a cut, once
+    made, stays where it is as the stream grows."""
     if min_iou <= 0 or len(tracklets) < 2:
         return {}
     rows = [(int(f), i, b) for i, t in enumerate(tracklets)
@@ -474,7 +477,8 @@ def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5) 
     cuts: dict[int, list[int]] = {}
     for (i, j), fs in meets.items():
         run: list[tuple[int, float]] = []
-        for f, v in fs + [(10 ** 9, 0.0)]:  # a sentinel closes the last run
+        end = 10 ** 9 if until is None else until  # a sentinel closes the last run, if over
+        for f, v in fs + [(end, 0.0)]:
             if run and f - run[-1][0] > spacing:
                 peak = max(run, key=lambda r: r[1])[0]
                 for k in (i, j):
@@ -495,7 +499,8 @@ PIECES = 10000
 
 
 def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: float = 0.0,
-                    stable_ids: bool = False) -> tuple[list[Tracklet], list[tuple[int, int]]]:
+                    stable_ids: bool = False, until: int | None = None,
+                    ) -> tuple[list[Tracklet], list[tuple[int, int]]]:
     """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, and where
     two tracks meet (``encounter_iou``, see :func:`encounter_cuts`).
 
@@ -504,9 +509,10 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     it silently; the tracker's own continuations are returned as ``(before, after)`` pairs, a
     prior for the links. Pieces are renumbered 1..n in order of their original track and
     start, so ids stay deterministic; with ``stable_ids`` piece k of track t is
-    ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed.
+    ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed (with
+    ``until``, its current frame: see :func:`encounter_cuts`).
     """
-    meets = encounter_cuts(tracklets, encounter_iou)
+    meets = encounter_cuts(tracklets, encounter_iou, until=until)
     if min_gap <= 0 and not meets and not stable_ids:
         return tracklets, []
     pieces: list[tuple[Tracklet, int, int]] = []  # (track, first index, last index)

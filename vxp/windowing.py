@@ -251,6 +251,7 @@ class OnlineExplainer:
         self.scores: list[float] = []  # what the tracker's thresholds saw
         self.mixture: dict[int, tuple[int, object]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
+        self.done = False  # the stream has ended (finish): every encounter is over
         self.boundary = 1
         self.committer = Committer(info, domain.modules, {**domain.constants}, self.fcfg, self.scfg,
                                    None, domain.class_ids, clingo_args)
@@ -316,7 +317,8 @@ class OnlineExplainer:
 
         tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
         tl, self.committer.prior = split_tracklets(tl, self.fcfg.split_gaps,
-                                                   self.fcfg.split_encounters, stable_ids=True)
+                                                   self.fcfg.split_encounters, stable_ids=True,
+                                                   until=None if self.done else self.frame)
         return tl
 
     def _explain(self, final: bool) -> list[Hypothesis]:
@@ -334,5 +336,6 @@ class OnlineExplainer:
 
     def finish(self) -> tuple[list[Tracklet], WindowedResult]:
         """Explain what is left; the tracklets and the whole explanation."""
+        self.done = True
         self._explain(final=True)
         return self._tracklets(), self.committer.result(time.perf_counter() - self.t0)

@@ -84,6 +84,10 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
     b = _track(2, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
     far = _track(3, 1, [[600, 10, 20, 50]] * 40, [True] * 40)
     assert encounter_cuts([a, b, far], 0.3) == {0: [21], 1: [21]}
+    # a stream at frame 22 is still inside the meeting: no cut yet; once it is over, the cut
+    # is where the whole run puts it
+    assert encounter_cuts([a, b, far], 0.3, until=22) == {}
+    assert encounter_cuts([a, b, far], 0.3, until=40) == {0: [21], 1: [21]}
     pieces, prior = split_tracklets([a, b, far], encounter_iou=0.3)
     assert [(t.id, t.start, t.end) for t in pieces] == [(1, 1, 20), (2, 21, 40), (3, 1, 20),
                                                          (4, 21, 40), (5, 1, 40)]

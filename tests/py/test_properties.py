@@ -72,7 +72,7 @@ def check_invariants(run, seq):
             if len(lo) and len(hi):
                 a, z = b[lo[-1]], b[i + hi[0]]
                 assert np.all(b[i] >= np.minimum(a, z) - 1e-6) and np.all(b[i] <= np.maximum(a, z) + 1e-6)
-    margin = 20 / 1000  # the pedestrians domain's border_margin, per mille
+    margin = DOMAIN.constants["border_margin"] / 1000  # per mille
     for r in run.explanation.events:  # shown events' preconditions hold on the input boxes
         if r["type"] in ("enters", "exits"):
             t = by_id[r["trk"]]

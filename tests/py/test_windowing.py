@@ -58,30 +58,25 @@ def test_small_windows_keep_identities_consistent_and_scores_close():
 
 
 def test_online_mode_commits_within_the_delay_and_stays_close():
-    from vxp.api import solve_online
+    from vxp.api import solve_online, tracker_config
     from vxp.windowing import OnlineExplainer
 
     d = get_domain("pedestrians")
     seq = read_sequence(EXAMPLE)
     step = 5
-    assert OnlineExplainer(d, seq.info, 20, step).delay == 61  # at least max_lost + 1
-    # one class: the online tracker numbers tracks in birth order, as the offline one does, and
-    # cuts them as the offline pipeline does (piece ids stable as the stream grows)
-    fc = FactConfig.from_dict(d.facts)
-    pieces, _ = split_tracklets(track_for_abduction(seq, d), fc.split_gaps, fc.split_encounters,
-                                stable_ids=True)
-    spans = {t.id: (t.start, t.end) for t in pieces}
-    lat = []
 
-    def final(frame, hyps):
-        for h in hyps:
-            times = [side.arguments[0].number if side.name == "gap" else
-                     spans[t][0 if side.name == "start" else 1] for side, t in h.explains]
-            lat.append(frame - min(times))
-
-    run = solve_online(seq, d, delay=20, step=step, on_final=final)
-    assert run.explanation.windows and lat
-    assert max(lat) <= 61 + step  # final no later than delay + step frames after the fact
+    delay = tracker_config(d, d.abduction_tracker).max_lost + 1
+    assert OnlineExplainer(d, seq.info, 20, step).delay == delay  # at least max_lost + 1
+    finals = []
+    run = solve_online(seq, d, delay=20, step=step, on_final=lambda f, hyps: finals.append((f, hyps)))
+    assert run.explanation.windows and finals
+    # latency against the stream's own tracklets (its confidence scale is fitted on what it
+    # has seen, so they differ from the offline ones); cut pieces keep their ids as it grows
+    spans = {t.id: (t.start, t.end) for t in run.tracklets}
+    lat = [frame - min(side.arguments[0].number if side.name == "gap" else
+                       spans[t][0 if side.name == "start" else 1] for side, t in h.explains)
+           for frame, hyps in finals for h in hyps]
+    assert max(lat) <= delay + step  # final no later than delay + step frames after the fact
     g = solve_sequence(seq, d, window_overrides={"length": 0})
     per, _ = evaluate([("g", seq.gt, g.corrected, seq.info.length),
                        ("o", seq.gt, run.corrected, seq.info.length)])
