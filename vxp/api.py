@@ -58,9 +58,9 @@ class Run:
 
 
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
-                ranks: np.ndarray, classes) -> dict:
-    """Where every input detection went: kept, noise, filtered or unmatched."""
-    score = Tracker(cfg).scores(seq.dets)  # what the threshold saw
+                score: np.ndarray, classes) -> dict:
+    """Where every input detection went: kept, noise, filtered or unmatched (``score``: what
+    the tracker's thresholds saw)."""
     n = len(seq.dets)
     used = np.zeros(n, bool)
     in_noise = np.zeros(n, bool)
@@ -92,7 +92,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     t0 = time.perf_counter()
     tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     fcfg = FactConfig.from_dict(domain.facts)
-    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
+    thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
+    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides, thresholds),
                                        fcfg.split_gaps, fcfg.split_encounters)
     ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
@@ -122,12 +123,14 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         st = result.timing
     timing["total"] = time.perf_counter() - t0
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-                   tcfg)
+                   (tcfg, thresholds))
 
 
 def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-            tcfg: TrackerConfig | None) -> Run:
-    """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes)."""
+            thresholds: tuple[TrackerConfig, np.ndarray] | None) -> Run:
+    """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes);
+    ``thresholds``: the tracker's settings and the scores its thresholds saw (for the
+    accounting of every detection)."""
     t2 = time.perf_counter()
     links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
              if s.name == "same_object" and len(s.arguments) == 2]
@@ -154,8 +157,8 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
         timing={"ground": st["ground"], "first_model": st["first_model"], "optimum": st["optimum"],
                 "last_model": st["last_model"], **timing},
         # where every detection went (not for a stream: it has no table of all detections)
-        tracks=tracks, accounting=_accounting(seq, tracklets, noise, tcfg, ranks, domain.class_ids)
-        if tcfg else {},
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, *thresholds, domain.class_ids)
+        if thresholds else {},
         windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
 
@@ -184,12 +187,13 @@ def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: 
                    np.asarray(ox.ranks), None)
 
 
-def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
+def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
+                        scores: np.ndarray | None = None):
     """Σ_trk as abduction wants it: the domain's ``abduction_tracker`` settings, tentative
-    tracklets kept, for the encodings to judge."""
+    tracklets kept, for the encodings to judge (``scores``: the thresholds' scale, if known)."""
     tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     tcfg.keep_tentative = True
-    return Tracker(tcfg).run(seq.dets, list(domain.class_ids))
+    return Tracker(tcfg).run(seq.dets, list(domain.class_ids), scores)
 
 
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):

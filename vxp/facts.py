@@ -14,7 +14,7 @@ import numpy as np
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import Tracklet, box_intersection, mixture_confidence, rank_confidence
+from vxp.tracking import Tracklet, box_intersection, box_iou, confidence_scale
 
 
 @dataclass
@@ -80,9 +80,7 @@ def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
 
 def fact_confidence(dets, cfg: FactConfig) -> np.ndarray:
     """Each detection's confidence as the facts carry it (``FactConfig.confidence``)."""
-    if cfg.confidence == "mixture":
-        return mixture_confidence(dets.conf, dets.cls)
-    return rank_confidence(dets.conf, dets.cls)
+    return confidence_scale(dets.conf, dets.cls, cfg.confidence)
 
 
 def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
@@ -185,10 +183,8 @@ def _sightings(unsure: list[Tracklet], t1: int, t2: int, hidden: np.ndarray, cls
         if u.cls != cls or u.start <= t1 or u.end >= t2:
             continue
         obs = u.observed
-        h = hidden[u.frames[obs] - t1 - 1]
-        iou = box_intersection(u.boxes[obs], h)
-        union = u.boxes[obs, 2] * u.boxes[obs, 3] + h[:, 2] * h[:, 3] - iou
-        if len(iou) and float(np.mean(iou / np.maximum(union, 1e-9))) >= min_iou:
+        iou = box_iou(u.boxes[obs], hidden[u.frames[obs] - t1 - 1])
+        if len(iou) and float(iou.mean()) >= min_iou:
             out.append(u)
     return out
 

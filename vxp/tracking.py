@@ -199,6 +199,16 @@ def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.nd
     return out
 
 
+def confidence_scale(conf: np.ndarray, cls: np.ndarray | None, mode: str) -> np.ndarray:
+    """Confidences on one of the per-sequence scales (``TrackerConfig.confidence``): raw,
+    ranks, or mixture scores; the tracker's thresholds and the facts both read them so."""
+    if mode == "rank":
+        return rank_confidence(conf, cls)
+    if mode == "mixture":
+        return mixture_confidence(conf, cls)
+    return conf
+
+
 def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Intersection areas of boxes ``a`` and ``b`` (ltwh in the last axis), broadcast."""
     iw = np.minimum(a[..., 0] + a[..., 2], b[..., 0] + b[..., 2]) - np.maximum(a[..., 0], b[..., 0])
@@ -206,11 +216,15 @@ def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.clip(iw, 0, None) * np.clip(ih, 0, None)
 
 
+def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """IoU of boxes ``a`` and ``b`` (ltwh in the last axis), broadcast."""
+    inter = box_intersection(a, b)
+    return inter / np.maximum(a[..., 2] * a[..., 3] + b[..., 2] * b[..., 3] - inter, 1e-9)
+
+
 def iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """IoU of every box in ``a`` (n,4 ltwh) with every box in ``b`` (m,4)."""
-    inter = box_intersection(a[:, None], b[None])
-    union = (a[:, 2] * a[:, 3])[:, None] + (b[:, 2] * b[:, 3])[None] - inter
-    return inter / np.maximum(union, 1e-9)
+    return box_iou(a[:, None], b[None])
 
 
 def centre_cost(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -313,16 +327,14 @@ class Tracker:
 
     def scores(self, dets: Boxes) -> np.ndarray:
         """The confidences the thresholds apply to (raw, ranks, or mixture scores)."""
-        if self.cfg.confidence == "rank":
-            return rank_confidence(dets.conf, dets.cls)
-        if self.cfg.confidence == "mixture":
-            return mixture_confidence(dets.conf, dets.cls)
-        return dets.conf
+        return confidence_scale(dets.conf, dets.cls, self.cfg.confidence)
 
-    def run(self, dets: Boxes, classes: list[int] | None = None) -> list[Tracklet]:
-        """Track every class (or those in ``classes``) separately; tracklets ordered by id."""
+    def run(self, dets: Boxes, classes: list[int] | None = None,
+            scores: np.ndarray | None = None) -> list[Tracklet]:
+        """Track every class (or those in ``classes``) separately; tracklets ordered by id.
+        ``scores``: :meth:`scores` of ``dets`` if the caller has them already."""
         out: list[Tracklet] = []
-        score = self.scores(dets)
+        score = self.scores(dets) if scores is None else scores
         next_id = 1
         for c in np.unique(dets.cls):
             if classes is not None and c not in classes:

@@ -11,7 +11,7 @@ from vxp.domains import get_domain
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
-from vxp.tracking import rank_confidence, split_tracklets
+from vxp.tracking import rank_confidence
 from vxp.windowing import WindowConfig, solve_windowed, windows
 
 
