@@ -34,6 +34,11 @@ class SolverConfig(Settings):
     #: share of the time limit the core-guided search may spend without finding any model;
     #: then it gives way to branch-and-bound, which finds models at once (not proven optimal)
     core_share: float = 0.5
+    #: seconds of plain core-guided search before its cores are shrunk (clasp's
+    #: --opt-usc-shrink): shrinking costs 0.2-0.5 s on easy windows but proved crowded ones
+    #: 20-50x faster (benchmarks/bench_scaling.py); "" never shrinks
+    shrink: str = "min"
+    shrink_after: float = 0.5
 
 
 
@@ -119,6 +124,8 @@ def _args(cfg: SolverConfig, constants, clingo_args) -> tuple[SolverConfig, list
     for a in user:
         if a.startswith("--opt-strategy="):
             cfg = SolverConfig(**{**cfg.__dict__, "opt_strategy": a.split("=", 1)[1]})
+        if a.startswith("--opt-usc-shrink="):  # the user's shrinking, from the start
+            cfg = SolverConfig(**{**cfg.__dict__, "shrink": a.split("=", 1)[1], "shrink_after": 0})
     args = [a for a in ("--opt-mode=optN", f"--parallel-mode={cfg.threads}",
                         f"--opt-strategy={cfg.opt_strategy}") if a.split("=", 1)[0] not in given]
     if not any(a.lstrip("-").isdigit() or a.startswith(("-n", "--models")) for a in user):
@@ -149,27 +156,46 @@ def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) 
             best_so_far[:] = [model]
         return True
 
-    switched = False
+    # Stages on one Control (grounding and learnt nogoods are kept): plain core-guided search,
+    # then with core shrinking, then branch-and-bound if still no model. A stage only gives
+    # way while it has found nothing, so no enumerated model is lost.
     limit = cfg.time_limit
-    first = limit * cfg.core_share if cfg.opt_strategy.startswith("usc") else limit
-    with ctl.solve(on_model=on_model, async_=True) as handle:
-        finished = handle.wait(first)
-        if not finished and not (models or best_so_far) and first < limit:
-            handle.cancel()
-            switched = True
-        elif not finished:
-            finished = handle.wait(max(limit - first, 0.0))
+    core = cfg.opt_strategy.startswith("usc")
+    if not core:
+        stages = [(None, limit)]
+    elif cfg.shrink and cfg.shrink_after <= 0:
+        stages = [(cfg.shrink, limit * cfg.core_share)]
+    elif cfg.shrink and cfg.shrink_after < limit * cfg.core_share:
+        stages = [("no", cfg.shrink_after), (cfg.shrink, limit * cfg.core_share)]
+    else:
+        stages = [("no", limit * cfg.core_share)]
+    solver = ctl.configuration.solver
+    found = False
+    ts = time.perf_counter()  # the limit counts search time, not grounding
+    for shrink, until in stages:
+        if shrink:
+            solver.opt_usc_shrink = shrink
+        with ctl.solve(on_model=on_model, async_=True) as handle:
+            finished = handle.wait(max(until - (time.perf_counter() - ts), 0.0))
+            if not finished and (models or best_so_far):  # a model: use the rest of the limit
+                finished = handle.wait(max(limit - (time.perf_counter() - ts), 0.0))
             if not finished:
                 handle.cancel()
-        res = handle.get()
+            res = handle.get()
+        found = finished or bool(models or best_so_far)
+        if found:
+            break
+    if core:
+        solver.opt_usc_shrink = "no"
+    switched = not found and stages[-1][1] < limit
     if switched:  # hard instance for cores: branch-and-bound for the rest of the time
-        strategy = ctl.configuration.solver.opt_strategy
-        ctl.configuration.solver.opt_strategy = "bb"
+        strategy = solver.opt_strategy
+        solver.opt_strategy = "bb"
         with ctl.solve(on_model=on_model, async_=True) as handle:
-            if not handle.wait(max(limit - (time.perf_counter() - t0), 0.1)):
+            if not handle.wait(max(limit - (time.perf_counter() - ts), 0.1)):
                 handle.cancel()
             res = handle.get()
-        ctl.configuration.solver.opt_strategy = strategy
+        solver.opt_strategy = strategy
     t_total = time.perf_counter() - t0
     capped = bool(cfg.max_models) and len(models) >= cfg.max_models
     stats = ctl.statistics
@@ -182,7 +208,7 @@ def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) 
     if switched:
         from vxp.errors import warn
 
-        warn(f"core-guided optimisation found no model in {first:.1f}s; switched to "
+        warn(f"core-guided optimisation found no model in {limit * cfg.core_share:.1f}s; switched to "
              "branch-and-bound" + ("" if proven else " (best model found is not proven optimal)"))
     return SolveResult(models=models, optimal_models=len(models) if proven else 0,
                        proven_optimal=proven, capped=capped,

@@ -80,3 +80,23 @@ def test_video_that_cannot_be_opened(tmp_path):
     with pytest.raises(VxpError) as e:
         list(frames(p))
     assert "v.mp4" in str(e.value)
+
+
+def test_staged_core_search_reaches_the_same_optimum(tmp_path):
+    # plain cores, shrunk cores from the start, and the staged default must agree on the
+    # optimum; the user's --opt-usc-shrink replaces the staging
+    from vxp.abduction import SolverConfig, _args, solve
+    from vxp.api import prepare_facts
+
+    cfg = SimConfig(seed=3, frames=150, objects=25)
+    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    d = get_domain("pedestrians")
+    _, facts = prepare_facts(read_sequence(tmp_path / "s"), d)
+    costs = set()
+    for shrink, after in (("", 0.5), ("min", 0.0), ("min", 0.001), ("bin", 0.0)):
+        res = solve(d.modules, facts.text, d.constants, SolverConfig(shrink=shrink, shrink_after=after))
+        assert res.proven_optimal
+        costs.add(tuple(res.best.cost))
+    assert len(costs) == 1
+    c, args = _args(SolverConfig(), {}, ["--opt-usc-shrink=inv"])
+    assert (c.shrink, c.shrink_after) == ("inv", 0) and "--opt-usc-shrink=inv" in args
