@@ -67,6 +67,8 @@ class TrackSummary:
     v_start: np.ndarray  # (n, 2) px/frame, nan if unknown
     v_end: np.ndarray
     cls: np.ndarray
+    unsure: np.ndarray | None = None  # made of leftover detections
+
 
 
 def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
@@ -102,7 +104,8 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
         ve[i] = _fit_velocity(t.frames[last].astype(float), c[last])
     ids = np.array([t.id for t in tracklets], np.int64)
     cls = np.array([t.cls for t in tracklets], np.int64)
-    return TrackSummary(ids, start, end, sb, eb, vs, ve, cls)
+    return TrackSummary(ids, start, end, sb, eb, vs, ve, cls,
+                        np.array([t.unsure for t in tracklets], bool))
 
 
 def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, float]]:
@@ -122,10 +125,13 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
     ii, jj = np.nonzero(ok)
     d = dist[ii, jj]
-    # keep the best few per end and per start: bounded branching for the solver
+    # keep the best few per end and per start: bounded branching for the solver; confident
+    # and leftover (unsure) partners are ranked apart, so that leftovers take no confident
+    # track's candidates
     keep = np.ones(len(ii), bool)
     k = cfg.max_links_per_track
-    for idx in (ii, jj):
+    unsure = s.unsure if s.unsure is not None else np.zeros(len(s.ids), bool)
+    for idx in (2 * ii + unsure[jj], 2 * jj + unsure[ii]):
         order = np.lexsort((d, idx))
         rank = np.empty(len(order), np.int64)
         sorted_idx = idx[order]
@@ -145,7 +151,8 @@ def ground_plane(tracklets: list[Tracklet], cfg: FactConfig) -> dict[int, tuple[
     a robust linear fit of two parameters needs no library."""
     out = {}
     for c in {t.cls for t in tracklets}:
-        ts = [t for t in tracklets if t.cls == c and int(t.observed.sum()) >= cfg.scale_track_frames]
+        ts = [t for t in tracklets if t.cls == c and not t.unsure
+              and int(t.observed.sum()) >= cfg.scale_track_frames]
         if not ts:
             continue
         b = np.concatenate([t.boxes[t.observed] for t in ts])
@@ -174,14 +181,16 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
 
 
-def _sightings(unsure: list[Tracklet], t1: int, t2: int, hidden: np.ndarray, cls: int,
-               min_iou: float) -> list[Tracklet]:
+def _sightings(unsure: list[Tracklet], span: np.ndarray, t1: int, t2: int, hidden: np.ndarray,
+               cls: int, min_iou: float) -> list[Tracklet]:
     """Leftover tracklets lying strictly inside the gap (t1, t2) whose observed boxes overlap
-    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
+    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean.
+    ``span``: the leftovers' (start, end, class) rows, to pick the few inside the gap at once."""
     out = []
-    for u in unsure:
-        if u.cls != cls or u.start <= t1 or u.end >= t2:
-            continue
+    if not len(span):
+        return out
+    for k in np.flatnonzero((span[:, 0] > t1) & (span[:, 1] < t2) & (span[:, 2] == cls)):
+        u = unsure[k]
         obs = u.observed
         iou = box_iou(u.boxes[obs], hidden[u.frames[obs] - t1 - 1])
         if len(iou) and float(iou.mean()) >= min_iou:
@@ -297,14 +306,15 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 links.append((index[a], index[b], 0.0))
     n_occ = 0
     unsure = [t for t in tracklets if t.unsure]
+    span = np.array([(u.start, u.end, u.cls) for u in unsure], np.int64).reshape(-1, 3)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
             if not window[0] <= t1 <= window[1]:
                 continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
-            for u in _sightings(unsure, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start], t.cls,
-                                cfg.gap_detection_iou):
+            for u in _sightings(unsure, span, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
+                                t.cls, cfg.gap_detection_iou):
                 out.append(f"gap_detection({t.id},{t.id},{u.id}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
@@ -321,7 +331,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         t1, t2 = a.end, b.start
         w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
         hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
-        for u in _sightings(unsure, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
+        for u in _sightings(unsure, span, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
             out.append(f"gap_detection({a.id},{b.id},{u.id}).")
         for c, c1, c2, p in _occluders(tracklets, s, a.boxes[-1], b.boxes[0], hidden, t1, t2,
                                        a.cls, {i, j}):

@@ -45,6 +45,11 @@ class Fixture:
         """These modules too: built-in names (``"beliefs/seen_in_gap"``) or ``.lp`` paths."""
         return Fixture(self.modules + [_module(n) for n in names], dict(self.constants))
 
+    def without(self, *names: str | Path) -> "Fixture":
+        """These modules left out (to test an alternative to one of the domain's)."""
+        drop = {_module(n).resolve() for n in names}
+        return Fixture([m for m in self.modules if Path(m).resolve() not in drop], dict(self.constants))
+
     def optimal(self, facts: str, max_models: int = 0) -> list[frozenset[str]]:
         """All optimal models (shown atoms) of the modules plus ``facts``."""
         res = solve(self.modules, facts, self.constants, SolverConfig(max_models=max_models,

@@ -466,7 +466,8 @@ def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
     made, stays where it is as the stream grows."""
     if min_iou <= 0 or len(tracklets) < 2:
         return {}
-    rows = [(int(f), i, b) for i, t in enumerate(tracklets)
+    # leftover tracks (unsure) cut nothing: the confident tracks' cuts do not depend on them
+    rows = [(int(f), i, b) for i, t in enumerate(tracklets) if not t.unsure
             for f, b in zip(t.frames[t.observed], t.boxes[t.observed])]
     if not rows:
         return {}

@@ -15,12 +15,12 @@ modules:
   - beliefs/same_object
   - beliefs/continues
   - beliefs/noise
+  - beliefs/leftovers
   - costs/events
   - costs/gap
   - costs/motion
   - costs/noise
   - costs/tracker_prior
-  - costs/unsure
   - costs/scale
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
   # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
@@ -44,7 +44,6 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   keep_conf: 500
   keep_per_frame: 12
   border_margin: 35
-  cost_unsure_alone: 160  # used with abduction_tracker.leftovers (the search left it off)
   noise_confirmed: 0
   cost_scale_keep: 5
   scale_tolerance: 200
@@ -66,7 +65,9 @@ abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   max_lost: 30
   hits_to_confirm: 2
   low_conf: 0.1
-  leftovers: false
+  # the detections the tracks leave are tracked too and explained as noise
+  # (beliefs/leftovers): noise F1 on simulated scenes 0.02 -> 0.8, MOT15 unchanged (README)
+  leftovers: true
   low_lost: 15
 facts:
   max_gap: 30

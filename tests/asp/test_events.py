@@ -167,10 +167,21 @@ def test_unsure_track_alone_is_noise(fx):
     fx.assert_optimal(SCENE + UNSURE.replace("track_unsure(2).", ""), excludes=["noise(2)"])
 
 
-def test_unsure_track_continuing_a_confident_one_is_kept_as_the_same_object(fx):
+def test_unsure_track_continuing_a_confident_one_is_kept_as_the_same_object_by_the_soft_costs(fx):
+    soft = fx.without("beliefs/leftovers").with_modules("costs/unsure")
     facts = (SCENE + track_facts(1, 1, 40, (100, 200, 140, 300), (295, 200, 335, 300), v_end=(125, 0))
              + UNSURE + "link_candidate(1,2).\n")
-    fx.assert_optimal(facts, contains=["same_object(1,2)"], excludes=["noise(2)"])
+    soft.assert_optimal(facts, contains=["same_object(1,2)"], excludes=["noise(2)"])
+    # the domain's beliefs/leftovers: a leftover tracklet is noise, never a confident track's
+    # continuation, however well it fits
+    fx.assert_optimal(facts, contains=["noise(2)", "vanishes(1,40)"], excludes=["same_object(1,2)"])
+
+
+def test_leftover_tracklet_is_never_an_object_of_its_own(fx):
+    long = SCENE + track_facts(2, 5, 95, (10, 200, 50, 300), (600, 200, 640, 300), n=91, conf=900,
+                               v_start=(125, 0), v_end=(125, 0)) + "track_unsure(2).\n"
+    fx.assert_optimal(long, contains=["noise(2)"])
+    fx.assert_optimal(long.replace("track_unsure(2).", ""), excludes=["noise(2)"])
 
 
 # ------------------------------------------------------------------ the ground plane (costs/scale)
@@ -234,6 +245,7 @@ def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
 
 def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
     fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_in_gap")
+    assert any(m.name == "leftovers.lp" for m in fx.modules)  # a sighting is not noise for it either
     # 1 walks right and is lost at 40, 2 takes over at 60; 3 is a short leftover tracklet
     # (weak detections) on their path at 48..50
     facts = SCENE + (

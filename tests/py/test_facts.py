@@ -138,3 +138,38 @@ def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_th
     assert np.allclose(at, on_path.boxes[1])  # the sighting's box, not an interpolated one
     # a sighting inside a track's own bridged gap is covered by the track: left out
     assert weave_sightings([a, on_path], [], [(3, 1, 1)]) == ([], {3})
+
+
+# ------------------------------------------------- leftover tracklets leave the others alone
+
+def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_tracks():
+    from vxp.facts import TrackSummary, link_candidates, ground_plane
+    from vxp.tracking import encounter_cuts
+
+    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    b = _track(2, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    c = _track(3, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    c.unsure = True  # a leftover tracklet crossing a as b does
+    assert encounter_cuts([a, b, c], 0.3) == {0: [21], 1: [21]}
+    c.unsure = False
+    assert 2 in encounter_cuts([a, b, c], 0.3)
+    # one end, two confident and two leftover starts after it: with one candidate per end,
+    # the best confident one and the best leftover one are both kept
+    n = 5
+    ends = np.array([10, 50, 50, 50, 50])
+    starts = np.array([1, 12, 13, 12, 13])
+    box = np.tile([100.0, 200, 40, 100], (n, 1))
+    s = TrackSummary(np.arange(1, n + 1), starts, ends, box, box, np.zeros((n, 2)), np.zeros((n, 2)),
+                     np.ones(n, np.int64), np.array([False, False, False, True, True]))
+    got = {(i, j) for i, j, _ in link_candidates(s, FactConfig(max_links_per_track=1))}
+    assert got == {(0, 1), (0, 3)}
+    s.unsure = None
+    assert {(i, j) for i, j, _ in link_candidates(s, FactConfig(max_links_per_track=1))} == {(0, 1)}
+    # the ground plane is fitted on confident tracks only
+    rows = [[50, 300 - (0.4 * (300 + f) - 20), 20, 0.4 * (300 + f) - 20] for f in range(30)]
+    people = [_track(k, 1, [[x + 10 * k, *r[1:]] for x, *_ in [rows[0]] for r in rows], [True] * 30)
+              for k in range(1, 5)]
+    odd = [_track(10 + k, 1, [[400 + 5 * k, 100, 30, 300]] * 30, [True] * 30) for k in range(8)]
+    for t in odd:
+        t.unsure = True
+    assert ground_plane(people + odd, FactConfig()) == ground_plane(people, FactConfig())

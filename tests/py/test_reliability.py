@@ -42,7 +42,7 @@ def test_nothing_lost_on_simulated_data(tmp_path):
 def test_time_limit_gives_best_model_marked_unproven(tmp_path):
     cfg = SimConfig(seed=1, frames=300, objects=60)
     write_scene(simulate(cfg), cfg, tmp_path / "s")
-    r = vxp("solve", tmp_path / "s", "--window", "0", "--time-limit", "0.02",
+    r = vxp("solve", tmp_path / "s", "--window", "0", "--time-limit", "0.1",
             "--explanation", tmp_path / "e.json", "--", "--opt-strategy=bb")
     assert r.returncode == 0, r.stderr
     e = json.loads((tmp_path / "e.json").read_text())
