@@ -52,6 +52,10 @@ class FactConfig(Settings):
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
+    #: link candidates to and from leftover tracklets (track_unsure/1): needed by
+    #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
+    #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
+    leftover_links: bool = True
 
 
 
@@ -123,6 +127,8 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     pred = ce[:, None, :] + v[:, None, :] * gap[:, :, None]
     dist = np.linalg.norm(pred - cs[None, :, :], axis=2) / ((he + hs) / 2)
     ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
+    if not cfg.leftover_links and s.unsure is not None:
+        ok &= ~s.unsure[:, None] & ~s.unsure[None, :]
     ii, jj = np.nonzero(ok)
     d = dist[ii, jj]
     # keep the best few per end and per start: bounded branching for the solver; confident
@@ -223,8 +229,12 @@ def _occluders(tracklets: list[Tracklet], s: "TrackSummary", before: np.ndarray,
                after: np.ndarray, hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
     """Tracks that may hide an object unseen strictly between t1 and t2: of its class (a
     person's own box covers its face), spanning [t1, t2], meeting its box ``before`` at t1 and
-    ``after`` at t2. Yields (track, box at t1, box at t2, per cent of ``hidden`` covered)."""
-    for k in np.flatnonzero((s.start <= t1) & (s.end >= t2) & (s.cls == cls)):
+    ``after`` at t2; never a leftover tracklet (they stay out of the confident tracks' facts).
+    Yields (track, box at t1, box at t2, per cent of ``hidden`` covered)."""
+    ok = (s.start <= t1) & (s.end >= t2) & (s.cls == cls)
+    if s.unsure is not None:
+        ok &= ~s.unsure
+    for k in np.flatnonzero(ok):
         if k in skip:
             continue
         c = tracklets[k]

@@ -75,6 +75,7 @@ facts:
   split_gaps: 3
   split_encounters: 0.3
   max_links_per_track: 4
+  leftover_links: false  # beliefs/leftovers forbids them
 solver:
   time_limit: 60
   max_models: 20

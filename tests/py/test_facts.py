@@ -163,8 +163,16 @@ def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_trac
                      np.ones(n, np.int64), np.array([False, False, False, True, True]))
     got = {(i, j) for i, j, _ in link_candidates(s, FactConfig(max_links_per_track=1))}
     assert got == {(0, 1), (0, 3)}
+    # a domain that forbids links to leftovers generates none
+    assert {(i, j) for i, j, _ in link_candidates(s, FactConfig(leftover_links=False))} == {(0, 1), (0, 2)}
     s.unsure = None
     assert {(i, j) for i, j, _ in link_candidates(s, FactConfig(max_links_per_track=1))} == {(0, 1)}
+    # a leftover tracklet standing over a confident track's gap is no occluder
+    walker, stander = _scene(150)
+    info = SeqInfo("s", 640, 480, 20)
+    assert "gap_occluder(1,10,2," in make_facts([walker, stander], info, FactConfig()).text
+    stander.unsure = True
+    assert "gap_occluder" not in make_facts([walker, stander], info, FactConfig()).text
     # the ground plane is fitted on confident tracks only
     rows = [[50, 300 - (0.4 * (300 + f) - 20), 20, 0.4 * (300 + f) - 20] for f in range(30)]
     people = [_track(k, 1, [[x + 10 * k, *r[1:]] for x, *_ in [rows[0]] for r in rows], [True] * 30)
