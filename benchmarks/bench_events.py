@@ -15,7 +15,7 @@ from common import RESULTS
 
 from vxp.api import solve_sequence
 from vxp.benchmarking import score_events
-from vxp.domains import ENCODINGS, get_domain
+from vxp.domains import get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -24,12 +24,10 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind"
          "belongs_to")
 
 
-def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
-        modules: tuple[str, ...] = ()) -> dict:
+def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "") -> dict:
     p = write_scene(simulate(cfg), cfg, tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}")
     seq = read_sequence(p)
     domain = get_domain(cfg.domain)
-    domain.modules = list(domain.modules) + [ENCODINGS / f"{m}.lp" for m in modules]
     run = solve_sequence(seq, domain, tracker_overrides=tracker)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
@@ -51,15 +49,16 @@ def main() -> None:
         print(k, rows[-1]["MOTA"], file=sys.stderr)
     rows.append(one(tmp, SimConfig(domain="movies", seed=13, frames=600, objects=10)))
     rows.append(one(tmp, SimConfig(domain="faces", seed=14, frames=300, objects=8)))
-    # what the confidence threshold costs: the default scene of seeds 11, 21, 31 with the
-    # domain's abduction tracker, with every detection given to abduction, and with the
-    # detections below the threshold tracked as leftovers and explained (beliefs/seen_in_gap)
+    # what the leftovers and the confidence threshold do: the default scene of seeds 11, 21,
+    # 31 with the domain as it is (leftover detections tracked and explained: noise, or a
+    # hidden object's sightings), without the leftovers, and with every detection given to
+    # the confident tracking (abduction min_conf 0)
     for seed in (11, 21, 31):
         sim = SimConfig(seed=seed, frames=600, objects=20)
         rows.append(one(tmp, sim, None, f" (seed {seed}, as the domain)"))
-        rows.append(one(tmp, sim, {"min_conf": 0.0}, f" (seed {seed}, abduction min_conf 0)"))
-        rows.append(one(tmp, sim, {"leftovers": True}, f" (seed {seed}, leftovers + seen_in_gap)",
-                        ("beliefs/seen_in_gap",)))
+        rows.append(one(tmp, sim, {"leftovers": False}, f" (seed {seed}, no leftovers)"))
+        rows.append(one(tmp, sim, {"min_conf": 0.0, "leftovers": False},
+                        f" (seed {seed}, abduction min_conf 0)"))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"

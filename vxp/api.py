@@ -58,24 +58,28 @@ class Run:
 
 
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
-                score: np.ndarray, classes) -> dict:
-    """Where every input detection went: kept, noise, filtered or unmatched (``score``: what
-    the tracker's thresholds saw)."""
+                score: np.ndarray, classes, covered: set[int] = frozenset()) -> dict:
+    """Where every input detection went: kept, noise, seen in a gap the corrected track
+    covers with its own boxes (``covered``), filtered or unmatched (``score``: what the
+    tracker's thresholds saw)."""
     n = len(seq.dets)
     used = np.zeros(n, bool)
     in_noise = np.zeros(n, bool)
+    in_covered = np.zeros(n, bool)
     for t in tracklets:
         d = t.det_index[t.det_index >= 0]
-        (in_noise if t.id in noise else used)[d] = True
+        (in_noise if t.id in noise else in_covered if t.id in covered else used)[d] = True
     other = ~np.isin(seq.dets.cls, list(classes))
-    below = (score < cfg.min_conf) & ~used & ~in_noise & ~other
-    rest = ~(used | in_noise | below | other)
+    below = (score < cfg.min_conf) & ~used & ~in_noise & ~in_covered & ~other
+    rest = ~(used | in_noise | in_covered | below | other)
     return {"detections": n, "in_tracks": int(used.sum()), "noise": int(in_noise.sum()),
+            "seen_in_covered_gap": int(in_covered.sum()),
             "filtered_below_threshold": int(below.sum()),
             "filtered_other_class": int(other.sum()),
             "unassociated": int(rest.sum()),
             # the detections the corrected tracks do not show, named by their line in the file
             "lines": {"noise": seq.dets.line[in_noise].tolist(),
+                      "seen_in_covered_gap": seq.dets.line[in_covered].tolist(),
                       "filtered_below_threshold": seq.dets.line[below].tolist(),
                       "filtered_other_class": seq.dets.line[other].tolist(),
                       "unassociated": seq.dets.line[rest].tolist()}}
@@ -157,7 +161,8 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
         timing={"ground": st["ground"], "first_model": st["first_model"], "optimum": st["optimum"],
                 "last_model": st["last_model"], **timing},
         # where every detection went (not for a stream: it has no table of all detections)
-        tracks=tracks, accounting=_accounting(seq, tracklets, noise, *thresholds, domain.class_ids)
+        tracks=tracks, accounting=_accounting(seq, tracklets, noise, *thresholds, domain.class_ids,
+                                              hidden)
         if thresholds else {},
         windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)

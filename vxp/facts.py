@@ -225,22 +225,54 @@ def _cover(hidden: np.ndarray, occluder: np.ndarray) -> int:
     return int(round(100 * float(share.max()))) if len(share) else 0
 
 
-def _occluders(tracklets: list[Tracklet], s: "TrackSummary", before: np.ndarray,
-               after: np.ndarray, hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
-    """Tracks that may hide an object unseen strictly between t1 and t2: of its class (a
-    person's own box covers its face), spanning [t1, t2], meeting its box ``before`` at t1 and
-    ``after`` at t2; never a leftover tracklet (they stay out of the confident tracks' facts).
-    Yields (track, box at t1, box at t2, per cent of ``hidden`` covered)."""
-    ok = (s.start <= t1) & (s.end >= t2) & (s.cls == cls)
-    if s.unsure is not None:
-        ok &= ~s.unsure
-    for k in np.flatnonzero(ok):
-        if k in skip:
-            continue
-        c = tracklets[k]
-        c1, c2 = _box_at(c, t1), _box_at(c, t2)
-        if _meet(before, c1) and _meet(after, c2):
-            yield c, c1, c2, _cover(hidden, c.boxes[t1 - c.start + 1:t2 - c.start])
+@dataclass
+class _Occluders:
+    """The tracker's tracks as occluders: pieces that vxp cut apart (``split_tracklets``) and
+    the tracker ran on without a gap are one occluder, so that a cut where two people meet,
+    which is where one hides the other, does not hide the occluder too."""
+
+    chains: list[list[int]]  # piece indices, in time order, of each tracker track
+    start: np.ndarray
+    end: np.ndarray
+    cls: np.ndarray
+
+    @classmethod
+    def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]] | None) -> "_Occluders":
+        index = {t.id: i for i, t in enumerate(tracklets)}
+        nxt, has_prev = {}, set()
+        for a, b in prior or []:
+            i, j = index.get(a), index.get(b)
+            if i is not None and j is not None and tracklets[j].start == tracklets[i].end + 1:
+                nxt[i] = j
+                has_prev.add(j)
+        chains = []
+        for i, t in enumerate(tracklets):
+            if t.unsure or i in has_prev:  # leftovers hide nothing; chains start at their head
+                continue
+            c = [i]
+            while c[-1] in nxt:
+                c.append(nxt[c[-1]])
+            chains.append(c)
+        return cls(chains, np.array([tracklets[c[0]].start for c in chains], np.int64),
+                   np.array([tracklets[c[-1]].end for c in chains], np.int64),
+                   np.array([tracklets[c[0]].cls for c in chains], np.int64))
+
+    def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
+             hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
+        """Occluders of an object unseen strictly between t1 and t2: of its class (a person's
+        own box covers its face), tracked from t1 to t2, meeting its box ``before`` at t1 and
+        ``after`` at t2; never a leftover tracklet. Yields (piece at t1, piece at t2, box at
+        t1, box at t2, per cent of ``hidden`` covered)."""
+        for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls)):
+            chain = self.chains[k]
+            if skip.intersection(chain):
+                continue
+            pieces = [tracklets[i] for i in chain if tracklets[i].end >= t1 and tracklets[i].start <= t2]
+            c1, c2 = _box_at(pieces[0], t1), _box_at(pieces[-1], t2)
+            if _meet(before, c1) and _meet(after, c2):
+                boxes = np.concatenate([p.boxes for p in pieces])[t1 - pieces[0].start + 1:
+                                                                  t2 - pieces[0].start]
+                yield pieces[0], pieces[-1], c1, c2, _cover(hidden, boxes)
 
 
 def inner_gaps(t: Tracklet) -> list[tuple[int, int]]:
@@ -315,6 +347,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
     n_occ = 0
+    occluders = _Occluders.of(tracklets, prior)
     unsure = [t for t in tracklets if t.unsure]
     span = np.array([(u.start, u.end, u.cls) for u in unsure], np.int64).reshape(-1, 3)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
@@ -328,11 +361,13 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 out.append(f"gap_detection({t.id},{t.id},{u.id}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
-            for c, c1, c2, p in _occluders(tracklets, s, t.boxes[t1 - t.start], t.boxes[t2 - t.start],
-                                           t.boxes[t1 - t.start + 1:t2 - t.start], t1, t2, t.cls, {i}):
+            for c, d, c1, c2, p in occluders.find(tracklets, t.boxes[t1 - t.start],
+                                                  t.boxes[t2 - t.start],
+                                                  t.boxes[t1 - t.start + 1:t2 - t.start], t1, t2,
+                                                  t.cls, {i}):
                 out.append(f"gap_occluder({t.id},{t1},{c.id},{p}).")
                 boxes.add((c.id, t1, *_ibox(c1)))
-                boxes.add((c.id, t2, *_ibox(c2)))
+                boxes.add((d.id, t2, *_ibox(c2)))
                 n_occ += 1
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
@@ -343,12 +378,12 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
         for u in _sightings(unsure, span, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
             out.append(f"gap_detection({a.id},{b.id},{u.id}).")
-        for c, c1, c2, p in _occluders(tracklets, s, a.boxes[-1], b.boxes[0], hidden, t1, t2,
-                                       a.cls, {i, j}):
+        for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
+                                              a.cls, {i, j}):
             out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
                        f"occluder_cover({a.id},{b.id},{c.id},{p}).")
             boxes.add((c.id, t1, *_ibox(c1)))
-            boxes.add((c.id, t2, *_ibox(c2)))
+            boxes.add((d.id, t2, *_ibox(c2)))
             n_occ += 1
     n_pairs = 0
     if cfg.co_visibility:

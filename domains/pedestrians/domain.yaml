@@ -16,6 +16,7 @@ modules:
   - beliefs/continues
   - beliefs/noise
   - beliefs/leftovers
+  - beliefs/seen_in_gap
   - costs/events
   - costs/gap
   - costs/motion
@@ -65,8 +66,9 @@ abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   max_lost: 30
   hits_to_confirm: 2
   low_conf: 0.1
-  # the detections the tracks leave are tracked too and explained as noise
-  # (beliefs/leftovers): noise F1 on simulated scenes 0.02 -> 0.8, MOT15 unchanged (README)
+  # the detections the tracks leave are tracked too and explained as noise or as sightings
+  # of hidden objects (beliefs/leftovers, beliefs/seen_in_gap): noise F1 on simulated scenes
+  # 0.02 -> 0.85-0.90 (README)
   leftovers: true
   low_lost: 15
 facts:

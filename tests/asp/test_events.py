@@ -47,6 +47,24 @@ OCCLUSION = SCENE + (
     + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
 
 
+def test_occluder_cut_where_it_meets_the_hidden_one_still_occludes(fx):
+    # vxp cut the occluder's track at frame 45 (where the two met): pieces 3 (1..45) and 4
+    # (46..100), which the tracker ran on without a gap (tracker_link); the occluder is
+    # seen at 40 in 3 and at 50 in 4
+    cut = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 1, 45, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + track_facts(4, 46, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + "box(3,40,330,190,380,310). box(4,50,330,190,380,310).\n"
+        + "link_candidate(1,2). link_candidate(3,4). tracker_link(3,4). occluder_candidate(1,2,3).\n")
+    fx.assert_optimal(cut, contains=["occludes(1,2,3,40,50)", "continues(3,4)"])
+    # without the tracker's continuation, piece 3 ends before the gap does: no occluder
+    fx.assert_optimal(cut.replace("tracker_link(3,4).", ""), excludes=["occludes(1,2,3,40,50)"])
+    # and an occluder whose later piece is noise occludes nobody
+    fx.assert_optimal(cut + ":- not noise(4).\n", excludes=["occludes(1,2,3,40,50)"])
+
+
 def test_gap_while_overlapping_another_track_is_occlusion_not_missing_detection(fx):
     fx.assert_optimal(OCCLUSION, contains=["occludes(1,2,3,40,50)", "same_object(1,2)"],
                       excludes=["missing_det(1,2,40,50)"])

@@ -181,3 +181,14 @@ def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_trac
     for t in odd:
         t.unsure = True
     assert ground_plane(people + odd, FactConfig()) == ground_plane(people, FactConfig())
+
+
+def test_an_occluder_cut_apart_is_still_one_occluder_for_the_facts():
+    walker, stander = _scene(150)
+    first = _track(2, 1, [[150, 195, 50, 110]] * 12, [True] * 12)
+    second = _track(3, 13, [[150, 195, 50, 110]] * 8, [True] * 8)
+    info = SeqInfo("s", 640, 480, 20)
+    text = make_facts([walker, first, second], info, FactConfig(), prior=[(2, 3)]).text
+    assert re.search(r"gap_occluder\(1,10,2,\d+\)\.", text)
+    assert "box(3,15," in text  # where the occluder is at the gap's far end
+    assert "gap_occluder" not in make_facts([walker, first, second], info, FactConfig()).text

@@ -102,8 +102,8 @@ def test_valid_files_track_and_solve_and_invariants_hold(tmp_path_factory, rows)
     track_only(seq, tracker_config(DOMAIN))
     run = solve_sequence(seq, DOMAIN, solver_overrides={"time_limit": 10})
     acc = run.explanation.accounting  # nothing lost
-    assert acc["in_tracks"] + acc["noise"] + acc["filtered_below_threshold"] + \
-        acc["filtered_other_class"] == acc["detections"] == len(rows)
+    assert acc["in_tracks"] + acc["noise"] + acc["seen_in_covered_gap"] + \
+        acc["filtered_below_threshold"] + acc["filtered_other_class"] == acc["detections"] == len(rows)
     assert acc["unassociated"] == 0
     check_invariants(run, seq)
 

@@ -12,7 +12,8 @@ from vxp.simulation import SimConfig, simulate, write_scene
 
 def accounted(run, seq):
     acc = run.explanation.accounting
-    parts = ("in_tracks", "noise", "filtered_below_threshold", "filtered_other_class", "unassociated")
+    parts = ("in_tracks", "noise", "seen_in_covered_gap", "filtered_below_threshold",
+             "filtered_other_class", "unassociated")
     assert sum(acc[k] for k in parts) == acc["detections"] == len(seq.dets)
     assert acc["unassociated"] == 0
     named = sorted(sum((acc["lines"][k] for k in acc["lines"]), []))
