@@ -10,6 +10,8 @@ global, batch speed-up. Run on an otherwise idle machine.
 6. vxp batch over the five sequences with --jobs 1 and --jobs 2.
 
     python benchmarks/bench_scaling.py   # writes benchmarks/results/scaling.json and scaling.png
+    python benchmarks/bench_scaling.py batch   # only these parts (venice, frames, objects,
+                                               # windowed, batch); the others kept from the file
 """
 
 from __future__ import annotations
@@ -72,17 +74,44 @@ def tiled(n: int, dst: Path, block: int = 1000) -> Path:
     return write_scene({"det": rows, "gt": [], "fp": [], "faces": [], "events": []}, cfg, dst)
 
 
-def main() -> None:
+PARTS = ("venice", "frames", "objects", "windowed", "batch")
+
+
+def main(parts: list[str]) -> None:
     need(MOT15)
+    bad = set(parts) - set(PARTS)
+    if bad:
+        sys.exit(f"unknown part(s) {sorted(bad)}; choose from {PARTS}")
     d = get_domain("pedestrians")
     out: dict = {}
+    if parts and (RESULTS / "scaling.json").is_file():
+        out = json.loads((RESULTS / "scaling.json").read_text())
+    parts = parts or list(PARTS)
     tmp = Path(tempfile.mkdtemp())
+    if "venice" in parts:
+        venice(d, tmp, out)
+    frames = out.get("frames", [])
+    if "frames" in parts:
+        frames = frames_part(d, tmp, out)
+    objects = out.get("objects", [])
+    if "objects" in parts:
+        objects = objects_part(d, tmp, out)
+    if "windowed" in parts:
+        windowed(d, out)
+    if "batch" in parts:
+        batch_part(tmp, out)
+    finish(out, frames, objects, tmp)
+
+
+def venice(d, tmp: Path, out: dict) -> None:
     t1, run = end_to_end(MOT15 / "Venice-2", d)
     t2, _ = end_to_end(doubled(MOT15 / "Venice-2", tmp / "Venice-2x2"), d)
     out["venice"] = {"seconds": t1, "doubled_seconds": t2, "ratio": t2 / t1,
                      "windows": len(run.explanation.windows)}
     print(f"Venice-2 {t1:.2f}s, doubled {t2:.2f}s (x{t2 / t1:.2f})", file=sys.stderr)
 
+
+def frames_part(d, tmp: Path, out: dict) -> list:
     frames = []
     for n in (1000, 2000, 4000, 8000):
         p = tiled(n, tmp / f"sim{n}")
@@ -95,7 +124,10 @@ def main() -> None:
                        "median_window_solve_s": statistics.median(w["solve"] for w in r.explanation.windows)})
         print(frames[-1], file=sys.stderr)
     out["frames"] = frames
+    return frames
 
+
+def objects_part(d, tmp: Path, out: dict) -> list:
     objects = []
     for k in (10, 20, 40, 80, 160):
         cfg = SimConfig(seed=8, frames=600, objects=k)
@@ -107,7 +139,10 @@ def main() -> None:
                         "proven_optimal": r.explanation.proven_optimal})
         print(objects[-1], file=sys.stderr)
     out["objects"] = objects
+    return objects
 
+
+def windowed(d, out: dict) -> None:
     rows_g, rows_w = [], []
     for s in SEQS:
         seq = read_sequence(MOT15 / s)
@@ -120,6 +155,8 @@ def main() -> None:
                                  "windowed": {k: cw[k] for k in ("MOTA", "IDF1", "IDSW")}}
     print(out["windowed_vs_global"], file=sys.stderr)
 
+
+def batch_part(tmp: Path, out: dict) -> None:
     batch = {}
     for jobs in (1, 2):  # the batch's own time (summary.json, best of 3), without CLI start-up
         times = []
@@ -132,6 +169,8 @@ def main() -> None:
     out["batch"] = {"jobs1_s": batch[1], "jobs2_s": batch[2], "speedup": batch[1] / batch[2]}
     print(out["batch"], file=sys.stderr)
 
+
+def finish(out: dict, frames: list, objects: list, tmp: Path) -> None:
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "scaling.json").write_text(json.dumps(out, indent=1))
     try:
@@ -160,4 +199,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])
