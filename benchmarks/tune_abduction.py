@@ -55,7 +55,6 @@ SPACE = {  # constant: (low, high, step)
     "keep_conf": (0, 1000, 100),
     "keep_per_frame": (0, 20, 2),
     "border_margin": (5, 60, 5),
-    "cost_unsure_alone": (0, 300, 20),
     "noise_confirmed": (0, 200, 20),
     "cost_scale_keep": (0, 30, 5),
     "scale_tolerance": (100, 400, 50),
