@@ -140,6 +140,10 @@ class Explanation:
                 lines.append(f"face track {r['face']} belongs to {who(r['person'])}")
             elif r["type"] == "missing_person":
                 lines.append(f"face track {r['face']} belongs to a person the detector never saw")
+            elif r["type"] == "seen_in_gap":
+                i = info.get(r["trk"], {})
+                lines.append(f"track {r['trk']} (weak detections, frames {i.get('start', '?')}-"
+                             f"{i.get('end', '?')}) shows {who(r['trk1'])} while it is hidden")
             elif r["type"] == "identity_switch":
                 t = info.get(r["trk1"], {}).get("end", "?")
                 lines.append(f"after frame {t} the tracker continued track {r['trk1']} by track "

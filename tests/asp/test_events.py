@@ -262,8 +262,8 @@ def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
 # --------------------------------------------- leftover detections in a gap (beliefs/seen_in_gap)
 
 def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
-    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_in_gap")
-    assert any(m.name == "leftovers.lp" for m in fx.modules)  # a sighting is not noise for it either
+    fx = Fixture.domain("pedestrians", tuned=False)
+    assert {"leftovers.lp", "seen_in_gap.lp"} <= {m.name for m in fx.modules}
     # 1 walks right and is lost at 40, 2 takes over at 60; 3 is a short leftover tracklet
     # (weak detections) on their path at 48..50
     facts = SCENE + (
@@ -275,3 +275,21 @@ def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
                       excludes=["noise(3)"])
     # without the gap's evidence the leftover is a false detection
     fx.assert_optimal(facts.replace("gap_detection(1,2,3).", ""), contains=["noise(3)"])
+    # with the tuned costs too: keeping a low-confidence track is dear (keep_conf), but a
+    # sighting is not kept as a track of its own, so it is not charged for that
+    tuned = Fixture.domain("pedestrians")
+    assert tuned.constants["keep_per_frame"] > 0 and tuned.constants["keep_conf"] > 100
+    tuned.assert_optimal(facts, contains=["seen_in_gap(3,1,2)"], excludes=["noise(3)"])
+
+
+def test_a_sighting_reads_as_one_in_the_narrative():
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    e = Explanation.from_model([clingo.parse_term("seen_in_gap(3,1,2)"),
+                                clingo.parse_term("same_object(1,2)")], [],
+                               objects=[{"id": 1, "tracks": [1, 3, 2], "start": 1, "end": 100}],
+                               optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
+                               timing={}, tracks=[{"id": 3, "start": 48, "end": 50}])
+    assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
