@@ -35,8 +35,9 @@ class SolverConfig(Settings):
     #: then it gives way to branch-and-bound, which finds models at once (not proven optimal)
     core_share: float = 0.5
     #: seconds of plain core-guided search before its cores are shrunk (clasp's
-    #: --opt-usc-shrink): shrinking costs 0.2-0.5 s on easy windows but proved crowded ones
-    #: 20-50x faster (benchmarks/bench_scaling.py); "" never shrinks
+    #: --opt-usc-shrink): on windows dumped from crowded scenes, shrinking added 0.2-0.5 s to
+    #: easy ones and proved hard ones many times faster (10.9 s -> 0.7 s staged, on the doubled
+    #: Venice-2's seam window); "" never shrinks
     shrink: str = "min"
     shrink_after: float = 0.5
 

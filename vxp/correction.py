@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vxp.observations import Boxes
-from vxp.tracking import Tracklet
+from vxp.tracking import Tracklet, chains
 
 
 @dataclass
@@ -31,18 +31,9 @@ def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
 
     An object's id is the id of its first track: stable, and the same one the encodings use
     (``object_of/2`` in ``beliefs/objects.lp``)."""
-    succ = dict(links)
-    has_pred = {b for _, b in links}
-    chains = []
-    for t in track_ids:
-        if t in noise or t in has_pred:
-            continue
-        chain = [t]
-        while chain[-1] in succ:
-            chain.append(succ[chain[-1]])
-        chains.append(chain)
-    chains.sort(key=lambda c: (starts[c[0]], c[0]))
-    return [CorrectedObject(c[0], c, starts[c[0]], 0) for c in chains]
+    found = chains([t for t in track_ids if t not in noise], links)
+    found.sort(key=lambda c: (starts[c[0]], c[0]))
+    return [CorrectedObject(c[0], c, starts[c[0]], 0) for c in found]
 
 
 def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],

@@ -14,7 +14,7 @@ import numpy as np
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import Tracklet, box_intersection, box_iou, confidence_scale
+from vxp.tracking import Tracklet, box_intersection, box_iou, chains, confidence_scale
 
 
 @dataclass
@@ -71,7 +71,7 @@ class TrackSummary:
     v_start: np.ndarray  # (n, 2) px/frame, nan if unknown
     v_end: np.ndarray
     cls: np.ndarray
-    unsure: np.ndarray | None = None  # made of leftover detections
+    unsure: np.ndarray | None = None  # made of leftover detections (None: none are)
 
 
 
@@ -187,16 +187,13 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
 
 
-def _sightings(unsure: list[Tracklet], span: np.ndarray, t1: int, t2: int, hidden: np.ndarray,
-               cls: int, min_iou: float) -> list[Tracklet]:
+def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
+               hidden: np.ndarray, cls: int, min_iou: float) -> list[Tracklet]:
     """Leftover tracklets lying strictly inside the gap (t1, t2) whose observed boxes overlap
-    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean.
-    ``span``: the leftovers' (start, end, class) rows, to pick the few inside the gap at once."""
+    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
     out = []
-    if not len(span):
-        return out
-    for k in np.flatnonzero((span[:, 0] > t1) & (span[:, 1] < t2) & (span[:, 2] == cls)):
-        u = unsure[k]
+    for k in np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls)):
+        u = tracklets[k]
         obs = u.observed
         iou = box_iou(u.boxes[obs], hidden[u.frames[obs] - t1 - 1])
         if len(iou) and float(iou.mean()) >= min_iou:
@@ -237,25 +234,16 @@ class _Occluders:
     cls: np.ndarray
 
     @classmethod
-    def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]] | None) -> "_Occluders":
-        index = {t.id: i for i, t in enumerate(tracklets)}
-        nxt, has_prev = {}, set()
-        for a, b in prior or []:
-            i, j = index.get(a), index.get(b)
-            if i is not None and j is not None and tracklets[j].start == tracklets[i].end + 1:
-                nxt[i] = j
-                has_prev.add(j)
-        chains = []
-        for i, t in enumerate(tracklets):
-            if t.unsure or i in has_prev:  # leftovers hide nothing; chains start at their head
-                continue
-            c = [i]
-            while c[-1] in nxt:
-                c.append(nxt[c[-1]])
-            chains.append(c)
-        return cls(chains, np.array([tracklets[c[0]].start for c in chains], np.int64),
-                   np.array([tracklets[c[-1]].end for c in chains], np.int64),
-                   np.array([tracklets[c[0]].cls for c in chains], np.int64))
+    def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
+           index: dict[int, int]) -> "_Occluders":
+        """``prior``: the tracker's continuations (track ids); ``index``: track id -> index."""
+        gapless = [(index[a], index[b]) for a, b in prior if a in index and b in index
+                   and tracklets[index[b]].start == tracklets[index[a]].end + 1]
+        # leftovers hide nothing
+        found = chains([i for i, t in enumerate(tracklets) if not t.unsure], gapless)
+        return cls(found, np.array([tracklets[c[0]].start for c in found], np.int64),
+                   np.array([tracklets[c[-1]].end for c in found], np.int64),
+                   np.array([tracklets[c[0]].cls for c in found], np.int64))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -347,16 +335,14 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
     n_occ = 0
-    occluders = _Occluders.of(tracklets, prior)
-    unsure = [t for t in tracklets if t.unsure]
-    span = np.array([(u.start, u.end, u.cls) for u in unsure], np.int64).reshape(-1, 3)
+    occluders = _Occluders.of(tracklets, prior or [], index)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
             if not window[0] <= t1 <= window[1]:
                 continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
-            for u in _sightings(unsure, span, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
+            for u in _sightings(tracklets, s, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
                                 t.cls, cfg.gap_detection_iou):
                 out.append(f"gap_detection({t.id},{t.id},{u.id}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
@@ -376,7 +362,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         t1, t2 = a.end, b.start
         w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
         hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
-        for u in _sightings(unsure, span, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
+        for u in _sightings(tracklets, s, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
             out.append(f"gap_detection({a.id},{b.id},{u.id}).")
         for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
                                               a.cls, {i, j}):

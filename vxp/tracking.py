@@ -455,6 +455,22 @@ class ClassState:
         return tl if self.cfg.keep_tentative else [t for t in tl if t.confirmed]
 
 
+def chains(items, links) -> list[list]:
+    """Maximal chains along ``links`` ((a, b): b follows a, at most one each way), one per
+    item of ``items`` that follows nothing, in the order of ``items``."""
+    succ = dict(links)
+    has_pred = set(succ.values())
+    out = []
+    for t in items:
+        if t in has_pred:
+            continue
+        chain = [t]
+        while chain[-1] in succ:
+            chain.append(succ[chain[-1]])
+        out.append(chain)
+    return out
+
+
 def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
                    until: int | None = None) -> dict[int, list[int]]:
     """Frames at which to cut tracks where two of them meet: per pair of tracks of one class

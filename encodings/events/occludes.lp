@@ -17,10 +17,10 @@ occluder is the tracker's track, whoever abduction says continues its pieces.
 %*! occluder_piece(Trk3,Trk4)
 Track Trk4 is Trk3 or a later piece of Trk3's tracker track, continuing it without a gap.
 *%
-occluder_piece(C,C) :- track(C).
+occluder_piece(C,C) :- occluder_query(C,_).  % only occluders some hypothesis asks about
 occluder_piece(C,D2) :- occluder_piece(C,D), tracker_link(D,D2), track_end(D,E), track_start(D2,E+1).
-occluder_at(C,T,D) :- occluder_piece(C,D), track_start(D,S), S <= T, track_end(D,E), T <= E,
-    occluder_query(C,T).
+occluder_at(C,T,D) :- occluder_query(C,T), occluder_piece(C,D), track_start(D,S), S <= T,
+    track_end(D,E), T <= E.
 %*! occluder_query(Trk3,T)
 Some occlusion hypothesis asks where the occluder of Trk3 is at frame T.
 *%
