@@ -18,23 +18,36 @@ the best point on the other four is reported with its held-out scores.
 With several detection files (``det/det.txt,det_frcnn/det.txt``) every point is run on each
 and the objectives are summed: one parameter set that must serve both detectors.
 
-    python benchmarks/tune_abduction.py [N] [DET[,DET...]]   # writes benchmarks/results/tune_abduction*.json
+With ``--sim SEEDS`` the explanations are scored too: simulated pedestrian scenes of those
+seeds (`vxp simulate` defaults: 20 objects, 600 frames, 10 % misses, 5 % false positives;
+seeds apart from the benchmark's 11, 21, 31 and 12) add SIM_WEIGHT x 100 x the mean event F1
+of enters, exits, occludes, missing_det and noise (`vxp bench events`), so that the costs
+that make MOT15's tracks also have to give the right reasons on scenes whose truth is known.
+``--refine`` skips the random search: coordinate descent from the domain's current point.
+
+    python benchmarks/tune_abduction.py [N] [DET[,DET...]] [--sim 101,102,103] [--refine]
+    # writes benchmarks/results/tune_abduction*.json
 """
 
 from __future__ import annotations
 
+import argparse
 import copy
 import json
 import random
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 from common import MOT15, RESULTS, SEQS, need
 
 from vxp.api import solve_sequence, track_only, tracker_config
+from vxp.benchmarking import score_events
 from vxp.domains import get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
+from vxp.simulation import SimConfig, simulate, write_scene
 
 SPACE = {  # constant: (low, high, step)
     "cost_appears": (10, 150, 10),
@@ -80,6 +93,10 @@ REGRESSION_PENALTY = 2.0
 #: an identity switch costs half a point (MOTA alone barely counts them, and they are what
 #: linking fragments is for); one more than tracking alone on a sequence costs that again
 IDSW_WEIGHT = 0.5
+#: weight of the simulated scenes' mean event F1 (x 100): 0.01 of mean F1 is worth as much as
+#: one point of MOTA on the five sequences
+SIM_WEIGHT = 1.0
+SIM_TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
 
 
 def ordered(c: dict) -> dict:
@@ -94,13 +111,25 @@ def ordered(c: dict) -> dict:
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("n_random", nargs="?", type=int, default=80)
+    ap.add_argument("dets", nargs="?", default="det/det.txt")
+    ap.add_argument("--sim", default="", help="seeds of simulated scenes scored for events")
+    ap.add_argument("--refine", action="store_true", help="no random search")
+    args = ap.parse_args()
     need(MOT15)
-    n_random = int(sys.argv[1]) if len(sys.argv) > 1 else 80
-    dets = (sys.argv[2] if len(sys.argv) > 2 else "det/det.txt").split(",")
+    n_random = 0 if args.refine else args.n_random
+    dets = args.dets.split(",")
     rng = random.Random(2018)
     base = get_domain("pedestrians")
     seqs = {(det, s): read_sequence(MOT15 / s, det) for det in dets for s in SEQS}
+    tmp = Path(tempfile.mkdtemp())
+    sims = {}
+    for seed in [int(x) for x in args.sim.split(",") if x]:
+        cfg = SimConfig(seed=seed, frames=600, objects=20)
+        sims[seed] = write_scene(simulate(cfg), cfg, tmp / f"sim-{seed}")
     evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, structure key, raw per sequence)
+    events: dict[tuple, dict] = {}  # point -> seed -> F1 per type
 
     def run(consts: dict, fkey: tuple) -> float:
         d = copy.deepcopy(base)
@@ -116,8 +145,17 @@ def main() -> None:
                 print(f"not solved in time on {key}: {consts} {fkey}", file=sys.stderr)
                 return -1e9
             raws[key] = evaluate_raw(key[1], q.gt, run_.corrected, q.info.length)
+        f1 = {}
+        for seed, path in sims.items():
+            run_ = solve_sequence(read_sequence(path), d)
+            (path / "expl.json").write_text(run_.explanation.to_json())
+            ev = score_events(path, path / "expl.json")
+            f1[seed] = {t: ev[t]["f1"] if t in ev else 0.0 for t in SIM_TYPES}
         evaluated.append((dict(consts), fkey, raws))
-        return objective(raws)
+        events[point_key(consts, fkey)] = f1
+        score = objective(raws) + sim_objective(f1)
+        print(f"[{len(evaluated)}] {score:.2f} (sim {sim_objective(f1):.2f})", file=sys.stderr, flush=True)
+        return score
 
     alone = {}
     for key, q in seqs.items():
@@ -137,6 +175,11 @@ def main() -> None:
                 worse += IDSW_WEIGHT * max(0, c_s["IDSW"] - alone[k]["IDSW"])
             total += c["MOTA"] + c["IDF1"] - IDSW_WEIGHT * c["IDSW"] - REGRESSION_PENALTY * worse
         return total
+
+    def sim_objective(f1: dict) -> float:
+        if not f1:
+            return 0.0
+        return SIM_WEIGHT * 100 * sum(sum(v.values()) / len(v) for v in f1.values()) / len(f1)
 
     t0 = time.time()
     start = ordered({k: base.constants[k] for k in SPACE})
@@ -181,7 +224,8 @@ def main() -> None:
 
     folds = {}
     for held in SEQS:
-        c, f, raws = max(evaluated, key=lambda e: objective({k: v for k, v in e[2].items() if k[1] != held}))
+        c, f, raws = max(evaluated, key=lambda e: objective({k: v for k, v in e[2].items() if k[1] != held})
+                         + sim_objective(events[point_key(e[0], e[1])]))
         folds[held] = {"constants": c, "facts": dict(zip(FACTS, f)),
                        "held_out": {det: combine({held: raws[(det, held)]}).values for det in dets}}
     c, f, raws = next(e for e in evaluated if e[0] == best[1] and e[1] == best[2])
@@ -189,17 +233,24 @@ def main() -> None:
                                      f"{REGRESSION_PENALTY} x per-sequence points below tracking alone (an "
                                      f"extra IDSW: {IDSW_WEIGHT}); summed over the detection files",
            "evaluations": len(evaluated), "seconds": elapsed,
-           "best": {"constants": c, "facts": dict(zip(FACTS, f)), **per_det(raws)},
-           "start": per_det(evaluated[0][2]), "cross_validation": folds}
+           "sim_seeds": sorted(sims), "sim_objective": f"{SIM_WEIGHT} x 100 x mean F1 of {', '.join(SIM_TYPES)}",
+           "best": {"constants": c, "facts": dict(zip(FACTS, f)), **per_det(raws),
+                    "events": events[point_key(c, f)]},
+           "start": {**per_det(evaluated[0][2]), "events": events[point_key(evaluated[0][0], evaluated[0][1])]},
+           "cross_validation": folds}
     RESULTS.mkdir(exist_ok=True)
-    name = "tune_abduction.json" if dets == ["det/det.txt"] else \
-        "tune_abduction_" + "+".join(d.split("/")[0] for d in dets) + ".json"
+    name = "tune_abduction" + ("" if dets == ["det/det.txt"] else
+                               "_" + "+".join(d.split("/")[0] for d in dets)) + ("_sim" if sims else "") + ".json"
     (RESULTS / name).write_text(json.dumps(out, indent=1))
     print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
     for det in dets:
         cb = out["best"][det]["combined"]
         print(f"{det}: MOTA {cb['MOTA']:.1f} IDF1 {cb['IDF1']:.1f} IDSW {cb['IDSW']}")
     print(f"after {len(evaluated)} evaluations")
+
+
+def point_key(consts: dict, fkey: tuple) -> tuple:
+    return tuple(sorted(consts.items())), fkey
 
 
 if __name__ == "__main__":
