@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from vxp.abduction import SolverConfig, require_model, solve
-from vxp.correction import correct, weave_sightings
+from vxp.correction import correct, weave_ends, weave_sightings
 from vxp.domains import Domain
 from vxp.errors import VxpError
 from vxp.explanation import Explanation
@@ -142,7 +142,14 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     seen = [tuple(a.number for a in s.arguments) for s in symbols
             if s.name == "seen_in_gap" and len(s.arguments) == 3]
     woven, hidden = weave_sightings(tracklets, links, seen)
-    corrected, objects = correct(tracklets, woven, noise | hidden)
+    # sightings at an object's ends extend it: the first or last piece of its chain
+    ends = [(s.arguments[0].number, s.arguments[1].number, s.arguments[2].name) for s in symbols
+            if s.name == "seen_at_end" and len(s.arguments) == 3]
+    more, left_out = weave_ends(tracklets, ends)
+    woven += more
+    hidden |= left_out
+    named = {u for u, _, _ in ends}
+    corrected, objects = correct(tracklets, woven, noise | hidden, named)
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,

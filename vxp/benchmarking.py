@@ -231,6 +231,24 @@ def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
     return out
 
 
+def _object_owner(expl: dict, owner: dict[int, int], obj: int, t1: int, t2: int) -> int | None:
+    """Ground-truth id of an explanation object during frames t1..t2: the owner of most of its
+    tracks' observed boxes there (the tracks touching the interval, one vote at least each).
+    An object of several tracks may follow different people at different times (an identity
+    error); what a complex event says of it is about the person it follows then, not about
+    the one its first track happened to follow."""
+    tracks = next((o["tracks"] for o in expl.get("objects", []) if o["id"] == obj), [obj])
+    by_id = {t["id"]: t for t in expl["tracks"]}
+    votes: dict[int, int] = {}
+    for tid in tracks:
+        t = by_id.get(tid)
+        if t is None or tid not in owner or t["end"] < t1 or t["start"] > t2:
+            continue
+        n = sum(1 for b in t.get("boxes", []) if t1 <= b[0] <= t2)
+        votes[owner[tid]] = votes.get(owner[tid], 0) + max(n, 1)
+    return max(votes, key=votes.get) if votes else owner.get(obj)
+
+
 def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
     """The explanation's events and beliefs over ground-truth ids (None where unmapped)."""
     g = owner.get
@@ -250,7 +268,7 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
         elif k == "noise":
             out.append({"type": k, "objects": [g(r["trk"])], "frames": None})
         elif k in ("passing_behind", "moving_together"):
-            objs = [g(r["o1"]), g(r["o2"])]
+            objs = [_object_owner(expl, owner, r[o], r["t1"], r["t2"]) for o in ("o1", "o2")]
             if k == "moving_together" and None not in objs:
                 objs.sort()
             out.append({"type": k, "objects": objs, "frames": [r["t1"], r["t2"]]})

@@ -1,8 +1,9 @@
 """Stage 6: MT_VXP, corrected tracks grounded in the explanation.
 
 ``same_object`` chains become one identity, the frames between two linked tracks are filled
-by linear interpolation (or pass through the weak sightings ``seen_in_gap`` found there), and
-tracks believed to be ``noise`` are dropped.
+by linear interpolation (or pass through the weak sightings ``seen_in_gap`` found there), an
+object begins or ends with the sightings ``seen_at_end`` of it, and tracks believed to be
+``noise`` are dropped.
 """
 
 from __future__ import annotations
@@ -26,14 +27,17 @@ class CorrectedObject:
 
 
 def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
-                       noise: set[int], starts: dict[int, int]) -> list[CorrectedObject]:
+                       noise: set[int], starts: dict[int, int],
+                       sightings: set[int] = frozenset()) -> list[CorrectedObject]:
     """Maximal same_object chains over non-noise tracks, in order of their first frame.
 
-    An object's id is the id of its first track: stable, and the same one the encodings use
+    An object's id is the id of its first track that is not a sighting (a leftover tracklet
+    seen before the object's tracks start): stable, and the same one the encodings use
     (``object_of/2`` in ``beliefs/objects.lp``)."""
     found = chains([t for t in track_ids if t not in noise], links)
     found.sort(key=lambda c: (starts[c[0]], c[0]))
-    return [CorrectedObject(c[0], c, starts[c[0]], 0) for c in found]
+    return [CorrectedObject(next((t for t in c if t not in sightings), c[0]), c, starts[c[0]], 0)
+            for c in found]
 
 
 def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
@@ -64,8 +68,38 @@ def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
     return out, hidden
 
 
-def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int]
-            ) -> tuple[Boxes, list[CorrectedObject]]:
+def weave_ends(tracklets: list[Tracklet], sightings: list[tuple[int, int, str]]
+               ) -> tuple[list[tuple[int, int]], set[int]]:
+    """Links that put the leftover tracklets seen at an object's ends (``seen_at_end(L,A,
+    Side)``) before A's start or after A's end, in time order; a sighting that overlaps the
+    chain in time is left out (returned among the tracklets to leave out)."""
+    by_id = {t.id: t for t in tracklets}
+    sides: dict[tuple[int, str], list[int]] = {}
+    for u, a, side in sightings:
+        sides.setdefault((a, side), []).append(u)
+    links, hidden = [], set()
+    for (a, side), us in sides.items():
+        if side == "start":  # backwards from A
+            chain = [a]
+            for u in sorted(us, key=lambda u: -by_id[u].end):
+                if by_id[u].end < by_id[chain[-1]].start:
+                    links.append((u, chain[-1]))
+                    chain.append(u)
+                else:
+                    hidden.add(u)
+        else:
+            chain = [a]
+            for u in sorted(us, key=lambda u: by_id[u].start):
+                if by_id[u].start > by_id[chain[-1]].end:
+                    links.append((chain[-1], u))
+                    chain.append(u)
+                else:
+                    hidden.add(u)
+    return links, hidden
+
+
+def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int],
+            sightings: set[int] = frozenset()) -> tuple[Boxes, list[CorrectedObject]]:
     """Corrected result rows (ids = object ids) and the objects.
 
     ``Boxes.extra['interpolated']`` marks boxes that no detection supports (filled gaps and
@@ -73,7 +107,7 @@ def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[
     """
     by_id = {t.id: t for t in tracklets}
     objects = objects_from_links([t.id for t in tracklets], links, noise,
-                                 {t.id: t.start for t in tracklets})
+                                 {t.id: t.start for t in tracklets}, sightings)
     frames, ids, boxes, conf, interp, src, cls = [], [], [], [], [], [], []
     for obj in objects:
         prev = None

@@ -52,6 +52,10 @@ class FactConfig(Settings):
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
+    #: a leftover tracklet ending at most this many frames before a track starts (or starting
+    #: as soon after it ends) and overlapping its extrapolated boxes by gap_detection_iou is a
+    #: sighting of that object as it comes into or goes out of view (end_detection/3; 0: none)
+    end_sighting_frames: int = 10
     #: link candidates to and from leftover tracklets (track_unsure/1): needed by
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
@@ -201,6 +205,32 @@ def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
     return out
 
 
+def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
+                  min_iou: float):
+    """(track, side, leftover) for leftover tracklets that end at most ``max_frames`` before a
+    confident track of their class starts (side ``start``), or start as soon after it ends
+    (``end``), and whose observed boxes overlap the track's boxes extrapolated at constant
+    velocity (none known: standing still) by ``min_iou`` on mean."""
+    if s.unsure is None or max_frames <= 0:
+        return
+    sure = ~s.unsure
+    for k in np.flatnonzero(s.unsure):
+        u = tracklets[k]
+        f = u.frames[u.observed]
+        before = np.flatnonzero(sure & (s.cls == u.cls) & (s.start > u.end)
+                                & (s.start - u.end <= max_frames))
+        after = np.flatnonzero(sure & (s.cls == u.cls) & (u.start > s.end)
+                               & (u.start - s.end <= max_frames))
+        for side, idx, box, v, t0 in (("start", before, s.start_box, s.v_start, s.start),
+                                      ("end", after, s.end_box, s.v_end, s.end)):
+            for j in idx:
+                vel = np.nan_to_num(v[j])
+                path = np.repeat(box[j][None], len(f), 0)
+                path[:, :2] += (f - t0[j])[:, None] * vel
+                if float(box_iou(u.boxes[u.observed], path).mean()) >= min_iou:
+                    yield tracklets[j], side, u
+
+
 def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
     x1, y1 = int(round(b[0])), int(round(b[1]))
     x2, y2 = max(int(round(b[0] + b[2])), x1 + 1), max(int(round(b[1] + b[3])), y1 + 1)
@@ -334,6 +364,9 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"tracker_link({a},{b}).")
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
+    # leftovers just before a track starts or just after it ends: the object, seen weakly
+    for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
+        out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
     n_occ = 0
     occluders = _Occluders.of(tracklets, prior or [], index)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there

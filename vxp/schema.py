@@ -147,6 +147,15 @@ class GapDetection(Predicate):
         name = "gap_detection"
 
 
+class EndDetection(Predicate):
+    trk = IntegerField
+    side = ConstantField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "end_detection"
+
+
 class OccluderCover(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -240,7 +249,8 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection, Box, Velocity, Height,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection,
+          EndDetection, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
@@ -327,6 +337,15 @@ class SeenInGap(Predicate):
         name = "seen_in_gap"
 
 
+class SeenAtEnd(Predicate):
+    trk = IntegerField
+    trk1 = IntegerField
+    side = ConstantField
+
+    class Meta:
+        name = "seen_at_end"
+
+
 class IdentitySwitch(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -381,5 +400,5 @@ class MissingPerson(Predicate):
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
            (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Continues,
-            IdentitySwitch, SeenInGap, Noise,
+            IdentitySwitch, SeenInGap, SeenAtEnd, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

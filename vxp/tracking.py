@@ -64,6 +64,10 @@ class TrackerConfig(Settings):
     leftovers: bool = False
     low_lost: int = 0  #: uncertain detections also continue tracks lost up to this many frames
     write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
+    #: after tracking, detections no track took that overlap a bridged gap's interpolated
+    #: boxes by this IoU join the track there (0: off; offline only, a stream cannot look
+    #: back); see refill_gaps
+    refill_gaps: float = 0.0
 
 
 
@@ -341,6 +345,8 @@ class Tracker:
                 continue
             idx = np.flatnonzero(dets.cls == c)
             tl, next_id = self._run_class(dets, idx, score, int(c), next_id)
+            if self.cfg.refill_gaps > 0:  # from the detections the tracker could have used
+                refill_gaps(tl, dets, idx[score[idx] >= self._low()], self.cfg.refill_gaps)
             out.extend(tl)
             if self.cfg.leftovers:
                 used = np.concatenate([t.det_index for t in tl] + [np.zeros(0, np.int64)])
@@ -356,15 +362,67 @@ class Tracker:
             t.id = n
         return out
 
-    def _run_class(self, dets: Boxes, idx: np.ndarray, score: np.ndarray, cls: int, next_id: int):
+    def _low(self) -> float:
+        """The lowest score a detection may have to take part at all."""
         cfg = self.cfg
-        low = cfg.min_conf if cfg.low_conf is None else min(cfg.low_conf, cfg.min_conf)
-        idx = idx[score[idx] >= low]
+        return cfg.min_conf if cfg.low_conf is None else min(cfg.low_conf, cfg.min_conf)
+
+    def _run_class(self, dets: Boxes, idx: np.ndarray, score: np.ndarray, cls: int, next_id: int):
+        idx = idx[score[idx] >= self._low()]
         bounds = np.flatnonzero(np.diff(dets.frame[idx])) + 1
         state = ClassState(self, cls)
         for chunk in np.split(idx, bounds) if len(idx) else []:
             next_id = state.step(int(dets.frame[chunk[0]]), chunk, dets, score, next_id)
         return state.tracklets(), next_id
+
+
+def refill_gaps(tracklets: list[Tracklet], dets: Boxes, idx: np.ndarray, min_iou: float) -> int:
+    """Give the gaps a track bridged the detections no track took there: where a row of
+    ``idx`` (one the tracker could have used) overlaps the box interpolated between the gap's
+    two ends by ``min_iou``, it becomes the track's observation in that frame (greedily by
+    IoU, each detection once). The online tracker predicted those frames with a Kalman filter
+    from one side only and missed them (a person half hidden or drifting); seen from both
+    ends of the gap the path is known. A gap with a detection in it is two gaps, which is what
+    abduction should explain (an object hidden by one person, then by another). Returns the
+    number of frames filled."""
+    used = np.concatenate([t.det_index for t in tracklets] + [np.zeros(0, np.int64)])
+    free = np.setdiff1d(idx, used[used >= 0])
+    if not len(free):
+        return 0
+    order = np.argsort(dets.frame[free], kind="stable")
+    free = free[order]
+    ff = dets.frame[free]
+    cand = []  # (iou, track index, position in track, detection row)
+    for k, t in enumerate(tracklets):
+        obs = np.flatnonzero(t.observed)
+        for a, b in zip(obs, obs[1:]):
+            if b - a < 2:
+                continue
+            lo, hi = np.searchsorted(ff, t.frames[a] + 1), np.searchsorted(ff, t.frames[b])
+            if lo == hi:
+                continue
+            rows = free[lo:hi]
+            pos = dets.frame[rows] - t.start
+            w = ((pos - a) / (b - a))[:, None]
+            path = (1 - w) * t.boxes[a] + w * t.boxes[b]
+            iou = box_iou(dets.box[rows], path)
+            cand += [(float(v), k, int(q), int(r)) for v, q, r in zip(iou, pos, rows) if v >= min_iou]
+    taken, filled = set(), 0
+    for v, k, q, r in sorted(cand, reverse=True):
+        t = tracklets[k]
+        if r in taken or t.observed[q]:
+            continue
+        t.boxes[q], t.conf[q], t.observed[q], t.det_index[q] = dets.box[r], dets.conf[r], True, r
+        taken.add(r)
+        filled += 1
+    # the frames still unseen: interpolated between their two ends too, not the one-sided
+    # Kalman prediction (which facts, occluder geometry and the written tracks use)
+    for t in tracklets:
+        obs = np.flatnonzero(t.observed)
+        if len(obs) > 1 and len(obs) < len(t):
+            for c in range(4):
+                t.boxes[:, c] = np.interp(np.arange(len(t)), obs, t.boxes[obs, c])
+    return filled
 
 
 def _not_duplicates(dets: Boxes, rest: np.ndarray, used: np.ndarray, max_iou: float = 0.3) -> np.ndarray:

@@ -41,13 +41,20 @@ constants:
   noise_len_cap: 40
   noise_conf_floor: 200
   near_factor: 150
-  together_min_samples: 3
+  # at least a second together (6 samples 5 frames apart at 25 fps), not two people passing:
+  # simulated movies seeds 101-104 (not the benchmark's 13), pooled F1 0.74 -> 0.88
+  together_min_samples: 6
   together_speed: 35
   together_min_speed: 15
 tracker:
   confidence: rank
   min_conf: 0.3
   low_conf: 0.0
+  # the detections in a bridged gap that the online tracker missed join it, and the rest of
+  # the gap is interpolated (simulated movies seeds 101-104: occludes F1 0.24 -> 0.42,
+  # passing_behind 0.09 -> 0.38; the IoU is gap_detection_iou's). Off for pedestrians:
+  # MOT15 loses 0.5 MOTA, 1.6 IDF1
+  refill_gaps: 0.3
   hits_to_confirm: 3
   max_lost: 30
 facts:

@@ -1,18 +1,18 @@
 % Leftover tracklets are noise unless they show a hidden object. With the tracker's leftovers
 % (abduction_tracker.leftovers), the detections the confident tracking did not use are
 % tracked among themselves (track_unsure/1); this module lets such a tracklet be only a false
-% detection (noise) or, with beliefs/seen_in_gap, a weak sighting of an object in one of its
-% gaps: never an object of its own, nor the start or end of a confident one. So the
-% leftovers are accounted for in the explanation without changing the confident tracks
-% (measured on MOT15: README). costs/unsure.lp is the softer alternative.
+% detection (noise) or, with beliefs/seen_in_gap or beliefs/seen_at_end, a weak sighting of an
+% object in one of its gaps or at its ends (sighting/1): never an object of its own, nor
+% linked to a confident one. So the leftovers are accounted for in the explanation without
+% changing the confident tracks (measured on MOT15: README). costs/unsure.lp is the softer alternative.
 
 %*! unexplained_leftover(L)
 Leftover tracklet L is neither noise nor seen in a gap (forbidden).
 *%
-unexplained_leftover(L) :- track_unsure(L), not noise(L), not seen_in_gap(L,_,_).
+unexplained_leftover(L) :- track_unsure(L), not noise(L), not sighting(L).
 % (relaxed with persistence when vxp diagnoses an unsatisfiable program)
 :- unexplained_leftover(L), not relaxed.
 #defined relaxed/0.
 #defined track_unsure/1.
 #defined noise/1.
-#defined seen_in_gap/3.
+#defined sighting/1.

@@ -16,8 +16,13 @@ explains(seen_in_gap(L,A,B),gap(T),L) :- candidate(seen_in_gap(L,A,B)), inner_ga
 :- happens(seen_in_gap(L,A,B)), A != B, not same_object(A,B).
 :- happens(seen_in_gap(L,A,A)), noise(A).
 seen_in_gap(L,A,B) :- happens(seen_in_gap(L,A,B)).
-% part of an object: not an unsure track kept alone (costs/unsure.lp)
+% part of an object: not an unsure track kept alone (costs/unsure.lp), nor a track of its own
 chained(L) :- seen_in_gap(L,_,_).
+%*! sighting(L)
+Track L shows another track's object (a sighting module's belief: seen_in_gap, seen_at_end):
+it is part of that object, not a track kept on its own nor an object of its own.
+*%
+sighting(L) :- seen_in_gap(L,_,_).
 
 #defined gap_detection/3.
 #defined noise/1.

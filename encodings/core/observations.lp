@@ -37,6 +37,11 @@ Leftover tracklet L (track_unsure) lies strictly inside the gap between the end 
 the start of Trk2 (a link candidate), or inside a gap the tracker bridged in Trk1 = Trk2, and
 its boxes overlap the hidden object's interpolated or predicted boxes there.
 *%
+%*! end_detection(Trk,Side,L)
+Leftover tracklet L (track_unsure) ends shortly before Trk starts (Side = start) or starts
+shortly after Trk ends (Side = end), and its boxes overlap Trk's boxes extrapolated there at
+constant velocity.
+*%
 %*! box(Trk,T,X1,Y1,X2,Y2)
 The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
 frames that events look at (track starts and ends, and candidate occluders there).
@@ -104,6 +109,7 @@ The video runs from frame T0 to frame T1.
 #defined track_confirmed/1.
 #defined scale_error/2.
 #defined gap_detection/3.
+#defined end_detection/3.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.

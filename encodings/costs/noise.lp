@@ -25,8 +25,8 @@ cost(noise(Trk),confirmed,noise_confirmed) :- candidate(noise(Trk)), track_confi
 #const keep_conf = 0.
 #const keep_per_frame = 0.
 
-% A leftover tracklet seen in a gap (beliefs/seen_in_gap) is not kept as a track of its own:
-% the gap's evidence vouches for it, and it only gives the hidden object's boxes.
-:~ track(Trk), not noise(Trk), not seen_in_gap(Trk,_,_), noise_len(Trk,L), track_conf(Trk,C),
+% A sighting (sighting/1: a leftover tracklet seen in a gap or at an end of an object) is not
+% kept as a track of its own: the object's track vouches for it, and it only gives its boxes.
+:~ track(Trk), not noise(Trk), not sighting(Trk), noise_len(Trk,L), track_conf(Trk,C),
    C < keep_conf, W = keep_per_frame*L*(keep_conf - C)/1000, W > 0. [W@1,Trk,keep]
-#defined seen_in_gap/3.
+#defined sighting/1.

@@ -293,3 +293,62 @@ def test_a_sighting_reads_as_one_in_the_narrative():
                                optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
                                timing={}, tracks=[{"id": 3, "start": 48, "end": 50}])
     assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
+
+
+# ------------------------------------ leftover detections at an object's ends (beliefs/seen_at_end)
+
+# 1 is tracked from 40, walking right from x 60; 2 is a short leftover tracklet (weak
+# detections) at 33..35 at the left border, on 1's path extrapolated back
+COMING_IN = SCENE + (
+    track_facts(1, 40, 100, (60, 200, 100, 300), (600, 200, 640, 300), v_start=(200, 0))
+    + track_facts(2, 33, 35, (-5, 200, 35, 300), (5, 200, 45, 300), conf=100)
+    + "track_unsure(2). end_detection(1,start,2).\n")
+
+
+def test_a_leftover_before_a_track_starts_shows_the_object_coming_in():
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    # the object enters where it is seen first: at the sighting's first frame
+    fx.assert_optimal(COMING_IN, contains=["seen_at_end(2,1,start)", "enters(left,1,33)"],
+                      excludes=["noise(2)", "enters(left,1,40)", "appears(1,40)"])
+    # without the evidence the leftover is a false detection and the track appears
+    fx.assert_optimal(COMING_IN.replace("end_detection(1,start,2).", ""),
+                      contains=["noise(2)", "appears(1,40)"])
+    # the domain as it is has no such module: the leftover is noise
+    Fixture.domain("pedestrians", tuned=False).assert_optimal(COMING_IN, contains=["noise(2)"])
+
+
+def test_a_sighting_never_makes_a_false_track_cheaper_to_keep():
+    # 1 is a mid-video track, a little cheaper as noise (70) than kept (appears + vanishes,
+    # 120); 2 is a confident-looking leftover before it (noise: 55). Were the sighting free,
+    # keeping both (120) would beat dropping both (125); it costs just under 2's noise.
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    weak = SCENE + (
+        track_facts(1, 40, 59, (260, 200, 300, 300), (298, 200, 338, 300), conf=500, v_start=(50, 0))
+        + track_facts(2, 28, 37, (236, 200, 276, 300), (254, 200, 294, 300), conf=900)
+        + "track_unsure(2). end_detection(1,start,2).\n")
+    fx.assert_optimal(weak, contains=["noise(1)", "noise(2)"], excludes=["seen_at_end(2,1,start)"])
+
+
+def test_a_sighting_between_two_linked_tracks_is_seen_in_the_gap_not_at_an_end():
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3). end_detection(2,start,3).\n")
+    fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
+                      excludes=["seen_at_end(3,2,start)", "noise(3)"], count=1)
+
+
+def test_an_end_sighting_reads_as_one_in_the_narrative():
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    e = Explanation.from_model([clingo.parse_term("seen_at_end(2,1,start)"),
+                                clingo.parse_term("enters(left,1,33)")], [],
+                               objects=[{"id": 1, "tracks": [2, 1], "start": 33, "end": 100}],
+                               optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
+                               timing={}, tracks=[{"id": 2, "start": 33, "end": 35}])
+    said = "track 2 (weak detections, frames 33-35) shows object 1 (tracks 2, 1) before it is tracked"
+    assert said in e.narrative(), e.narrative()

@@ -32,6 +32,18 @@ def test_no_passing_behind_when_the_object_comes_back_on_the_same_side(fx):
     fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)"], excludes=["passing_behind(1,3,80,100)"])
 
 
+def test_passing_behind_an_occluder_the_tracker_cut_in_two(fx):
+    # the standing occluder is tracks 3 (1-90) and 4 (91-200), which the tracker ran on
+    # without a gap (vxp cut its track where the two people met): the sides are judged
+    # against piece 4 at frame 100
+    facts = behind(560, 660).replace(
+        "track_end(3,200).", "track_end(3,90).").replace("box(3,200,", "box(3,90,").replace(
+        "box(3,100,600,280,700,520).", "") + (
+        track_facts(4, 91, 200, (600, 280, 700, 520), (600, 280, 700, 520), v_start=(0, 0), v_end=(0, 0))
+        + "box(4,100,600,280,700,520). tracker_link(3,4). link_candidate(3,4).\n")
+    fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)", "passing_behind(1,3,80,100)"])
+
+
 def together(dx_b, vb):
     lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
              track_facts(1, 1, 200, (100, 300, 180, 500), (100 + 199 * 4, 300, 180 + 199 * 4, 500)),

@@ -140,6 +140,32 @@ def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_th
     assert weave_sightings([a, on_path], [], [(3, 1, 1)]) == ([], {3})
 
 
+def test_leftovers_at_a_tracks_ends_are_sightings_and_the_object_begins_with_them():
+    from vxp.correction import correct, weave_ends
+
+    # a walks right from frame 11 (5 px a frame); 3 and 4 are leftovers on its path before it
+    # starts (the earlier one first), 5 is one off the path, 6 one too long before
+    a = _track(1, 11, [[150 + 5 * k, 200, 40, 100] for k in range(20)], [True] * 20)
+    early = _track(3, 4, [[115 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
+    late = _track(4, 8, [[135 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
+    off = _track(5, 8, [[500, 10, 40, 100]] * 2, [True] * 2)
+    far = _track(6, 1, [[100, 200, 40, 100]] * 2, [True] * 2)
+    ts = [a, early, late, off, far]
+    for t in ts[1:]:
+        t.unsure = True
+    text = make_facts(ts, SeqInfo("s", 640, 480, 40), FactConfig(end_sighting_frames=6)).text
+    assert "end_detection(1,start,3)." in text and "end_detection(1,start,4)." in text
+    assert "end_detection(1,start,5)" not in text and "end_detection(1,start,6)" not in text
+    assert "end_detection" not in make_facts(ts, SeqInfo("s", 640, 480, 40),
+                                             FactConfig(end_sighting_frames=0)).text
+    links, hidden = weave_ends(ts, [(3, 1, "start"), (4, 1, "start")])
+    assert sorted(links) == [(3, 4), (4, 1)] and hidden == set()
+    rows, objects = correct(ts, links, {5, 6}, {3, 4})
+    # one object, named by its track (as beliefs/objects.lp names it), from the first sighting
+    assert [(o.id, o.tracks, o.start) for o in objects] == [(1, [3, 4, 1], 4)]
+    assert set(rows.frame.tolist()) == set(range(4, 31))
+
+
 # ------------------------------------------------- leftover tracklets leave the others alone
 
 def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_tracks():

@@ -131,3 +131,22 @@ def test_score_events_on_a_hand_made_explanation(tmp_path):
     res = score_events(sim, tmp_path / "e.json")
     assert res["exits"]["f1"] == 1.0 and res["noise"]["f1"] == 1.0
     assert res["enters"]["precision"] == 0.0 and res["enters"]["true"] == 0
+
+
+def test_a_complex_event_names_the_people_its_object_follows_then():
+    from vxp.benchmarking import predicted_events
+
+    # object 1 is tracks 1 (person 5, frames 1-50) and 2 (person 6, frames 60-100): an
+    # identity error. Its event at 70-90 is about person 6, whom it follows then.
+    expl = {"events": [{"type": "passing_behind", "o1": 1, "o2": 3, "t1": 70, "t2": 90}],
+            "beliefs": [],
+            "objects": [{"id": 1, "tracks": [1, 2]}, {"id": 3, "tracks": [3]}],
+            "tracks": [{"id": 1, "start": 1, "end": 50, "boxes": [[f, 0, 0, 1, 1] for f in range(1, 51)]},
+                       {"id": 2, "start": 60, "end": 100, "boxes": [[f, 0, 0, 1, 1] for f in range(60, 101)]},
+                       {"id": 3, "start": 1, "end": 100, "boxes": [[f, 0, 0, 1, 1] for f in range(1, 101)]}]}
+    [e] = predicted_events(expl, {1: 5, 2: 6, 3: 7}, {})
+    assert e["objects"] == [6, 7]
+    # without a table of objects (older explanations) the object's own track decides
+    del expl["objects"]
+    [e] = predicted_events(expl, {1: 5, 2: 6, 3: 7}, {})
+    assert e["objects"] == [5, 7]

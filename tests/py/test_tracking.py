@@ -155,3 +155,22 @@ def test_mixture_thresholds_track_and_stream():
     assert len(track_only(seq, tracker_config(d))) > 0
     run = solve_online(seq, d, delay=20, step=10)
     assert len(run.corrected) > 0
+
+
+def test_refill_gaps_gives_a_bridged_gap_the_detection_the_online_tracker_missed():
+    # the walker is unseen in 12..24 but for one weak detection at 18 on its path, which the
+    # online tracker cannot use (a lost track takes weak detections only with low_lost)
+    rows = walker(10, 5, range(1, 31), skip=range(12, 25)) + [(18, 10 + 5 * 17, 100, 40, 100, 0.3)]
+    cfg = TrackerConfig(**{**CFG.__dict__, "low_conf": 0.2, "max_lost": 20})
+    [t] = Tracker(cfg).run(boxes(sorted(rows)))
+    assert not t.observed[t.frames == 18].any()
+    [t] = Tracker(TrackerConfig(**{**cfg.__dict__, "refill_gaps": 0.3})).run(boxes(sorted(rows)))
+    at = lambda f: int(np.flatnonzero(t.frames == f)[0])
+    assert t.observed[at(18)] and t.conf[at(18)] == 0.3
+    assert t.observed.sum() == 30 - 13 + 1
+    # the frames still unseen lie on the line between their two ends
+    assert np.allclose(t.boxes[at(15), 0], 10 + 5 * 14) and np.allclose(t.boxes[at(21), 0], 10 + 5 * 20)
+    # a detection off the path stays out
+    off = walker(10, 5, range(1, 31), skip=range(12, 25)) + [(18, 400, 100, 40, 100, 0.3)]
+    [t] = Tracker(TrackerConfig(**{**cfg.__dict__, "refill_gaps": 0.3})).run(boxes(sorted(off)))
+    assert not t.observed[t.frames == 18].any()
