@@ -249,6 +249,16 @@ def _object_owner(expl: dict, owner: dict[int, int], obj: int, t1: int, t2: int)
     return max(votes, key=votes.get) if votes else owner.get(obj)
 
 
+def _gt_at(gt, frame: int, box, min_iou: float = 0.5) -> int | None:
+    """The ground-truth id whose box at ``frame`` overlaps ``box`` most (IoU >= min_iou)."""
+    idx = np.flatnonzero(gt.frame == frame)
+    if not len(idx):
+        return None
+    iou = iou_matrix(np.array([box], float), gt.box[idx])[0]
+    k = int(np.argmax(iou))
+    return int(gt.ids[idx[k]]) if iou[k] >= min_iou else None
+
+
 def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
     """The explanation's events and beliefs over ground-truth ids (None where unmapped)."""
     g = owner.get
@@ -356,12 +366,20 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
     if faces:
         # belongs_to accuracy: the share of face detections (in tracks that map to a true face)
         # whose track is given the right person; weighted by frames, so that one-frame face
-        # fragments called noise weigh what they show
+        # fragments called noise weigh what they show. The person is judged in each frame by
+        # whom the person track's box shows then (its owner where it has no box): a person
+        # track that switches people is a tracking error, not a face given to the wrong one
         by_face = {r["face"]: r["person"] for r in expl["beliefs"] if r["type"] == "belongs_to"}
         judged = [f for f in faces if f["id"] in face_owner]
+        person_boxes = {t["id"]: {b[0]: b[1:] for b in t.get("boxes", [])} for t in persons}
         total = sum(len(f.get("boxes", [])) for f in judged)
-        right = sum(len(f.get("boxes", [])) for f in judged
-                    if owner.get(by_face.get(f["id"])) == face_owner[f["id"]])
+        right = 0
+        for f in judged:
+            pers = by_face.get(f["id"])
+            for b in f.get("boxes", []):
+                pb = person_boxes.get(pers, {}).get(b[0])
+                who = _gt_at(gt, b[0], pb) if pb is not None else owner.get(pers)
+                right += who is not None and who == face_owner[f["id"]]
         acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]
         t = [e for e in true if e["type"] == "belongs_to"]

@@ -150,3 +150,29 @@ def test_a_complex_event_names_the_people_its_object_follows_then():
     del expl["objects"]
     [e] = predicted_events(expl, {1: 5, 2: 6, 3: 7}, {})
     assert e["objects"] == [5, 7]
+
+
+def test_belongs_to_accuracy_judges_the_person_in_each_frame(tmp_path):
+    # persons 1 (left) and 2 (right), their faces; person track 7 follows 1 in frames 1-10,
+    # then (an identity switch) 2 in 11-30; face track 20 is 1's face in 1-10, given to 7:
+    # right, although track 7 mostly follows 2. Face track 21 is 2's face in 11-20, given to
+    # track 8 (which follows 1 throughout): wrong.
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    rows = [f"{f},1,100,100,40,100,1,-1,-1,-1\n" for f in range(1, 31)]
+    rows += [f"{f},2,400,100,40,100,1,-1,-1,-1\n" for f in range(1, 31)]
+    (sim / "gt" / "gt.txt").write_text("".join(rows))
+    faces = [f"{f},1,112,104,16,14,1,-1,-1,-1\n" for f in range(1, 31)]
+    faces += [f"{f},2,412,104,16,14,1,-1,-1,-1\n" for f in range(1, 31)]
+    (sim / "gt" / "faces.txt").write_text("".join(faces))
+    (sim / "gt" / "events.json").write_text(json.dumps({"events": []}))
+    expl = {"events": [], "beliefs": [{"type": "belongs_to", "face": 20, "person": 7},
+                                      {"type": "belongs_to", "face": 21, "person": 8}],
+            "tracks": [{"id": 7, "boxes": [[f, 100 if f <= 10 else 400, 100, 40, 100] for f in range(1, 31)]},
+                       {"id": 8, "boxes": [[f, 100, 100, 40, 100] for f in range(11, 31)]},
+                       {"id": 20, "class": "face", "boxes": [[f, 112, 104, 16, 14] for f in range(1, 11)]},
+                       {"id": 21, "class": "face", "boxes": [[f, 412, 104, 16, 14] for f in range(11, 21)]}]}
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    res = score_events(sim, tmp_path / "e.json")
+    assert res["belongs_to"]["face_tracks"] == 2
+    assert res["belongs_to"]["accuracy"] == 0.5
