@@ -56,6 +56,10 @@ class FactConfig(Settings):
     #: as soon after it ends) and overlapping its extrapolated boxes by gap_detection_iou is a
     #: sighting of that object as it comes into or goes out of view (end_detection/3; 0: none)
     end_sighting_frames: int = 10
+    #: link candidates through the leftover tracklets seen in a gap (A -> L -> B beside A -> B),
+    #: so that each part of the gap gets its own cause (hidden by one person, then by another);
+    #: beliefs/seen_in_gap lets such a leftover be linked only between two of an object's tracks
+    sighting_links: bool = False
     #: link candidates to and from leftover tracklets (track_unsure/1): needed by
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
@@ -231,6 +235,32 @@ def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
                     yield tracklets[j], side, u
 
 
+def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links, min_iou: float):
+    """Link candidates from a confident track through the leftover tracklets seen in a gap
+    of one of its candidate links to the other end: every pair, in time order, of A, the
+    sightings and B but (A, B) itself."""
+    have = {(i, j) for i, j, _ in links}
+    out = []
+    for i, j, _ in links:
+        if s.unsure[i] or s.unsure[j]:
+            continue
+        a, b = tracklets[i], tracklets[j]
+        t1, t2 = a.end, b.start
+        w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
+        hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]
+        seen = sorted(_sightings(tracklets, s, t1, t2, hidden, a.cls, min_iou), key=lambda u: u.start)
+        if not seen:
+            continue
+        index = {u.id: k for k, u in enumerate(tracklets) if s.unsure[k]}
+        chain = [i] + [index[u.id] for u in seen] + [j]
+        for p, x in enumerate(chain):
+            for y in chain[p + 1:]:
+                if (x, y) not in have and tracklets[y].start > tracklets[x].end:
+                    have.add((x, y))
+                    out.append((x, y, 0.0))
+    return out
+
+
 def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
     x1, y1 = int(round(b[0])), int(round(b[1]))
     x2, y2 = max(int(round(b[0] + b[2])), x1 + 1), max(int(round(b[1] + b[3])), y1 + 1)
@@ -364,6 +394,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"tracker_link({a},{b}).")
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
+    if cfg.sighting_links and s.unsure is not None:
+        links += _through_sightings(tracklets, s, links, cfg.gap_detection_iou)
     # leftovers just before a track starts or just after it ends: the object, seen weakly
     for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
         out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends

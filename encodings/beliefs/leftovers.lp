@@ -3,11 +3,12 @@
 % tracked among themselves (track_unsure/1); this module lets such a tracklet be only a false
 % detection (noise) or, with beliefs/seen_in_gap or beliefs/seen_at_end, a weak sighting of an
 % object in one of its gaps or at its ends (sighting/1): never an object of its own, nor
-% linked to a confident one. So the leftovers are accounted for in the explanation without
-% changing the confident tracks (measured on MOT15: README). costs/unsure.lp is the softer alternative.
+% linked to a confident one but between two tracks of one object (seen_in_gap's bridges/1).
+% So the leftovers are accounted for in the explanation without changing the confident
+% tracks (measured on MOT15: README). costs/unsure.lp is the softer alternative.
 
 %*! unexplained_leftover(L)
-Leftover tracklet L is neither noise nor seen in a gap (forbidden).
+Leftover tracklet L is neither noise nor a sighting of an object (forbidden).
 *%
 unexplained_leftover(L) :- track_unsure(L), not noise(L), not sighting(L).
 % (relaxed with persistence when vxp diagnoses an unsatisfiable program)

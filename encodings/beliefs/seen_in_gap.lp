@@ -24,6 +24,19 @@ it is part of that object, not a track kept on its own nor an object of its own.
 *%
 sighting(L) :- seen_in_gap(L,_,_).
 
+% With facts.sighting_links the leftover may instead be linked into the chain, between two of
+% the object's tracks (A -> L -> B), so that each part of the gap has a cause of its own (the
+% object hidden by one person, then by another); the links' costs say which reading wins.
+%*! bridges(L)
+Leftover tracklet L is linked into an object's chain between two of its tracks (it has a
+predecessor and a successor: a chain of leftovers never ends an object, see beliefs/leftovers).
+*%
+bridges(L) :- track_unsure(L), same_object(_,L), same_object(L,_).
+sighting(L) :- bridges(L).
+chained(L) :- bridges(L).
+#defined track_unsure/1.
+#defined same_object/2.
+
 #defined gap_detection/3.
 #defined noise/1.
 #show seen_in_gap/3.

@@ -352,3 +352,29 @@ def test_an_end_sighting_reads_as_one_in_the_narrative():
                                timing={}, tracks=[{"id": 2, "start": 33, "end": 35}])
     said = "track 2 (weak detections, frames 33-35) shows object 1 (tracks 2, 1) before it is tracked"
     assert said in e.narrative(), e.narrative()
+
+
+def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(fx):
+    # 1 walks right and is lost at 40, 2 takes over at 60; leftover 3 (48..50) shows it in
+    # between. Standing person 4 hides it before the sighting, 5 after; neither covers the
+    # whole gap. Linked through the sighting (facts.sighting_links), each part has its cause.
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 640, 300), v_start=(125, 0))
+        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+        + track_facts(4, 1, 100, (320, 190, 350, 310), (320, 190, 350, 310))
+        + track_facts(5, 1, 100, (370, 190, 410, 310), (370, 190, 410, 310))
+        + "box(4,40,320,190,350,310). box(4,48,320,190,350,310). "
+        + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n"
+        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+    through = ("link_candidate(1,3). link_candidate(3,2). occluder_candidate(1,3,4). "
+               "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80).\n")
+    fx.assert_optimal(facts + through, contains=["same_object(1,3)", "same_object(3,2)",
+                                                 "occludes(1,3,4,40,48)", "occludes(3,2,5,50,60)"],
+                      excludes=["noise(3)", "missing_det(1,2,40,60)"])
+    # without the links through it, the sighting lies in one gap the detector missed
+    fx.assert_optimal(facts, contains=["seen_in_gap(3,1,2)", "missing_det(1,2,40,60)"])
+    # a leftover linked at one end only would be an object's end: never
+    one_side = facts + "link_candidate(1,3).\n"
+    for m in fx.optimal(one_side):
+        assert "same_object(1,3)" not in m, sorted(m)

@@ -140,6 +140,21 @@ def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_th
     assert weave_sightings([a, on_path], [], [(3, 1, 1)]) == ([], {3})
 
 
+def test_sighting_links_run_through_the_leftovers_seen_in_a_gap():
+    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    b = _track(2, 21, [[200 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    first = _track(3, 13, [[160 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
+    second = _track(4, 17, [[180 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
+    for t in (first, second):
+        t.unsure = True
+    ts, info = [a, b, first, second], SeqInfo("s", 640, 480, 40)
+    links = set(re.findall(r"link_candidate\((\d+),(\d+)\)", make_facts(
+        ts, info, FactConfig(sighting_links=True, leftover_links=False)).text))
+    assert links == {("1", "2"), ("1", "3"), ("1", "4"), ("3", "4"), ("3", "2"), ("4", "2")}
+    assert set(re.findall(r"link_candidate\((\d+),(\d+)\)", make_facts(ts, info, FactConfig(leftover_links=False)).text)) \
+        == {("1", "2")}
+
+
 def test_leftovers_at_a_tracks_ends_are_sightings_and_the_object_begins_with_them():
     from vxp.correction import correct, weave_ends
 
