@@ -16,8 +16,26 @@ explains(seen_in_gap(L,A,B),gap(T),L) :- candidate(seen_in_gap(L,A,B)), inner_ga
 :- happens(seen_in_gap(L,A,B)), A != B, not same_object(A,B).
 :- happens(seen_in_gap(L,A,A)), noise(A).
 seen_in_gap(L,A,B) :- happens(seen_in_gap(L,A,B)).
-% part of an object: not an unsure track kept alone (costs/unsure.lp)
+% part of an object: not an unsure track kept alone (costs/unsure.lp), nor a track of its own
 chained(L) :- seen_in_gap(L,_,_).
+%*! sighting(L)
+Track L shows another track's object (a sighting module's belief: seen_in_gap, seen_at_end):
+it is part of that object, not a track kept on its own nor an object of its own.
+*%
+sighting(L) :- seen_in_gap(L,_,_).
+
+% With facts.sighting_links the leftover may instead be linked into the chain, between two of
+% the object's tracks (A -> L -> B), so that each part of the gap has a cause of its own (the
+% object hidden by one person, then by another); the links' costs say which reading wins.
+%*! bridges(L)
+Leftover tracklet L is linked into an object's chain between two of its tracks (it has a
+predecessor and a successor: a chain of leftovers never ends an object, see beliefs/leftovers).
+*%
+bridges(L) :- track_unsure(L), same_object(_,L), same_object(L,_).
+sighting(L) :- bridges(L).
+chained(L) :- bridges(L).
+#defined track_unsure/1.
+#defined same_object/2.
 
 #defined gap_detection/3.
 #defined noise/1.

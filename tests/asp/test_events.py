@@ -293,3 +293,88 @@ def test_a_sighting_reads_as_one_in_the_narrative():
                                optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
                                timing={}, tracks=[{"id": 3, "start": 48, "end": 50}])
     assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
+
+
+# ------------------------------------ leftover detections at an object's ends (beliefs/seen_at_end)
+
+# 1 is tracked from 40, walking right from x 60; 2 is a short leftover tracklet (weak
+# detections) at 33..35 at the left border, on 1's path extrapolated back
+COMING_IN = SCENE + (
+    track_facts(1, 40, 100, (60, 200, 100, 300), (600, 200, 640, 300), v_start=(200, 0))
+    + track_facts(2, 33, 35, (-5, 200, 35, 300), (5, 200, 45, 300), conf=100)
+    + "track_unsure(2). end_detection(1,start,2).\n")
+
+
+def test_a_leftover_before_a_track_starts_shows_the_object_coming_in():
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    # the object enters where it is seen first: at the sighting's first frame
+    fx.assert_optimal(COMING_IN, contains=["seen_at_end(2,1,start)", "enters(left,1,33)"],
+                      excludes=["noise(2)", "enters(left,1,40)", "appears(1,40)"])
+    # without the evidence the leftover is a false detection and the track appears
+    fx.assert_optimal(COMING_IN.replace("end_detection(1,start,2).", ""),
+                      contains=["noise(2)", "appears(1,40)"])
+    # the domain as it is has no such module: the leftover is noise
+    Fixture.domain("pedestrians", tuned=False).assert_optimal(COMING_IN, contains=["noise(2)"])
+
+
+def test_a_sighting_never_makes_a_false_track_cheaper_to_keep():
+    # 1 is a mid-video track, a little cheaper as noise (70) than kept (appears + vanishes,
+    # 120); 2 is a confident-looking leftover before it (noise: 55). Were the sighting free,
+    # keeping both (120) would beat dropping both (125); it costs just under 2's noise.
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    weak = SCENE + (
+        track_facts(1, 40, 59, (260, 200, 300, 300), (298, 200, 338, 300), conf=500, v_start=(50, 0))
+        + track_facts(2, 28, 37, (236, 200, 276, 300), (254, 200, 294, 300), conf=900)
+        + "track_unsure(2). end_detection(1,start,2).\n")
+    fx.assert_optimal(weak, contains=["noise(1)", "noise(2)"], excludes=["seen_at_end(2,1,start)"])
+
+
+def test_a_sighting_between_two_linked_tracks_is_seen_in_the_gap_not_at_an_end():
+    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3). end_detection(2,start,3).\n")
+    fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
+                      excludes=["seen_at_end(3,2,start)", "noise(3)"], count=1)
+
+
+def test_an_end_sighting_reads_as_one_in_the_narrative():
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    e = Explanation.from_model([clingo.parse_term("seen_at_end(2,1,start)"),
+                                clingo.parse_term("enters(left,1,33)")], [],
+                               objects=[{"id": 1, "tracks": [2, 1], "start": 33, "end": 100}],
+                               optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
+                               timing={}, tracks=[{"id": 2, "start": 33, "end": 35}])
+    said = "track 2 (weak detections, frames 33-35) shows object 1 (tracks 2, 1) before it is tracked"
+    assert said in e.narrative(), e.narrative()
+
+
+def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(fx):
+    # 1 walks right and is lost at 40, 2 takes over at 60; leftover 3 (48..50) shows it in
+    # between. Standing person 4 hides it before the sighting, 5 after; neither covers the
+    # whole gap. Linked through the sighting (facts.sighting_links), each part has its cause.
+    facts = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 640, 300), v_start=(125, 0))
+        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+        + track_facts(4, 1, 100, (320, 190, 350, 310), (320, 190, 350, 310))
+        + track_facts(5, 1, 100, (370, 190, 410, 310), (370, 190, 410, 310))
+        + "box(4,40,320,190,350,310). box(4,48,320,190,350,310). "
+        + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n"
+        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+    through = ("link_candidate(1,3). link_candidate(3,2). occluder_candidate(1,3,4). "
+               "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80).\n")
+    fx.assert_optimal(facts + through, contains=["same_object(1,3)", "same_object(3,2)",
+                                                 "occludes(1,3,4,40,48)", "occludes(3,2,5,50,60)"],
+                      excludes=["noise(3)", "missing_det(1,2,40,60)"])
+    # without the links through it, the sighting lies in one gap the detector missed
+    fx.assert_optimal(facts, contains=["seen_in_gap(3,1,2)", "missing_det(1,2,40,60)"])
+    # a leftover linked at one end only would be an object's end: never
+    one_side = facts + "link_candidate(1,3).\n"
+    for m in fx.optimal(one_side):
+        assert "same_object(1,3)" not in m, sorted(m)
