@@ -15,7 +15,7 @@ from common import RESULTS
 
 from vxp.api import solve_sequence
 from vxp.benchmarking import score_events
-from vxp.domains import get_domain
+from vxp.domains import ENCODINGS, get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -24,10 +24,15 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind"
          "belongs_to")
 
 
-def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "") -> dict:
-    p = write_scene(simulate(cfg), cfg, tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}")
+def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
+        modules: tuple[str, ...] = (), facts: dict | None = None) -> dict:
+    p = tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}"
+    if not p.exists():
+        write_scene(simulate(cfg), cfg, p)
     seq = read_sequence(p)
     domain = get_domain(cfg.domain)
+    domain.modules = list(domain.modules) + [ENCODINGS / f"{m}.lp" for m in modules]
+    domain.facts.update(facts or {})
     run = solve_sequence(seq, domain, tracker_overrides=tracker)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
@@ -49,6 +54,14 @@ def main() -> None:
         print(k, rows[-1]["MOTA"], file=sys.stderr)
     rows.append(one(tmp, SimConfig(domain="movies", seed=13, frames=600, objects=10)))
     rows.append(one(tmp, SimConfig(domain="faces", seed=14, frames=300, objects=8)))
+    # the scenes the movies settings (refill_gaps, together_min_samples) were chosen on, and
+    # the faces scenes benchmarks/tune_faces.py held out (it searched seeds 101-104)
+    for seed in (101, 102, 103, 104):
+        rows.append(one(tmp, SimConfig(domain="movies", seed=seed, frames=600, objects=10),
+                        label=f" (seed {seed}, chosen on)"))
+    for seed in (105, 106, 107):
+        rows.append(one(tmp, SimConfig(domain="faces", seed=seed, frames=300, objects=8),
+                        label=f" (seed {seed}, held out)"))
     # what the leftovers and the confidence threshold do: the default scene of seeds 11, 21,
     # 31 with the domain as it is (leftover detections tracked and explained: noise, or a
     # hidden object's sightings), without the leftovers, and with every detection given to
@@ -59,6 +72,9 @@ def main() -> None:
         rows.append(one(tmp, sim, {"leftovers": False}, f" (seed {seed}, no leftovers)"))
         rows.append(one(tmp, sim, {"min_conf": 0.0, "leftovers": False},
                         f" (seed {seed}, abduction min_conf 0)"))
+        # the optional module for leftovers at an object's ends (not in the domain: MOT15)
+        rows.append(one(tmp, sim, None, f" (seed {seed}, + beliefs/seen_at_end)",
+                        modules=("beliefs/seen_at_end",)))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"
