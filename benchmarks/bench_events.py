@@ -75,6 +75,8 @@ def main() -> None:
         # the optional module for leftovers at an object's ends (not in the domain: MOT15)
         rows.append(one(tmp, sim, None, f" (seed {seed}, + beliefs/seen_at_end)",
                         modules=("beliefs/seen_at_end",)))
+        rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.sighting_links)",
+                        facts={"sighting_links": True}))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"

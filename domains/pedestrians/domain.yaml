@@ -25,29 +25,30 @@ modules:
   - costs/scale
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
   # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
-  # tracking alone)
+  # tracking alone), then refined with the explanations of simulated scenes scored too
+  # (tune_abduction.py --sim 101,102,103 --refine: + 100 x their mean event F1)
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
   cost_appears: 80
   cost_vanishes: 130
   cost_enters: 15
-  cost_exits: 10
+  cost_exits: 15
   cost_missing_det: 0
   cost_occludes: 0
   gap_detector: 3
   gap_occlusion: 2
-  cost_velocity: 50
+  cost_velocity: 45
   cost_size: 30
-  cost_position: 15
+  cost_position: 20
   cost_untracked: 5
   noise_per_frame: 11
   noise_len_cap: 20
   noise_conf_floor: 200
-  keep_conf: 500
+  keep_conf: 400
   keep_per_frame: 12
-  border_margin: 35
+  border_margin: 40
   noise_confirmed: 0
   cost_scale_keep: 5
-  scale_tolerance: 200
+  scale_tolerance: 250
   cost_scale_noise: 1
   velocity_min_gap: 6
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
@@ -63,7 +64,7 @@ tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequenc
 abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   confidence: mixture
   min_conf: 0.9
-  max_lost: 30
+  max_lost: 15
   hits_to_confirm: 2
   low_conf: 0.1
   # the detections the tracks leave are tracked too and explained as noise or as sightings
@@ -73,11 +74,13 @@ abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   low_lost: 15
 facts:
   max_gap: 30
-  link_gate: 1.5
+  link_gate: 2.5
   split_gaps: 3
   split_encounters: 0.3
   max_links_per_track: 4
   leftover_links: false  # beliefs/leftovers forbids them
+  # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15
+  # and the simulated scenes and doubles the solving time (benchmarks/bench_options.py)
 solver:
   time_limit: 60
   max_models: 20

@@ -65,10 +65,12 @@ def test_online_mode_commits_within_the_delay_and_stays_close():
     seq = read_sequence(EXAMPLE)
     step = 5
 
-    delay = tracker_config(d, d.abduction_tracker).max_lost + 1
-    assert OnlineExplainer(d, seq.info, 20, step).delay == delay  # at least max_lost + 1
+    floor = tracker_config(d, d.abduction_tracker).max_lost + 1
+    assert OnlineExplainer(d, seq.info, 2, step).delay == floor  # at least max_lost + 1
+    delay = max(20, floor)
+    assert OnlineExplainer(d, seq.info, delay, step).delay == delay
     finals = []
-    run = solve_online(seq, d, delay=20, step=step, on_final=lambda f, hyps: finals.append((f, hyps)))
+    run = solve_online(seq, d, delay=delay, step=step, on_final=lambda f, hyps: finals.append((f, hyps)))
     assert run.explanation.windows and finals
     # latency against the stream's own tracklets (its confidence scale is fitted on what it
     # has seen, so they differ from the offline ones); cut pieces keep their ids as it grows
