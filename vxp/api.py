@@ -148,8 +148,7 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     more, left_out = weave_ends(tracklets, ends)
     woven += more
     hidden |= left_out
-    named = {u for u, _, _ in ends}
-    corrected, objects = correct(tracklets, woven, noise | hidden, named)
+    corrected, objects = correct(tracklets, woven, noise | hidden, {u for u, _, _ in ends})
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,

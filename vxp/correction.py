@@ -79,22 +79,15 @@ def weave_ends(tracklets: list[Tracklet], sightings: list[tuple[int, int, str]]
         sides.setdefault((a, side), []).append(u)
     links, hidden = [], set()
     for (a, side), us in sides.items():
-        if side == "start":  # backwards from A
-            chain = [a]
-            for u in sorted(us, key=lambda u: -by_id[u].end):
-                if by_id[u].end < by_id[chain[-1]].start:
-                    links.append((u, chain[-1]))
-                    chain.append(u)
-                else:
-                    hidden.add(u)
-        else:
-            chain = [a]
-            for u in sorted(us, key=lambda u: by_id[u].start):
-                if by_id[u].start > by_id[chain[-1]].end:
-                    links.append((chain[-1], u))
-                    chain.append(u)
-                else:
-                    hidden.add(u)
+        before = side == "start"  # then the chain grows backwards from A
+        chain = [a]
+        for u in sorted(us, key=lambda u: -by_id[u].end if before else by_id[u].start):
+            last = by_id[chain[-1]]
+            if by_id[u].end < last.start if before else by_id[u].start > last.end:
+                links.append((u, chain[-1]) if before else (chain[-1], u))
+                chain.append(u)
+            else:
+                hidden.add(u)
     return links, hidden
 
 

@@ -240,6 +240,7 @@ def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links, min_
     of one of its candidate links to the other end: every pair, in time order, of A, the
     sightings and B but (A, B) itself."""
     have = {(i, j) for i, j, _ in links}
+    index = {t.id: k for k, t in enumerate(tracklets)}
     out = []
     for i, j, _ in links:
         if s.unsure[i] or s.unsure[j]:
@@ -251,7 +252,6 @@ def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links, min_
         seen = sorted(_sightings(tracklets, s, t1, t2, hidden, a.cls, min_iou), key=lambda u: u.start)
         if not seen:
             continue
-        index = {u.id: k for k, u in enumerate(tracklets) if s.unsure[k]}
         chain = [i] + [index[u.id] for u in seen] + [j]
         for p, x in enumerate(chain):
             for y in chain[p + 1:]:

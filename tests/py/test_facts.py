@@ -179,6 +179,10 @@ def test_leftovers_at_a_tracks_ends_are_sightings_and_the_object_begins_with_the
     # one object, named by its track (as beliefs/objects.lp names it), from the first sighting
     assert [(o.id, o.tracks, o.start) for o in objects] == [(1, [3, 4, 1], 4)]
     assert set(rows.frame.tolist()) == set(range(4, 31))
+    # after the end, forwards; one overlapping the first in time is left out
+    after = _track(7, 33, [[260, 200, 40, 100]] * 2, [True] * 2)
+    clash = _track(8, 34, [[262, 200, 40, 100]] * 2, [True] * 2)
+    assert weave_ends(ts + [after, clash], [(8, 1, "end"), (7, 1, "end")]) == ([(1, 7)], {8})
 
 
 # ------------------------------------------------- leftover tracklets leave the others alone
