@@ -25,13 +25,14 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind"
 
 
 def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
-        modules: tuple[str, ...] = (), facts: dict | None = None) -> dict:
+        modules: tuple[str, ...] = (), facts: dict | None = None, without: tuple[str, ...] = ()) -> dict:
     p = tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}"
     if not p.exists():
         write_scene(simulate(cfg), cfg, p)
     seq = read_sequence(p)
     domain = get_domain(cfg.domain)
-    domain.modules = list(domain.modules) + [ENCODINGS / f"{m}.lp" for m in modules]
+    drop = {ENCODINGS / f"{m}.lp" for m in without}
+    domain.modules = [m for m in domain.modules if m not in drop] + [ENCODINGS / f"{m}.lp" for m in modules]
     domain.facts.update(facts or {})
     run = solve_sequence(seq, domain, tracker_overrides=tracker)
     e = p / "expl.json"
@@ -77,6 +78,8 @@ def main() -> None:
                         modules=("beliefs/seen_at_end",)))
         rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.sighting_links)",
                         facts={"sighting_links": True}))
+        rows.append(one(tmp, sim, None, f" (seed {seed}, without costs/heading)",
+                        without=("costs/heading",)))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"

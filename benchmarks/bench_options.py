@@ -1,5 +1,6 @@
-"""The pedestrians domain's optional parts on MOT15: the domain as it is, and with each option
-the domain leaves off (why it does is in domains/pedestrians/domain.yaml and the README).
+"""The pedestrians domain's optional parts on MOT15: the domain as it is, with each option the
+domain leaves off, and without its latest module (why, in domains/pedestrians/domain.yaml and
+the README).
 
     python benchmarks/bench_options.py   # writes benchmarks/results/options.json
 """
@@ -20,6 +21,7 @@ VARIANTS = {
     "as the domain": {},
     "+ facts.sighting_links": {"facts": {"sighting_links": True}},
     "+ beliefs/seen_at_end": {"modules": ["beliefs/seen_at_end"]},
+    "without costs/heading": {"without": ["costs/heading"]},
 }
 
 
@@ -29,7 +31,8 @@ def main() -> None:
     out = {}
     for name, v in VARIANTS.items():
         d = get_domain("pedestrians")
-        d.modules = list(d.modules) + [ENCODINGS / f"{m}.lp" for m in v.get("modules", [])]
+        drop = {ENCODINGS / f"{m}.lp" for m in v.get("without", [])}
+        d.modules = [m for m in d.modules if m not in drop] + [ENCODINGS / f"{m}.lp" for m in v.get("modules", [])]
         d.facts.update(v.get("facts", {}))
         raws, solve, total = {}, 0.0, 0.0
         for s, q in seqs.items():

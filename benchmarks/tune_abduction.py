@@ -23,9 +23,10 @@ seeds (`vxp simulate` defaults: 20 objects, 600 frames, 10 % misses, 5 % false p
 seeds apart from the benchmark's 11, 21, 31 and 12) add SIM_WEIGHT x 100 x the mean event F1
 of enters, exits, occludes, missing_det and noise (`vxp bench events`), so that the costs
 that make MOT15's tracks also have to give the right reasons on scenes whose truth is known.
-``--refine`` skips the random search: coordinate descent from the domain's current point.
+``--refine`` skips the random search: coordinate descent from the domain's current point;
+``--params a,b`` descends on those parameters only (a parameter added to the search later).
 
-    python benchmarks/tune_abduction.py [N] [DET[,DET...]] [--sim 101,102,103] [--refine]
+    python benchmarks/tune_abduction.py [N] [DET[,DET...]] [--sim 101,102,103] [--refine] [--params P,...]
     # writes benchmarks/results/tune_abduction*.json
 """
 
@@ -73,6 +74,7 @@ SPACE = {  # constant: (low, high, step)
     "scale_tolerance": (100, 400, 50),
     "cost_scale_noise": (0, 10, 1),
     "velocity_min_gap": (1, 10, 1),
+    "cost_heading": (0, 40, 5),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],
@@ -116,9 +118,11 @@ def main() -> None:
     ap.add_argument("dets", nargs="?", default="det/det.txt")
     ap.add_argument("--sim", default="", help="seeds of simulated scenes scored for events")
     ap.add_argument("--refine", action="store_true", help="no random search")
+    ap.add_argument("--params", default="", help="descend on these parameters only (comma list)")
     args = ap.parse_args()
     need(MOT15)
     n_random = 0 if args.refine else args.n_random
+    only = set(filter(None, args.params.split(",")))
     dets = args.dets.split(",")
     rng = random.Random(2018)
     base = get_domain("pedestrians")
@@ -182,7 +186,8 @@ def main() -> None:
         return SIM_WEIGHT * 100 * sum(sum(v.values()) / len(v) for v in f1.values()) / len(f1)
 
     t0 = time.time()
-    start = ordered({k: base.constants[k] for k in SPACE})
+    # a constant the domain does not set has its encoding's default, the low end here
+    start = ordered({k: base.constants.get(k, lo) for k, (lo, _, _) in SPACE.items()})
     fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[0]) for k, v in FACTS.items())
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
@@ -194,6 +199,8 @@ def main() -> None:
             print(f"random: {score:.2f} {c} {f}", file=sys.stderr)
     for _ in range(2):  # coordinate descent
         for k, (lo, hi, st) in SPACE.items():
+            if only and k not in only:
+                continue
             for d in (-st, st, -2 * st, 2 * st):
                 c = dict(best[1])
                 c[k] = min(hi, max(lo, c[k] + d))
@@ -206,6 +213,8 @@ def main() -> None:
                     print(f"descent: {score:.2f} {k}={c[k]}", file=sys.stderr)
                     break
         for i, (k, vals) in enumerate(FACTS.items()):
+            if only and k not in only:
+                continue
             for v in vals:
                 f = list(best[2])
                 f[i] = v
@@ -240,7 +249,8 @@ def main() -> None:
            "cross_validation": folds}
     RESULTS.mkdir(exist_ok=True)
     name = "tune_abduction" + ("" if dets == ["det/det.txt"] else
-                               "_" + "+".join(d.split("/")[0] for d in dets)) + ("_sim" if sims else "") + ".json"
+                               "_" + "+".join(d.split("/")[0] for d in dets)) + ("_sim" if sims else "") + \
+        ("_" + "+".join(sorted(only)) if only else "") + ".json"
     (RESULTS / name).write_text(json.dumps(out, indent=1))
     print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
     for det in dets:

@@ -23,6 +23,7 @@ modules:
   - costs/noise
   - costs/tracker_prior
   - costs/scale
+  - costs/heading
 constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequence-out CV;
   # objective MOTA + IDF1 - IDSW/2, with a penalty wherever a sequence does worse than
   # tracking alone), then refined with the explanations of simulated scenes scored too
@@ -51,6 +52,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   scale_tolerance: 250
   cost_scale_noise: 1
   velocity_min_gap: 6
+  cost_heading: 20  # added later: tune_abduction.py --sim 101,102,103 --refine --params cost_heading
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: mixture
   min_conf: 0.8

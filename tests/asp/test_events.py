@@ -378,3 +378,27 @@ def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(f
     one_side = facts + "link_candidate(1,3).\n"
     for m in fx.optimal(one_side):
         assert "same_object(1,3)" not in m, sorted(m)
+
+
+def test_entering_heading_out_or_leaving_heading_in_costs_extra():
+    # 1 ends at the right border moving left (into the image); 2, from 45 at the border, goes
+    # on its way
+    inward = SCENE + (
+        track_facts(1, 1, 40, (300, 200, 340, 300), (620, 200, 660, 300), v_end=(-200, 0))
+        + track_facts(2, 45, 100, (590, 200, 630, 300), (300, 200, 340, 300), v_start=(-200, 0))
+        + "link_candidate(1,2).\n")
+    heading = Fixture.domain("pedestrians", tuned=False)  # the module at its default cost, 0
+    plain = heading.without("costs/heading")
+    # without the module (or at cost 0) leaving at the border and coming back is cheapest
+    plain.assert_optimal(inward, contains=["exits(right,1,40)", "enters(right,2,45)"])
+    heading.assert_optimal(inward, contains=["exits(right,1,40)"])
+    # heading in, 1 did not leave: it was missed until 2 took over
+    heading.constants["cost_heading"] = 40
+    heading.assert_optimal(inward, contains=["same_object(1,2)"], excludes=["exits(right,1,40)"])
+    # moving out, it did leave
+    heading.assert_optimal(inward.replace("velocity(1,end,-200,0)", "velocity(1,end,200,0)"),
+                           contains=["exits(right,1,40)"])
+    # the domain's tuning chose a cost that keeps 1 from leaving here
+    tuned = Fixture.domain("pedestrians")
+    assert tuned.constants["cost_heading"] > 0
+    tuned.assert_optimal(inward, excludes=["exits(right,1,40)"])
