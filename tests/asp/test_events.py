@@ -402,3 +402,17 @@ def test_entering_heading_out_or_leaving_heading_in_costs_extra():
     tuned = Fixture.domain("pedestrians")
     assert tuned.constants["cost_heading"] > 0
     tuned.assert_optimal(inward, excludes=["exits(right,1,40)"])
+
+
+def test_two_tracks_never_hide_each_other_at_once():
+    # track 1's gap 40..50 may be hidden by 3, and 3's gap 42..48 by 1: both lost where they
+    # cross. With events/occludes_depth (the movies domain's) one of them was missed instead.
+    both = (INNER + "gap_occluder(1,40,3,80).\n").replace("track_len(3,100).", "track_len(3,93).") + (
+        "inner_gap(3,42,48). box(3,42,330,190,380,310). box(3,48,330,190,380,310). "
+        "box(1,42,310,200,350,300). box(1,48,340,200,380,300). gap_occluder(3,42,1,60).\n")
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(both, contains=["occludes(1,1,3,40,50)", "occludes(3,3,1,42,48)"])
+    depth = fx.with_modules("events/occludes_depth")
+    for m in depth.assert_optimal(both, contains=["occludes(1,1,3,40,50)"]):
+        assert "occludes(3,3,1,42,48)" not in m and "missing_det(3,3,42,48)" in m, sorted(m)
+    assert "occludes_depth.lp" in {m.name for m in Fixture.domain("movies").modules}
