@@ -11,11 +11,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-from common import RESULTS
+from common import RESULTS, domain_variant
 
 from vxp.api import solve_sequence
 from vxp.benchmarking import score_events
-from vxp.domains import ENCODINGS, get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -30,10 +29,7 @@ def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
     if not p.exists():
         write_scene(simulate(cfg), cfg, p)
     seq = read_sequence(p)
-    domain = get_domain(cfg.domain)
-    drop = {ENCODINGS / f"{m}.lp" for m in without}
-    domain.modules = [m for m in domain.modules if m not in drop] + [ENCODINGS / f"{m}.lp" for m in modules]
-    domain.facts.update(facts or {})
+    domain = domain_variant(cfg.domain, modules, without, facts)
     run = solve_sequence(seq, domain, tracker_overrides=tracker)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())

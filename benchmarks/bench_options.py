@@ -10,10 +10,9 @@ from __future__ import annotations
 import json
 import time
 
-from common import MOT15, RESULTS, SEQS, need
+from common import MOT15, RESULTS, SEQS, domain_variant, need
 
 from vxp.api import solve_sequence
-from vxp.domains import ENCODINGS, get_domain
 from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
 
@@ -30,10 +29,7 @@ def main() -> None:
     seqs = {s: read_sequence(MOT15 / s) for s in SEQS}
     out = {}
     for name, v in VARIANTS.items():
-        d = get_domain("pedestrians")
-        drop = {ENCODINGS / f"{m}.lp" for m in v.get("without", [])}
-        d.modules = [m for m in d.modules if m not in drop] + [ENCODINGS / f"{m}.lp" for m in v.get("modules", [])]
-        d.facts.update(v.get("facts", {}))
+        d = domain_variant("pedestrians", v.get("modules", ()), v.get("without", ()), v.get("facts"))
         raws, solve, total = {}, 0.0, 0.0
         for s, q in seqs.items():
             t0 = time.perf_counter()

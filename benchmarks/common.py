@@ -18,3 +18,15 @@ def need(path: Path) -> None:
     if not path.exists():
         print(f"skipped: {path} not found (set VXP_DATA to the shared data folder)")
         sys.exit(0)
+
+
+def domain_variant(name: str, modules=(), without=(), facts: dict | None = None):
+    """A built-in domain with encoding modules added (``"beliefs/seen_at_end"``) or left out,
+    and fact settings changed: the variants the benchmarks compare with the domain as it is."""
+    from vxp.domains import ENCODINGS, get_domain
+
+    d = get_domain(name)
+    drop = {ENCODINGS / f"{m}.lp" for m in without}
+    d.modules = [m for m in d.modules if m not in drop] + [ENCODINGS / f"{m}.lp" for m in modules]
+    d.facts.update(facts or {})
+    return d

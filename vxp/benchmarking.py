@@ -208,39 +208,49 @@ EVENT_TOLERANCE = 5
 DURATIVE = {"moving_together": 0.5}
 
 
+class _GroundTruth:
+    """Ground-truth boxes by frame, for asking whom a box shows."""
+
+    def __init__(self, gt, min_iou: float = 0.5):
+        self.gt, self.min_iou = gt, min_iou
+        self.order = np.argsort(gt.frame, kind="stable")
+        self.frames = gt.frame[self.order]
+
+    def at(self, frame: int, box) -> int | None:
+        """The ground-truth id whose box at ``frame`` overlaps ``box`` most (IoU >= min_iou)."""
+        a, b = np.searchsorted(self.frames, frame), np.searchsorted(self.frames, frame, side="right")
+        if b <= a:
+            return None
+        idx = self.order[a:b]
+        iou = iou_matrix(np.array([box], float), self.gt.box[idx])[0]
+        k = int(np.argmax(iou))
+        return int(self.gt.ids[idx[k]]) if iou[k] >= self.min_iou else None
+
+
 def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
     """Track id -> ground-truth id by majority overlap of its observed boxes."""
-
+    index = _GroundTruth(gt, min_iou)
     out = {}
-    order = np.argsort(gt.frame, kind="stable")
-    f = gt.frame[order]
     for t in tracks:
         votes: dict[int, int] = {}
-        for fr, x, y, w, h in t.get("boxes", []):
-            a, b = np.searchsorted(f, fr), np.searchsorted(f, fr, side="right")
-            if b <= a:
-                continue
-            idx = order[a:b]
-            iou = iou_matrix(np.array([[x, y, w, h]]), gt.box[idx])[0]
-            k = int(np.argmax(iou))
-            if iou[k] >= min_iou:
-                g = int(gt.ids[idx[k]])
+        for fr, *box in t.get("boxes", []):
+            g = index.at(fr, box)
+            if g is not None:
                 votes[g] = votes.get(g, 0) + 1
         if votes and 2 * max(votes.values()) >= len(t.get("boxes", [])):
             out[t["id"]] = max(votes, key=votes.get)
     return out
 
 
-def _object_owner(expl: dict, owner: dict[int, int], obj: int, t1: int, t2: int) -> int | None:
-    """Ground-truth id of an explanation object during frames t1..t2: the owner of most of its
-    tracks' observed boxes there (the tracks touching the interval, one vote at least each).
-    An object of several tracks may follow different people at different times (an identity
-    error); what a complex event says of it is about the person it follows then, not about
-    the one its first track happened to follow."""
-    tracks = next((o["tracks"] for o in expl.get("objects", []) if o["id"] == obj), [obj])
-    by_id = {t["id"]: t for t in expl["tracks"]}
+def _object_owner(objects: dict[int, list[int]], by_id: dict[int, dict], owner: dict[int, int],
+                  obj: int, t1: int, t2: int) -> int | None:
+    """Ground-truth id of an explanation object (``objects``: its tracks) during frames t1..t2:
+    the owner of most of its tracks' observed boxes there (the tracks touching the interval,
+    one vote at least each). An object of several tracks may follow different people at
+    different times (an identity error); what a complex event says of it is about the person
+    it follows then, not about the one its first track happened to follow."""
     votes: dict[int, int] = {}
-    for tid in tracks:
+    for tid in objects.get(obj, [obj]):
         t = by_id.get(tid)
         if t is None or tid not in owner or t["end"] < t1 or t["start"] > t2:
             continue
@@ -249,19 +259,11 @@ def _object_owner(expl: dict, owner: dict[int, int], obj: int, t1: int, t2: int)
     return max(votes, key=votes.get) if votes else owner.get(obj)
 
 
-def _gt_at(gt, frame: int, box, min_iou: float = 0.5) -> int | None:
-    """The ground-truth id whose box at ``frame`` overlaps ``box`` most (IoU >= min_iou)."""
-    idx = np.flatnonzero(gt.frame == frame)
-    if not len(idx):
-        return None
-    iou = iou_matrix(np.array([box], float), gt.box[idx])[0]
-    k = int(np.argmax(iou))
-    return int(gt.ids[idx[k]]) if iou[k] >= min_iou else None
-
-
 def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
     """The explanation's events and beliefs over ground-truth ids (None where unmapped)."""
     g = owner.get
+    objects = {o["id"]: o["tracks"] for o in expl.get("objects", [])}
+    by_id = {t["id"]: t for t in expl["tracks"]}
     out = []
     for r in expl["events"] + expl["beliefs"]:
         k = r["type"]
@@ -278,7 +280,7 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
         elif k == "noise":
             out.append({"type": k, "objects": [g(r["trk"])], "frames": None})
         elif k in ("passing_behind", "moving_together"):
-            objs = [_object_owner(expl, owner, r[o], r["t1"], r["t2"]) for o in ("o1", "o2")]
+            objs = [_object_owner(objects, by_id, owner, r[o], r["t1"], r["t2"]) for o in ("o1", "o2")]
             if k == "moving_together" and None not in objs:
                 objs.sort()
             out.append({"type": k, "objects": objs, "frames": [r["t1"], r["t2"]]})
@@ -372,13 +374,14 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
         by_face = {r["face"]: r["person"] for r in expl["beliefs"] if r["type"] == "belongs_to"}
         judged = [f for f in faces if f["id"] in face_owner]
         person_boxes = {t["id"]: {b[0]: b[1:] for b in t.get("boxes", [])} for t in persons}
+        index = _GroundTruth(gt)
         total = sum(len(f.get("boxes", [])) for f in judged)
         right = 0
         for f in judged:
             pers = by_face.get(f["id"])
             for b in f.get("boxes", []):
                 pb = person_boxes.get(pers, {}).get(b[0])
-                who = _gt_at(gt, b[0], pb) if pb is not None else owner.get(pers)
+                who = index.at(b[0], pb) if pb is not None else owner.get(pers)
                 right += who is not None and who == face_owner[f["id"]]
         acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]

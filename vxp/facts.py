@@ -79,7 +79,7 @@ class TrackSummary:
     v_start: np.ndarray  # (n, 2) px/frame, nan if unknown
     v_end: np.ndarray
     cls: np.ndarray
-    unsure: np.ndarray | None = None  # made of leftover detections (None: none are)
+    unsure: np.ndarray  # made of leftover detections
 
 
 
@@ -135,7 +135,7 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     pred = ce[:, None, :] + v[:, None, :] * gap[:, :, None]
     dist = np.linalg.norm(pred - cs[None, :, :], axis=2) / ((he + hs) / 2)
     ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
-    if not cfg.leftover_links and s.unsure is not None:
+    if not cfg.leftover_links:
         ok &= ~s.unsure[:, None] & ~s.unsure[None, :]
     ii, jj = np.nonzero(ok)
     d = dist[ii, jj]
@@ -144,8 +144,7 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     # track's candidates
     keep = np.ones(len(ii), bool)
     k = cfg.max_links_per_track
-    unsure = s.unsure if s.unsure is not None else np.zeros(len(s.ids), bool)
-    for idx in (2 * ii + unsure[jj], 2 * jj + unsure[ii]):
+    for idx in (2 * ii + s.unsure[jj], 2 * jj + s.unsure[ii]):
         order = np.lexsort((d, idx))
         rank = np.empty(len(order), np.int64)
         sorted_idx = idx[order]
@@ -215,7 +214,7 @@ def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
     confident track of their class starts (side ``start``), or start as soon after it ends
     (``end``), and whose observed boxes overlap the track's boxes extrapolated at constant
     velocity (none known: standing still) by ``min_iou`` on mean."""
-    if s.unsure is None or max_frames <= 0:
+    if max_frames <= 0:
         return
     sure = ~s.unsure
     for k in np.flatnonzero(s.unsure):
@@ -235,24 +234,26 @@ def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
                     yield tracklets[j], side, u
 
 
-def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links, min_iou: float):
+def _gap_path(a: Tracklet, b: Tracklet) -> np.ndarray:
+    """The boxes of an object unseen between the end of ``a`` and the start of ``b``, one a
+    gap frame, interpolated linearly between the two."""
+    t1, t2 = a.end, b.start
+    w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
+    return (1 - w) * a.boxes[-1] + w * b.boxes[0]
+
+
+def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links,
+                       seen: dict[tuple[int, int], list[Tracklet]]):
     """Link candidates from a confident track through the leftover tracklets seen in a gap
-    of one of its candidate links to the other end: every pair, in time order, of A, the
-    sightings and B but (A, B) itself."""
+    of one of its candidate links (``seen``) to the other end: every pair, in time order, of
+    A, the sightings and B but (A, B) itself."""
     have = {(i, j) for i, j, _ in links}
     index = {t.id: k for k, t in enumerate(tracklets)}
     out = []
     for i, j, _ in links:
-        if s.unsure[i] or s.unsure[j]:
+        if s.unsure[i] or s.unsure[j] or not seen[i, j]:
             continue
-        a, b = tracklets[i], tracklets[j]
-        t1, t2 = a.end, b.start
-        w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
-        hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]
-        seen = sorted(_sightings(tracklets, s, t1, t2, hidden, a.cls, min_iou), key=lambda u: u.start)
-        if not seen:
-            continue
-        chain = [i] + [index[u.id] for u in seen] + [j]
+        chain = [i] + [index[u.id] for u in sorted(seen[i, j], key=lambda u: u.start)] + [j]
         for p, x in enumerate(chain):
             for y in chain[p + 1:]:
                 if (x, y) not in have and tracklets[y].start > tracklets[x].end:
@@ -394,8 +395,22 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"tracker_link({a},{b}).")
             if (index[a], index[b]) not in have:
                 links.append((index[a], index[b], 0.0))
-    if cfg.sighting_links and s.unsure is not None:
-        links += _through_sightings(tracklets, s, links, cfg.gap_detection_iou)
+    # each candidate link's gap path and the leftovers seen on it, once (sighting_links reads
+    # them, the link facts below too)
+    paths, seen = {}, {}
+
+    def look(pairs) -> None:
+        for i, j, _ in pairs:
+            a, b = tracklets[i], tracklets[j]
+            paths[i, j] = _gap_path(a, b)
+            seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
+                                    cfg.gap_detection_iou)
+
+    look(links)
+    if cfg.sighting_links:
+        more = _through_sightings(tracklets, s, links, seen)
+        look(more)
+        links += more
     # leftovers just before a track starts or just after it ends: the object, seen weakly
     for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
         out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
@@ -425,9 +440,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         a, b = tracklets[i], tracklets[j]
         out.append(f"link_candidate({a.id},{b.id}).")
         t1, t2 = a.end, b.start
-        w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
-        hidden = (1 - w) * a.boxes[-1] + w * b.boxes[0]  # interpolated over the gap
-        for u in _sightings(tracklets, s, t1, t2, hidden, a.cls, cfg.gap_detection_iou):
+        hidden = paths[i, j]
+        for u in seen[i, j]:
             out.append(f"gap_detection({a.id},{b.id},{u.id}).")
         for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
                                               a.cls, {i, j}):

@@ -261,16 +261,19 @@ def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
 
 # --------------------------------------------- leftover detections in a gap (beliefs/seen_in_gap)
 
+# 1 walks right and is lost at 40, 2 takes over at 60; 3 is a short leftover tracklet (weak
+# detections) on their path at 48..50
+GAP_SIGHTING = SCENE + (
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+    + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
+    + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
+    + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+
+
 def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
     fx = Fixture.domain("pedestrians", tuned=False)
     assert {"leftovers.lp", "seen_in_gap.lp"} <= {m.name for m in fx.modules}
-    # 1 walks right and is lost at 40, 2 takes over at 60; 3 is a short leftover tracklet
-    # (weak detections) on their path at 48..50
-    facts = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
-        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
-        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
-        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+    facts = GAP_SIGHTING
     fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
                       excludes=["noise(3)"])
     # without the gap's evidence the leftover is a false detection
@@ -331,11 +334,7 @@ def test_a_sighting_never_makes_a_false_track_cheaper_to_keep():
 
 def test_a_sighting_between_two_linked_tracks_is_seen_in_the_gap_not_at_an_end():
     fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
-    facts = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
-        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 620, 300), v_start=(125, 0))
-        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
-        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3). end_detection(2,start,3).\n")
+    facts = GAP_SIGHTING + "end_detection(2,start,3).\n"
     fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
                       excludes=["seen_at_end(3,2,start)", "noise(3)"], count=1)
 
@@ -355,18 +354,14 @@ def test_an_end_sighting_reads_as_one_in_the_narrative():
 
 
 def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(fx):
-    # 1 walks right and is lost at 40, 2 takes over at 60; leftover 3 (48..50) shows it in
-    # between. Standing person 4 hides it before the sighting, 5 after; neither covers the
-    # whole gap. Linked through the sighting (facts.sighting_links), each part has its cause.
-    facts = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
-        + track_facts(2, 60, 100, (400, 200, 440, 300), (600, 200, 640, 300), v_start=(125, 0))
-        + track_facts(3, 48, 50, (340, 200, 380, 300), (350, 200, 390, 300), conf=100)
-        + track_facts(4, 1, 100, (320, 190, 350, 310), (320, 190, 350, 310))
+    # the gap sighting scene; standing person 4 hides 1 before the sighting, 5 after; neither
+    # covers the whole gap. Linked through the sighting (facts.sighting_links), each part has
+    # its own cause.
+    facts = GAP_SIGHTING + (
+        track_facts(4, 1, 100, (320, 190, 350, 310), (320, 190, 350, 310))
         + track_facts(5, 1, 100, (370, 190, 410, 310), (370, 190, 410, 310))
         + "box(4,40,320,190,350,310). box(4,48,320,190,350,310). "
-        + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n"
-        + "track_unsure(3). link_candidate(1,2). gap_detection(1,2,3).\n")
+        + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n")
     through = ("link_candidate(1,3). link_candidate(3,2). occluder_candidate(1,3,4). "
                "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80).\n")
     fx.assert_optimal(facts + through, contains=["same_object(1,3)", "same_object(3,2)",

@@ -210,7 +210,7 @@ def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_trac
     assert got == {(0, 1), (0, 3)}
     # a domain that forbids links to leftovers generates none
     assert {(i, j) for i, j, _ in link_candidates(s, FactConfig(leftover_links=False))} == {(0, 1), (0, 2)}
-    s.unsure = None
+    s.unsure = np.zeros(n, bool)  # no leftovers at all
     assert {(i, j) for i, j, _ in link_candidates(s, FactConfig(max_links_per_track=1))} == {(0, 1)}
     # a leftover tracklet standing over a confident track's gap is no occluder
     walker, stander = _scene(150)
