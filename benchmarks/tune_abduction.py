@@ -88,6 +88,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "facts.split_encounters": [0.0, 0.3, 0.4],
     "abduction_tracker.leftovers": [False, True],
     "abduction_tracker.low_lost": [0, 5, 15],
+    # added later (tune with --params): a track observed fewer frames has no velocity fact,
+    # so its links pay no velocity change measured on a few jittered boxes
+    "facts.min_velocity_frames": [3, 4, 5, 6, 8],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

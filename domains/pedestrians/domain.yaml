@@ -80,6 +80,10 @@ facts:
   split_gaps: 3
   split_encounters: 0.3
   max_links_per_track: 4
+  # fewer observed frames: no velocity fact, so a short track's links pay no velocity change
+  # fitted to a few jittered boxes (tune_abduction.py --sim 101,102,103 --refine
+  # --params facts.min_velocity_frames)
+  min_velocity_frames: 6
   leftover_links: false  # beliefs/leftovers forbids them
   # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15
   # and the simulated scenes and doubles the solving time (benchmarks/bench_options.py)
