@@ -346,12 +346,16 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                conf_rank: np.ndarray | None = None, class_names: dict[int, str] | None = None,
                first_frame: int = 1, last_frame: int | None = None,
                window: tuple[int, int] | None = None, extra: str = "",
-               prior: list[tuple[int, int]] | None = None) -> Facts:
+               prior: list[tuple[int, int]] | None = None,
+               decided_gaps: set[tuple[int, int]] = frozenset()) -> Facts:
     """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks.
 
     ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
     appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
-    continuations of split tracklets (``tracker_link/2``, always link candidates)."""
+    continuations of split tracklets (``tracker_link/2``, always link candidates);
+    ``decided_gaps`` are inner gaps (track, first frame) outside ``window`` that committed
+    hypotheses explain: they are described too, so that what rests on those hypotheses (a
+    complex event over a committed occlusion) is derived again."""
     class_names = class_names or {1: "person", 2: "face"}
     last_frame = info.length if last_frame is None else last_frame
     window = window or (first_frame, last_frame)
@@ -419,7 +423,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
-            if not window[0] <= t1 <= window[1]:
+            if not window[0] <= t1 <= window[1] and (t.id, t1) not in decided_gaps:
                 continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
             for u in _sightings(tracklets, s, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],

@@ -91,6 +91,14 @@ def _side_time(tr: dict[int, Tracklet], side: clingo.Symbol, trk: int) -> int:
     return tr[trk].start if side.name == "start" else tr[trk].end
 
 
+def _committed_gaps(hyps: list[Hypothesis], ids: set[int]) -> set[tuple[int, int]]:
+    """The inner gaps (track, first frame) that committed hypotheses explain, of tracks in
+    ``ids``: a later window describes them although it no longer decides them, or the complex
+    events over them (passing_behind over a committed occludes) would be dropped there."""
+    return {(t, s.arguments[0].number) for h in hyps for s, t in h.explains
+            if s.name == "gap" and t in ids}
+
+
 def _committed_facts(hyps: list[Hypothesis], ids: set[int]) -> str:
     out = []
     for h in hyps:
@@ -135,7 +143,7 @@ class Committer:
         ids = {t.id for t in sub}
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
                            window=(a, horizon), extra=_committed_facts(self.committed, ids),
-                           prior=self.prior)
+                           prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids))
         res: SolveResult = (self.shots.solve(facts.text) if self.shots else
                              solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
                                    self.clingo_args))

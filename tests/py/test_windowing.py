@@ -132,3 +132,23 @@ def test_online_facts_confidence_stays_on_the_facts_scale_whatever_the_tracker_s
     assert len(ranks) == int((seq.dets.frame <= 30).sum())
     assert ranks.min() > 0 and ranks.max() <= 1  # ranks (or mixture scores), never raw ACF
     assert np.allclose(scores, seq.dets.conf[np.argsort(seq.dets.frame, kind="stable")][:len(scores)])
+
+
+def test_complex_events_over_committed_hypotheses_survive_later_windows(tmp_path):
+    # a passing_behind whose occlusion one window commits is derived again by the next window
+    # (which sees both objects but no longer decides the gap): windows give the global events
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(domain="movies", seed=13, frames=480, objects=10)
+    seq = read_sequence(write_scene(simulate(cfg), cfg, tmp_path / "movie"))
+    d = get_domain("movies")
+
+    def complex_events(window):
+        expl = solve_sequence(seq, d, window_overrides=window).explanation
+        return len(expl.windows or []), sorted((r["type"], r["t1"], r["t2"]) for r in expl.events
+                                               if r["type"] in ("passing_behind", "moving_together"))
+
+    _, glob = complex_events({"length": 0})
+    assert any(k == "passing_behind" for k, _, _ in glob)
+    n, windowed = complex_events(None)  # the domain's windows
+    assert n > 2 and windowed == glob
