@@ -11,6 +11,7 @@ modules:
   - events/exits
   - events/missing_det
   - events/occludes
+  - events/occludes_ground
   - events/occludes_depth
   - events/appears
   - events/vanishes

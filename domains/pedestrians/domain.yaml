@@ -10,6 +10,7 @@ modules:
   - events/exits
   - events/missing_det
   - events/occludes
+  - events/occludes_ground
   - events/appears
   - events/vanishes
   - beliefs/same_object

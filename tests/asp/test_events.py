@@ -405,9 +405,28 @@ def test_two_tracks_never_hide_each_other_at_once():
     both = (INNER + "gap_occluder(1,40,3,80).\n").replace("track_len(3,100).", "track_len(3,93).") + (
         "inner_gap(3,42,48). box(3,42,330,190,380,310). box(3,48,330,190,380,310). "
         "box(1,42,310,200,350,300). box(1,48,340,200,380,300). gap_occluder(3,42,1,60).\n")
-    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    # (without events/occludes_ground, which would rule out 1 hiding 3 by 3's lower foot)
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50).without("events/occludes_ground")
     fx.assert_optimal(both, contains=["occludes(1,1,3,40,50)", "occludes(3,3,1,42,48)"])
     depth = fx.with_modules("events/occludes_depth")
     for m in depth.assert_optimal(both, contains=["occludes(1,1,3,40,50)"]):
         assert "occludes(3,3,1,42,48)" not in m and "missing_det(3,3,42,48)" in m, sorted(m)
     assert "occludes_depth.lp" in {m.name for m in Fixture.domain("movies").modules}
+
+
+def test_an_occluder_stands_in_front_on_the_ground_plane():
+    # with events/occludes_ground (the domain's), track 3 hides 1's gap only while its box
+    # reaches lower in the image (nearer the camera); raised 30 px above 1's foot it stands
+    # behind, and the gap is a missed detection
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    facts = INNER + "gap_occluder(1,40,3,80).\n"
+    fx.assert_optimal(facts, contains=["occludes(1,1,3,40,50)"], count=1)
+    behind = facts.replace("330,190,380,310", "330,150,380,270")
+    fx.assert_optimal(behind, contains=["missing_det(1,1,40,50)"], excludes=["occludes(1,1,3,40,50)"],
+                      count=1)
+    fx.without("events/occludes_ground").assert_optimal(behind, contains=["occludes(1,1,3,40,50)"])
+    # a foot a few pixels higher (ground_margin: 5 % of the hidden height) still counts as level
+    level = facts.replace("330,190,380,310", "330,187,380,297")
+    fx.assert_optimal(level, contains=["occludes(1,1,3,40,50)"], count=1)
+    for d in ("pedestrians", "movies"):
+        assert "occludes_ground.lp" in {m.name for m in Fixture.domain(d).modules}
