@@ -75,6 +75,7 @@ SPACE = {  # constant: (low, high, step)
     "cost_scale_noise": (0, 10, 1),
     "velocity_min_gap": (1, 10, 1),
     "cost_heading": (0, 40, 5),
+    "ground_margin": (0, 20, 5),  # added later (events/occludes_ground), tune with --params
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],

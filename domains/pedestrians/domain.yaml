@@ -54,6 +54,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   cost_scale_noise: 1
   velocity_min_gap: 6
   cost_heading: 20  # added later: tune_abduction.py --sim 101,102,103 --refine --params cost_heading
+  ground_margin: 5  # events/occludes_ground: its default, then tune_abduction.py --sim 101,102,103 --refine --params ground_margin
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: mixture
   min_conf: 0.8

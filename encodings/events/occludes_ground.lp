@@ -8,13 +8,14 @@
 %*! occluder_behind(E)
 Occlusion hypothesis E (the object of Trk1/Trk2 hidden by that of Trk3 from T1 to T2) has the
 occluder's box end higher in the image than the hidden box, by more than ground_margin per cent
-of the hidden box's height, at T1 or at T2 (where the occluder is seen in Trk4,
-occluder_at/3): the occluder stands behind. Forbidden.
+of the hidden box's height, on the mean of the gap's two ends (T1, and T2 where the occluder
+is seen in Trk4, occluder_at/3; the mean evens out some of the boxes' jitter): the occluder stands
+behind. Forbidden.
 *%
-occluder_behind(occludes(A,B,C,T1,T2)) :- candidate(occludes(A,B,C,T1,T2)),
-    region(at(A,T1),_,AY1,_,AY2), region(at(C,T1),_,_,_,CY2), 100*(AY2 - CY2) > ground_margin*(AY2 - AY1).
 occluder_behind(occludes(A,B,C,T1,T2)) :- candidate(occludes(A,B,C,T1,T2)), occluder_at(C,T2,D),
-    region(at(B,T2),_,BY1,_,BY2), region(at(D,T2),_,_,_,DY2), 100*(BY2 - DY2) > ground_margin*(BY2 - BY1).
+    region(at(A,T1),_,AY1,_,AY2), region(at(C,T1),_,_,_,CY2),
+    region(at(B,T2),_,BY1,_,BY2), region(at(D,T2),_,_,_,DY2),
+    100*((AY2 - CY2) + (BY2 - DY2)) > ground_margin*((AY2 - AY1) + (BY2 - BY1)).
 :- happens(E), occluder_behind(E).
 #defined happens/1.
 #defined occluder_at/3.
