@@ -105,9 +105,13 @@ def main(parts: list[str]) -> None:
 
 def venice(d, tmp: Path, out: dict) -> None:
     t1, run = end_to_end(MOT15 / "Venice-2", d)
-    t2, _ = end_to_end(doubled(MOT15 / "Venice-2", tmp / "Venice-2x2"), d)
+    t2, run2 = end_to_end(doubled(MOT15 / "Venice-2", tmp / "Venice-2x2"), d)
+    # per window: the windows over the seam at frame 600 (everyone vanishes and reappears)
     out["venice"] = {"seconds": t1, "doubled_seconds": t2, "ratio": t2 / t1,
-                     "windows": len(run.explanation.windows)}
+                     "windows": len(run.explanation.windows),
+                     "window_solve_s": [w["solve"] for w in run.explanation.windows],
+                     "doubled_window_solve_s": {f"{w['window'][0]}-{w['window'][1]}": w["solve"]
+                                                for w in run2.explanation.windows}}
     print(f"Venice-2 {t1:.2f}s, doubled {t2:.2f}s (x{t2 / t1:.2f})", file=sys.stderr)
 
 
