@@ -430,3 +430,24 @@ def test_an_occluder_stands_in_front_on_the_ground_plane():
     fx.assert_optimal(level, contains=["occludes(1,1,3,40,50)"], count=1)
     for d in ("pedestrians", "movies"):
         assert "occludes_ground.lp" in {m.name for m in Fixture.domain(d).modules}
+
+
+def test_a_short_fragment_without_a_velocity_is_linked_not_dropped():
+    # 1 walks right at 125 px/s, 2 is a four-frame fragment of it, 3 goes on. With a velocity
+    # fitted to the fragment's jittered boxes, linking through it costs more than calling it
+    # noise; without one (fewer observed frames than facts.min_velocity_frames, the
+    # pedestrians domain's 6) the chain runs through it
+    x = lambda t: 100 + 5 * (t - 1)
+    box = lambda t: (x(t), 300, x(t) + 80, 500)
+
+    def scene(v_frag):
+        return ("frame_size(1280,720). video(1,200). frame_rate(25).\n"
+                + track_facts(1, 1, 40, box(1), box(40), v_start=(125, 0), v_end=(125, 0))
+                + track_facts(2, 44, 47, box(44), box(47), conf=300, v_start=v_frag, v_end=v_frag)
+                + track_facts(3, 51, 200, box(51), box(200), v_start=(125, 0), v_end=(125, 0))
+                + "link_candidate(1,2). link_candidate(2,3). link_candidate(1,3).\n")
+
+    fx = Fixture.domain("pedestrians")
+    fx.assert_optimal(scene((-22, -76)), contains=["noise(2)", "missing_det(1,3,40,51)"])
+    fx.assert_optimal(scene(None), contains=["missing_det(1,2,40,44)", "missing_det(2,3,47,51)"],
+                      excludes=["noise(2)"])

@@ -237,3 +237,17 @@ def test_an_occluder_cut_apart_is_still_one_occluder_for_the_facts():
     assert re.search(r"gap_occluder\(1,10,2,\d+\)\.", text)
     assert "box(3,15," in text  # where the occluder is at the gap's far end
     assert "gap_occluder" not in make_facts([walker, first, second], info, FactConfig()).text
+
+
+def test_a_track_seen_on_fewer_than_min_velocity_frames_has_no_velocity():
+    # a four-frame fragment's fitted velocity measures its boxes' jitter: below
+    # min_velocity_frames (the pedestrians domain's 6) no velocity fact, so links through it
+    # pay no velocity change
+    info = SeqInfo("s", 640, 480, 20)
+    frag = _track(1, 1, [[100, 200, 40, 100], [104, 190, 40, 100], [103, 206, 40, 100],
+                         [109, 195, 40, 100]], [True] * 4)
+    long_ = _track(2, 10, [[300 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    for k, with_frag in ((3, True), (6, False)):
+        text = make_facts([frag, long_], info, FactConfig(min_velocity_frames=k)).text
+        assert bool(re.search(r"velocity\(1,(start|end),", text)) == with_frag
+        assert "velocity(2,start,125,0)." in text and "velocity(2,end,125,0)." in text  # 5 px a frame at 25 fps
