@@ -216,22 +216,37 @@ def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
     velocity (none known: standing still) by ``min_iou`` on mean."""
     if max_frames <= 0:
         return
-    sure = ~s.unsure
-    for k in np.flatnonzero(s.unsure):
-        u = tracklets[k]
-        f = u.frames[u.observed]
-        before = np.flatnonzero(sure & (s.cls == u.cls) & (s.start > u.end)
-                                & (s.start - u.end <= max_frames))
-        after = np.flatnonzero(sure & (s.cls == u.cls) & (u.start > s.end)
-                               & (u.start - s.end <= max_frames))
-        for side, idx, box, v, t0 in (("start", before, s.start_box, s.v_start, s.start),
-                                      ("end", after, s.end_box, s.v_end, s.end)):
-            for j in idx:
-                vel = np.nan_to_num(v[j])
-                path = np.repeat(box[j][None], len(f), 0)
-                path[:, :2] += (f - t0[j])[:, None] * vel
-                if float(box_iou(u.boxes[u.observed], path).mean()) >= min_iou:
-                    yield tracklets[j], side, u
+    lefts = np.flatnonzero(s.unsure)
+    sure = np.flatnonzero(~s.unsure)
+    if not len(lefts) or not len(sure):
+        return
+    # every (leftover, track) pair near in time, found at once, then one IoU over all their
+    # frames: a loop over Venice-2's ~500 leftovers took about 9 % of its whole run
+    obs = [tracklets[k].observed for k in lefts]
+    n_obs = np.array([int(o.sum()) for o in obs])
+    frames = np.concatenate([tracklets[k].frames[o] for k, o in zip(lefts, obs)])
+    boxes = np.concatenate([tracklets[k].boxes[o] for k, o in zip(lefts, obs)])
+    first = np.r_[0, np.cumsum(n_obs)[:-1]]
+    same_cls = s.cls[lefts][:, None] == s.cls[sure][None, :]
+    found = []
+    gap_after = s.start[sure][None, :] - s.end[lefts][:, None]  # track starts after leftover
+    gap_before = s.start[lefts][:, None] - s.end[sure][None, :]  # leftover starts after track
+    for side, box, v, t0, gap in (("start", s.start_box, s.v_start, s.start, gap_after),
+                                  ("end", s.end_box, s.v_end, s.end, gap_before)):
+        li, sj = np.nonzero(same_cls & (gap >= 1) & (gap <= max_frames) & (n_obs[:, None] > 0))
+        if not len(li):
+            continue
+        j = sure[sj]
+        seg = np.r_[0, np.cumsum(n_obs[li])[:-1]]  # where each pair's rows begin
+        j_ = np.repeat(j, n_obs[li])
+        row = np.repeat(first[li] - seg, n_obs[li]) + np.arange(len(j_))  # leftover box rows
+        path = box[j_].copy()
+        path[:, :2] += (frames[row] - t0[j_])[:, None] * np.nan_to_num(v[j_])
+        mean = np.add.reduceat(box_iou(boxes[row], path), seg) / n_obs[li]
+        found += [(int(lefts[a]), side, int(b)) for a, b, m in zip(li, j, mean) if m >= min_iou]
+    order = {"start": 0, "end": 1}
+    for k, side, j in sorted(found, key=lambda x: (x[0], order[x[1]], x[2])):
+        yield tracklets[j], side, tracklets[k]
 
 
 def _gap_path(a: Tracklet, b: Tracklet) -> np.ndarray:
