@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vxp.observations import Boxes
-from vxp.tracking import Tracklet, chains
+from vxp.tracking import Tracklet, chains, interpolate_boxes
 
 
 @dataclass
@@ -109,8 +109,7 @@ def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[
             if prev is not None:
                 gap = np.arange(prev.end + 1, t.start)
                 if len(gap):
-                    w = ((gap - prev.end) / (t.start - prev.end))[:, None]
-                    boxes.append((1 - w) * prev.boxes[-1] + w * t.boxes[0])
+                    boxes.append(interpolate_boxes(prev.boxes[-1], t.boxes[0], len(gap)))
                     frames.append(gap)
                     conf.append(np.zeros(len(gap)))
                     interp.append(np.ones(len(gap), bool))

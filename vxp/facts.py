@@ -14,7 +14,8 @@ import numpy as np
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import Tracklet, box_intersection, box_iou, chains, confidence_scale
+from vxp.tracking import (Tracklet, box_intersection, box_iou, chains, confidence_scale,
+                          interpolate_boxes)
 
 
 @dataclass
@@ -252,9 +253,7 @@ def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
 def _gap_path(a: Tracklet, b: Tracklet) -> np.ndarray:
     """The boxes of an object unseen between the end of ``a`` and the start of ``b``, one a
     gap frame, interpolated linearly between the two."""
-    t1, t2 = a.end, b.start
-    w = (np.arange(t1 + 1, t2) - t1)[:, None] / (t2 - t1)
-    return (1 - w) * a.boxes[-1] + w * b.boxes[0]
+    return interpolate_boxes(a.boxes[-1], b.boxes[0], b.start - a.end - 1)
 
 
 def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links,

@@ -111,6 +111,13 @@ def tracklets_to_boxes(tracklets: list[Tracklet], observed_only: bool = False) -
                  np.full(len(frame), -1, np.int64))
 
 
+def interpolate_boxes(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
+    """The ``n`` boxes strictly between box ``a`` and box ``b`` (``n + 1`` frames apart),
+    linearly: what the tracker, the facts and the corrected tracks put in a gap."""
+    w = (np.arange(1, n + 1) / (n + 1))[:, None]
+    return (1 - w) * a + w * b
+
+
 def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
     """Each confidence's rank in its sequence (within its class, if ``cls`` is given), in
     (0, 1]: a scale-free confidence.
@@ -280,14 +287,12 @@ class _Track:
         # bridge a gap with the filter's predictions, marked as predicted
         last = self.frames[-1]
         if frame - last > 1:
-            a, b = self.boxes[-1], box
-            for k, f in enumerate(range(last + 1, frame), 1):
-                # linear between the anchors: the filter's forward-only predictions drift
-                w = k / (frame - last)
-                self.frames.append(f)
-                self.boxes.append((1 - w) * a + w * b)
-                self.conf.append(0.0)
-                self.det.append(-1)
+            # linear between the anchors: the filter's forward-only predictions drift
+            n = frame - last - 1
+            self.frames.extend(range(last + 1, frame))
+            self.boxes.extend(interpolate_boxes(self.boxes[-1], box, n))
+            self.conf.extend([0.0] * n)
+            self.det.extend([-1] * n)
         self.frames.append(frame)
         self.boxes.append(box.copy())
         self.conf.append(conf)
@@ -403,26 +408,25 @@ def refill_gaps(tracklets: list[Tracklet], dets: Boxes, idx: np.ndarray, min_iou
                 continue
             rows = free[lo:hi]
             pos = dets.frame[rows] - t.start
-            w = ((pos - a) / (b - a))[:, None]
-            path = (1 - w) * t.boxes[a] + w * t.boxes[b]
-            iou = box_iou(dets.box[rows], path)
+            # the bridged boxes are the path interpolated between the gap's ends already
+            iou = box_iou(dets.box[rows], t.boxes[pos])
             cand += [(float(v), k, int(q), int(r)) for v, q, r in zip(iou, pos, rows) if v >= min_iou]
-    taken, filled = set(), 0
+    taken, touched = set(), set()
     for v, k, q, r in sorted(cand, reverse=True):
         t = tracklets[k]
         if r in taken or t.observed[q]:
             continue
         t.boxes[q], t.conf[q], t.observed[q], t.det_index[q] = dets.box[r], dets.conf[r], True, r
         taken.add(r)
-        filled += 1
-    # the frames still unseen: interpolated between their two ends too, not the one-sided
-    # Kalman prediction (which facts, occluder geometry and the written tracks use)
-    for t in tracklets:
+        touched.add(k)
+    # the frames still unseen: redrawn between their new ends (facts, occluder geometry and
+    # the written tracks read them)
+    for k in touched:
+        t = tracklets[k]
         obs = np.flatnonzero(t.observed)
-        if len(obs) > 1 and len(obs) < len(t):
-            for c in range(4):
-                t.boxes[:, c] = np.interp(np.arange(len(t)), obs, t.boxes[obs, c])
-    return filled
+        for c in range(4):
+            t.boxes[:, c] = np.interp(np.arange(len(t)), obs, t.boxes[obs, c])
+    return len(taken)
 
 
 def _not_duplicates(dets: Boxes, rest: np.ndarray, used: np.ndarray, max_iou: float = 0.3) -> np.ndarray:

@@ -3,7 +3,7 @@
 % the tracker's leftovers (track_unsure/1), such a tracklet on the track's extrapolated path
 % (end_detection/3, from vxp.facts) is that object rather than a false detection; the object
 % then enters or exits where it was first or last seen. The twin of beliefs/seen_in_gap for
-% the ends of an object instead of its gaps.
+% the ends of an object instead of its gaps. Needs events/enters and events/exits.
 
 %*! seen_at_end(L,Trk,Side)
 Belief: leftover tracklet L shows the object of Trk just before Trk starts (Side = start) or
@@ -41,16 +41,13 @@ seen_first(A,T) :- seen_at_end(_,A,start), T = #min { S : seen_at_end(L,A,start)
 seen_last(A,T)  :- seen_at_end(_,A,end),   T = #max { E : seen_at_end(L,A,end), track_end(L,E) }.
 
 % The object comes into view where it is seen first: enters through a border at the start of
-% an end sighting (registered as an enters hypothesis of Trk, explaining Trk's start).
+% an end sighting (one more enters hypothesis of Trk: events/enters and events/exits give
+% every candidate its explains/3, kind/2 and shown atom).
 border_query(L,T) :- end_detection(A,start,L), needs(A,start), track_start(L,T).
 border_query(L,T) :- end_detection(A,end,L), needs(A,end), track_end(L,T).
 candidate(enters(B,A,T)) :- end_detection(A,start,L), needs(A,start), track_start(L,T),
     at_border(L,T,B).
-explains(enters(B,A,T),start,A) :- end_detection(A,start,L), candidate(enters(B,A,T)).
-kind(enters(B,A,T),enters) :- end_detection(A,start,L), candidate(enters(B,A,T)).
 candidate(exits(B,A,T)) :- end_detection(A,end,L), needs(A,end), track_end(L,T), at_border(L,T,B).
-explains(exits(B,A,T),end,A) :- end_detection(A,end,L), candidate(exits(B,A,T)).
-kind(exits(B,A,T),exits) :- end_detection(A,end,L), candidate(exits(B,A,T)).
 % ... and only where it is seen first or last (a committed decision was checked in the window
 % that made it, whose tracks the later windows may not all have)
 :- happens(enters(B,A,T)), not committed(enters(B,A,T)), track_start(A,S), T != S,
@@ -59,8 +56,6 @@ kind(exits(B,A,T),exits) :- end_detection(A,end,L), candidate(exits(B,A,T)).
    not seen_last(A,T).
 :- happens(enters(B,A,T)), not committed(enters(B,A,T)), track_start(A,T), seen_first(A,_).
 :- happens(exits(B,A,T)), not committed(exits(B,A,T)), track_end(A,T), seen_last(A,_).
-enters(B,A,T) :- happens(enters(B,A,T)).
-exits(B,A,T) :- happens(exits(B,A,T)).
 
 #defined end_detection/3.
 #defined noise/1.

@@ -10,6 +10,8 @@
 Hypothesis E has its object enter through border B while its start velocity points out
 through B, or exit through B while its end velocity points in (space/borders heading/4).
 *%
+heading_query(Trk,start) :- candidate(enters(_,Trk,_)).
+heading_query(Trk,end)   :- candidate(exits(_,Trk,_)).
 wrong_heading(enters(B,Trk,T)) :- candidate(enters(B,Trk,T)), heading(Trk,start,B,out).
 wrong_heading(exits(B,Trk,T))   :- candidate(exits(B,Trk,T)), heading(Trk,end,B,in).
 cost(E,heading,cost_heading) :- wrong_heading(E), cost_heading > 0.

@@ -8,4 +8,3 @@ explains(enters(B,Trk,T),start,Trk) :- candidate(enters(B,Trk,T)).
 kind(enters(B,Trk,T),enters) :- candidate(enters(B,Trk,T)).
 enters(B,Trk,T) :- happens(enters(B,Trk,T)).
 #show enters/3.
-

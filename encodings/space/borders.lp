@@ -25,16 +25,20 @@ at_border(Trk,T,B) :- border_query(Trk,T), border(B), overlaps(at(Trk,T),border(
 
 % Which way a track moves at a border: heading(Trk,Side,B,out) when its velocity at its start
 % or end (Side) points out of the image through border B, heading(Trk,Side,B,in) when into it.
+%*! heading_query(Trk,Side)
+Some module needs to know which way Trk heads at its start or end (Side).
+*%
+#defined heading_query/2.
 %*! heading(Trk,Side,B,D)
 The velocity of Trk at Side (start or end) points out of (D = out) or into (D = in) the image
 through border B (velocity/4; no fact when the velocity is unknown or parallel to B).
 *%
-heading(Trk,S,left,out)   :- velocity(Trk,S,VX,_), VX < 0.
-heading(Trk,S,left,in)    :- velocity(Trk,S,VX,_), VX > 0.
-heading(Trk,S,right,out)  :- velocity(Trk,S,VX,_), VX > 0.
-heading(Trk,S,right,in)   :- velocity(Trk,S,VX,_), VX < 0.
-heading(Trk,S,top,out)    :- velocity(Trk,S,_,VY), VY < 0.
-heading(Trk,S,top,in)     :- velocity(Trk,S,_,VY), VY > 0.
-heading(Trk,S,bottom,out) :- velocity(Trk,S,_,VY), VY > 0.
-heading(Trk,S,bottom,in)  :- velocity(Trk,S,_,VY), VY < 0.
+heading(Trk,S,left,out)   :- heading_query(Trk,S), velocity(Trk,S,VX,_), VX < 0.
+heading(Trk,S,left,in)    :- heading_query(Trk,S), velocity(Trk,S,VX,_), VX > 0.
+heading(Trk,S,right,out)  :- heading_query(Trk,S), velocity(Trk,S,VX,_), VX > 0.
+heading(Trk,S,right,in)   :- heading_query(Trk,S), velocity(Trk,S,VX,_), VX < 0.
+heading(Trk,S,top,out)    :- heading_query(Trk,S), velocity(Trk,S,_,VY), VY < 0.
+heading(Trk,S,top,in)     :- heading_query(Trk,S), velocity(Trk,S,_,VY), VY > 0.
+heading(Trk,S,bottom,out) :- heading_query(Trk,S), velocity(Trk,S,_,VY), VY > 0.
+heading(Trk,S,bottom,in)  :- heading_query(Trk,S), velocity(Trk,S,_,VY), VY < 0.
 #defined velocity/4.
