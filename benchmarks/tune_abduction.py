@@ -92,6 +92,8 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later (tune with --params): a track observed fewer frames has no velocity fact,
     # so its links pay no velocity change measured on a few jittered boxes
     "facts.min_velocity_frames": [3, 4, 5, 6, 8],
+    # added later: the occluder may be unseen itself for this many frames the tracker bridged
+    "facts.occluder_gaps": [0, 5, 10, 15],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

@@ -65,7 +65,10 @@ class FactConfig(Settings):
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
     leftover_links: bool = True
-
+    #: an occluder may be unseen itself for this many frames that the tracker carried it over
+    #: (a tracker_link across a gap), standing linearly between its pieces; 0: only the pieces
+    #: the tracker ran on without a gap
+    occluder_gaps: int = 0
 
 
 @dataclass
@@ -299,26 +302,40 @@ def _cover(hidden: np.ndarray, occluder: np.ndarray) -> int:
 
 @dataclass
 class _Occluders:
-    """The tracker's tracks as occluders: pieces that vxp cut apart (``split_tracklets``) and
-    the tracker ran on without a gap are one occluder, so that a cut where two people meet,
-    which is where one hides the other, does not hide the occluder too."""
+    """The tracker's tracks as occluders: the pieces vxp cut apart (``split_tracklets``) are
+    one occluder, so that a cut where two people meet, which is where one hides the other,
+    does not hide the occluder too. Across a cut at the tracker's own predicted frames (at most
+    ``max_gap`` of them), the occluder stands where the tracker carried it, linearly between
+    the pieces: two people walking together are often missed together."""
 
     chains: list[list[int]]  # piece indices, in time order, of each tracker track
     start: np.ndarray
     end: np.ndarray
     cls: np.ndarray
+    paths: list[np.ndarray]  # per chain, a box per frame from its start to its end
+    owner: list[np.ndarray]  # per chain and frame, the piece standing there (the last started)
 
     @classmethod
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
-           index: dict[int, int]) -> "_Occluders":
+           index: dict[int, int], max_gap: int = 0) -> "_Occluders":
         """``prior``: the tracker's continuations (track ids); ``index``: track id -> index."""
-        gapless = [(index[a], index[b]) for a, b in prior if a in index and b in index
-                   and tracklets[index[b]].start == tracklets[index[a]].end + 1]
+        joined = [(index[a], index[b]) for a, b in prior if a in index and b in index
+                  and 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
         # leftovers hide nothing
-        found = chains([i for i, t in enumerate(tracklets) if not t.unsure], gapless)
+        found = chains([i for i, t in enumerate(tracklets) if not t.unsure], joined)
+        paths, owner = [], []
+        for c in found:
+            parts, who = [tracklets[c[0]].boxes], [np.full(len(tracklets[c[0]]), c[0])]
+            for a, b in zip(c, c[1:]):
+                n = tracklets[b].start - tracklets[a].end - 1
+                parts += [interpolate_boxes(tracklets[a].boxes[-1], tracklets[b].boxes[0], n),
+                          tracklets[b].boxes]
+                who += [np.full(n, a), np.full(len(tracklets[b]), b)]
+            paths.append(np.concatenate(parts))
+            owner.append(np.concatenate(who))
         return cls(found, np.array([tracklets[c[0]].start for c in found], np.int64),
                    np.array([tracklets[c[-1]].end for c in found], np.int64),
-                   np.array([tracklets[c[0]].cls for c in found], np.int64))
+                   np.array([tracklets[c[0]].cls for c in found], np.int64), paths, owner)
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -327,15 +344,13 @@ class _Occluders:
         ``after`` at t2; never a leftover tracklet. Yields (piece at t1, piece at t2, box at
         t1, box at t2, per cent of ``hidden`` covered)."""
         for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls)):
-            chain = self.chains[k]
-            if skip.intersection(chain):
+            if skip.intersection(self.chains[k]):
                 continue
-            pieces = [tracklets[i] for i in chain if tracklets[i].end >= t1 and tracklets[i].start <= t2]
-            c1, c2 = _box_at(pieces[0], t1), _box_at(pieces[-1], t2)
+            path, s = self.paths[k], self.start[k]
+            c1, c2 = path[t1 - s], path[t2 - s]
             if _meet(before, c1) and _meet(after, c2):
-                boxes = np.concatenate([p.boxes for p in pieces])[t1 - pieces[0].start + 1:
-                                                                  t2 - pieces[0].start]
-                yield pieces[0], pieces[-1], c1, c2, _cover(hidden, boxes)
+                yield (tracklets[self.owner[k][t1 - s]], tracklets[self.owner[k][t2 - s]], c1, c2,
+                       _cover(hidden, path[t1 - s + 1:t2 - s]))
 
 
 def inner_gaps(t: Tracklet) -> list[tuple[int, int]]:
@@ -433,7 +448,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
         out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
     n_occ = 0
-    occluders = _Occluders.of(tracklets, prior or [], index)
+    occluders = _Occluders.of(tracklets, prior or [], index, cfg.occluder_gaps)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):

@@ -86,6 +86,10 @@ facts:
   # fitted to a few jittered boxes (tune_abduction.py --sim 101,102,103 --refine
   # --params facts.min_velocity_frames)
   min_velocity_frames: 6
+  # an occluder may be unseen itself for frames the tracker bridged (people walking together
+  # are often missed together): tune_abduction.py --sim 101,102,103 --refine
+  # --params facts.occluder_gaps
+  occluder_gaps: 10
   leftover_links: false  # beliefs/leftovers forbids them
   # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15
   # and the simulated scenes and doubles the solving time (benchmarks/bench_options.py)

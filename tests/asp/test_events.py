@@ -65,6 +65,22 @@ def test_occluder_cut_where_it_meets_the_hidden_one_still_occludes(fx):
     fx.assert_optimal(cut + ":- not noise(4).\n", excludes=["occludes(1,2,3,40,50)"])
 
 
+def test_occluder_unseen_at_the_gaps_end_stands_where_the_tracker_carried_it(fx):
+    # the occluder's tracker track is cut where the tracker only predicted it (48..52):
+    # pieces 3 (1..47) and 4 (53..100); at the hidden one's gap end (50) piece 3 stands for
+    # it (stands_until/2), the facts giving its box there (facts.occluder_gaps)
+    cut = SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 1, 47, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + track_facts(4, 53, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n"
+        + "link_candidate(1,2). link_candidate(3,4). tracker_link(3,4). occluder_candidate(1,2,3).\n")
+    fx.assert_optimal(cut, contains=["occludes(1,2,3,40,50)"])
+    # without the tracker's continuation piece 3 stands for the occluder only up to its end
+    fx.assert_optimal(cut.replace("tracker_link(3,4).", ""), excludes=["occludes(1,2,3,40,50)"])
+
+
 def test_gap_while_overlapping_another_track_is_occlusion_not_missing_detection(fx):
     fx.assert_optimal(OCCLUSION, contains=["occludes(1,2,3,40,50)", "same_object(1,2)"],
                       excludes=["missing_det(1,2,40,50)"])

@@ -239,6 +239,27 @@ def test_an_occluder_cut_apart_is_still_one_occluder_for_the_facts():
     assert "gap_occluder" not in make_facts([walker, first, second], info, FactConfig()).text
 
 
+def test_an_occluder_unseen_itself_stands_where_the_tracker_carried_it():
+    # the occluder is cut into pieces 2 (1..11) and 3 (15..20) at frames the tracker only
+    # predicted (12..14): with occluder_gaps >= 3 it is one occluder, standing between its
+    # pieces, so at the walker's gap end (15) it is piece 3 and at frame 13 piece 2
+    walker, _ = _scene(150)
+    first = _track(2, 1, [[150, 195, 50, 110]] * 11, [True] * 11)
+    second = _track(3, 15, [[170, 195, 50, 110]] * 6, [True] * 6)
+    info = SeqInfo("s", 640, 480, 20)
+    facts = lambda gaps: make_facts([walker, first, second], info, FactConfig(occluder_gaps=gaps),
+                                    prior=[(2, 3)]).text
+    assert "gap_occluder" not in facts(0) and "gap_occluder" not in facts(2)
+    text = facts(3)
+    assert re.search(r"gap_occluder\(1,10,2,\d+\)\.", text)
+    assert "box(2,10,150,195,200,305)." in text and "box(3,15,170,195,220,305)." in text
+    # at frame 11 the occluder's last seen box covers the walker's whole box
+    assert "gap_occluder(1,10,2,100)." in text
+    # an occluder carried over more frames than occluder_gaps allows is not one
+    second.frames += 10
+    assert "gap_occluder" not in facts(5)
+
+
 def test_a_track_seen_on_fewer_than_min_velocity_frames_has_no_velocity():
     # a four-frame fragment's fitted velocity measures its boxes' jitter: below
     # min_velocity_frames (the pedestrians domain's 6) no velocity fact, so links through it
