@@ -1,5 +1,7 @@
 """Explanation accuracy on simulated scenes (issue 5): `vxp solve` then `vxp bench events`,
-sweeping noise levels (miss and false-positive rates) and scene sizes (10..160 objects).
+sweeping noise levels (miss and false-positive rates) and scene sizes (10..160 objects); on
+the default scenes also with options, and with the tracker's association replaced by the
+truth's (vxp.benchmarking.truth_tracklets), which tells the encodings' errors from Σ_trk's.
 
     python benchmarks/bench_events.py   # writes benchmarks/results/events.json, events.md, events.png
 """
@@ -14,7 +16,7 @@ from pathlib import Path
 from common import RESULTS, domain_variant
 
 from vxp.api import solve_sequence
-from vxp.benchmarking import score_events
+from vxp.benchmarking import scene_truth, score_events, truth_tracklets
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -24,13 +26,18 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise", "passing_behind"
 
 
 def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
-        modules: tuple[str, ...] = (), facts: dict | None = None, without: tuple[str, ...] = ()) -> dict:
+        modules: tuple[str, ...] = (), facts: dict | None = None, without: tuple[str, ...] = (),
+        truth_association: bool = False) -> dict:
     p = tmp / f"{cfg.domain}-{cfg.objects}-{cfg.miss_rate}-{cfg.fp_rate}-{cfg.seed}"
     if not p.exists():
         write_scene(simulate(cfg), cfg, p)
     seq = read_sequence(p)
     domain = domain_variant(cfg.domain, modules, without, facts)
-    run = solve_sequence(seq, domain, tracker_overrides=tracker)
+    given = None
+    if truth_association:  # Σ_trk replaced by the oracle, bridging what the tracker would
+        given = truth_tracklets(seq.dets, scene_truth(p),
+                                max_gap=int(domain.abduction_tracker.get("max_lost", 15)))
+    run = solve_sequence(seq, domain, tracker_overrides=tracker, tracklets=given)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
     _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
@@ -76,6 +83,11 @@ def main() -> None:
                         facts={"sighting_links": True}))
         rows.append(one(tmp, sim, None, f" (seed {seed}, without costs/heading)",
                         without=("costs/heading",)))
+        # the explanations apart from the tracker's association errors: abduction over
+        # tracklets that give every detection to the object it shows (an upper bound of what
+        # the encodings make of these detections)
+        rows.append(one(tmp, sim, None, f" (seed {seed}, association from the truth)",
+                        truth_association=True))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"

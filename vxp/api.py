@@ -88,8 +88,13 @@ def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: 
 def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
                    solver_overrides: dict | None = None, clingo_args: list[str] | None = None,
                    constants: dict[str, int] | None = None, window_overrides: dict | None = None,
-                   progress=None) -> Run:
-    """Track, generate facts, abduce (globally or window by window), and correct a sequence."""
+                   progress=None, tracklets: list[Tracklet] | None = None) -> Run:
+    """Track, generate facts, abduce (globally or window by window), and correct a sequence.
+
+    ``tracklets``: Σ_trk's output made elsewhere (another tracker, or the truth of a simulated
+    scene, :func:`vxp.benchmarking.truth_tracklets`) to abduce over instead of the domain's
+    abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
+    tracker's are (``facts.split_gaps``, ``facts.split_encounters``)."""
     from vxp.windowing import WindowConfig, solve_windowed, windows
 
     timing = {}
@@ -97,8 +102,9 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     tcfg = tracker_config(domain, {**domain.abduction_tracker, **(tracker_overrides or {})})
     fcfg = FactConfig.from_dict(domain.facts)
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
-    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides, thresholds),
-                                       fcfg.split_gaps, fcfg.split_encounters)
+    if tracklets is None:
+        tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
+    tracklets, prior = split_tracklets(tracklets, fcfg.split_gaps, fcfg.split_encounters)
     ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}

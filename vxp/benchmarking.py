@@ -13,13 +13,14 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import Domain
 from vxp.errors import VxpError, atomic_write
-from vxp.observations import read_sequence
+from vxp.observations import Boxes, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
-from vxp.tracking import Tracklet, iou_matrix
+from vxp.tracking import Tracklet, interpolate_boxes, iou_matrix
 
 COLUMNS = [("MOTA", "MOTA"), ("MOTP", "MOTP"), ("FP", "FP"), ("FN", "misses"),
            ("mismatches", "mismatches"), ("nonrecoverable", "non-rec."), ("recoverable", "rec."),
@@ -322,10 +323,62 @@ def _match(pred: list[dict], true: list[dict], tol: int) -> int:
     return hits
 
 
+def scene_truth(sim_dir: str | Path) -> Boxes:
+    """A simulated scene's true boxes: its people (``gt/gt.txt``) and its false positives
+    (``gt/false_positives.txt``, ids from 100001), so that a track of either can be named."""
+    sim = Path(sim_dir)
+    gt = read_groundtruth(sim / "gt" / "gt.txt")
+    fp_path = sim / "gt" / "false_positives.txt"
+    if not fp_path.is_file():
+        return gt
+    fp = read_groundtruth(fp_path)
+    return Boxes(np.r_[gt.frame, fp.frame], np.r_[gt.ids, fp.ids], np.r_[gt.box, fp.box],
+                 np.r_[gt.conf, fp.conf], np.r_[gt.cls, fp.cls], np.r_[gt.line, fp.line])
+
+
+def truth_tracklets(dets: Boxes, truth: Boxes, min_iou: float = 0.5, max_gap: int = 15) -> list[Tracklet]:
+    """Σ_trk as an oracle would do it: each detection given to the true object (or false
+    positive) whose box it overlaps most in its frame (one to one, IoU >= ``min_iou``), each
+    object's detections one tracklet, cut where it goes unseen for more than ``max_gap``
+    frames (the abduction tracker's ``max_lost``), boxes in its gaps linear. Abduction over
+    these (``solve_sequence(..., tracklets=)``) measures the explanations apart from the
+    tracker's association errors. Detections given to no one are left out."""
+    owner = np.full(len(dets), -1)
+    t_order = np.argsort(truth.frame, kind="stable")
+    t_frames = truth.frame[t_order]
+    for f in np.unique(dets.frame):
+        di = np.flatnonzero(dets.frame == f)
+        ti = t_order[np.searchsorted(t_frames, f):np.searchsorted(t_frames, f, side="right")]
+        if not len(ti):
+            continue
+        iou = iou_matrix(dets.box[di], truth.box[ti])
+        rows, cols = linear_sum_assignment(-iou)
+        ok = iou[rows, cols] >= min_iou
+        owner[di[rows[ok]]] = truth.ids[ti[cols[ok]]]
+    out: list[Tracklet] = []
+    for oid in np.unique(owner[owner >= 0]):
+        rows = np.flatnonzero(owner == oid)
+        rows = rows[np.argsort(dets.frame[rows], kind="stable")]
+        cuts = np.flatnonzero(np.diff(dets.frame[rows]) - 1 > max_gap) + 1
+        for run in np.split(rows, cuts):
+            fr = dets.frame[run]
+            n = int(fr[-1] - fr[0] + 1)
+            at = fr - fr[0]
+            boxes = np.zeros((n, 4))
+            for a, b, ia, ib in zip(run, run[1:], at, at[1:]):
+                boxes[ia + 1:ib] = interpolate_boxes(dets.box[a], dets.box[b], int(ib - ia - 1))
+            boxes[at] = dets.box[run]
+            observed = np.zeros(n, bool)
+            observed[at] = True
+            conf, index = np.zeros(n), np.full(n, -1)
+            conf[at], index[at] = dets.conf[run], run
+            out.append(Tracklet(len(out) + 1, np.arange(fr[0], fr[-1] + 1), boxes, conf, observed,
+                                index, int(dets.cls[run[0]])))
+    return out
+
+
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
     """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
-    from vxp.observations import Boxes, read_groundtruth
-
     sim = Path(sim_dir)
     ev_path = sim / "gt" / "events.json"
     try:
@@ -341,12 +394,7 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
         raise VxpError("file not found", expl_path) from None
     except (ValueError, KeyError, TypeError) as e:
         raise VxpError(f"not an explanation JSON (vxp solve --explanation): {e}", expl_path) from None
-    gt = read_groundtruth(sim / "gt" / "gt.txt")
-    fp_path = sim / "gt" / "false_positives.txt"
-    if fp_path.is_file():
-        fp = read_groundtruth(fp_path)
-        gt = Boxes(np.r_[gt.frame, fp.frame], np.r_[gt.ids, fp.ids], np.r_[gt.box, fp.box],
-                   np.r_[gt.conf, fp.conf], np.r_[gt.cls, fp.cls], np.r_[gt.line, fp.line])
+    gt = scene_truth(sim)
     persons = [t for t in expl["tracks"] if t.get("class", "person") != "face"]
     faces = [t for t in expl["tracks"] if t.get("class") == "face"]
     owner = _owners(persons, gt)

@@ -176,3 +176,44 @@ def test_belongs_to_accuracy_judges_the_person_in_each_frame(tmp_path):
     res = score_events(sim, tmp_path / "e.json")
     assert res["belongs_to"]["face_tracks"] == 2
     assert res["belongs_to"]["accuracy"] == 0.5
+
+
+def test_truth_tracklets_follow_one_object_each_and_abduction_starts_from_them(tmp_path):
+    from vxp.api import solve_sequence
+    from vxp.benchmarking import scene_truth, truth_tracklets
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence
+    from vxp.simulation import write_scene
+    from vxp.tracking import iou_matrix
+
+    cfg = SimConfig(seed=4, frames=150, objects=6)
+    path = write_scene(simulate(cfg), cfg, tmp_path / "s")
+    seq, truth = read_sequence(path), scene_truth(path)
+    tracklets = truth_tracklets(seq.dets, truth, max_gap=5)
+    assert tracklets
+    owners = []
+    for t in tracklets:
+        obs = np.flatnonzero(t.observed)
+        assert np.all(np.diff(t.frames[obs]) - 1 <= 5)  # cut where unseen longer than max_gap
+        assert np.array_equal(t.boxes[obs], seq.dets.box[t.det_index[obs]])
+        who = set()
+        for f, b in zip(t.frames[obs], t.boxes[obs]):
+            here = truth.frame == f
+            iou = iou_matrix(b[None], truth.box[here])[0]
+            assert iou.max() >= 0.5
+            who.add(int(truth.ids[here][np.argmax(iou)]))
+        assert len(who) == 1  # one object each
+        owners.append(who.pop())
+    # one object's tracklets do not overlap in time
+    for o in set(owners):
+        spans = sorted((t.start, t.end) for t, w in zip(tracklets, owners) if w == o)
+        assert all(a[1] < b[0] for a, b in zip(spans, spans[1:]))
+    # abduction over them (half of them, so that the tracker's could not pass): its tracks
+    # are these tracklets, cut as the tracker's are (each the detections of one of them),
+    # covering all they hold
+    tracklets = tracklets[::2]
+    run = solve_sequence(seq, get_domain("pedestrians"), tracklets=tracklets)
+    of = {int(i): k for k, t in enumerate(tracklets) for i in t.det_index[t.observed]}
+    for t in run.tracklets:
+        assert len({of[int(i)] for i in t.det_index[t.observed]}) == 1
+    assert {int(i) for t in run.tracklets for i in t.det_index[t.observed]} == set(of)
