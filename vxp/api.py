@@ -12,7 +12,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from clorm import unify
 
+from vxp import schema
 from vxp.abduction import SolverConfig, require_model, solve
 from vxp.correction import correct, weave_ends, weave_sightings
 from vxp.domains import Domain
@@ -142,15 +144,14 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     ``thresholds``: the tracker's settings and the scores its thresholds saw (for the
     accounting of every detection)."""
     t2 = time.perf_counter()
-    links = [(s.arguments[0].number, s.arguments[1].number) for s in symbols
-             if s.name == "same_object" and len(s.arguments) == 2]
-    noise = {s.arguments[0].number for s in symbols if s.name == "noise" and len(s.arguments) == 1}
-    seen = [tuple(a.number for a in s.arguments) for s in symbols
-            if s.name == "seen_in_gap" and len(s.arguments) == 3]
+    # the beliefs that shape the corrected tracks, read through the schema's classes
+    fb = unify([schema.SameObject, schema.Noise, schema.SeenInGap, schema.SeenAtEnd], symbols)
+    links = sorted((a.trk1, a.trk2) for a in fb.query(schema.SameObject).all())
+    noise = {a.trk for a in fb.query(schema.Noise).all()}
+    seen = sorted((a.trk, a.trk1, a.trk2) for a in fb.query(schema.SeenInGap).all())
     woven, hidden = weave_sightings(tracklets, links, seen)
     # sightings at an object's ends extend it: the first or last piece of its chain
-    ends = [(s.arguments[0].number, s.arguments[1].number, s.arguments[2].name) for s in symbols
-            if s.name == "seen_at_end" and len(s.arguments) == 3]
+    ends = sorted((a.trk, a.trk1, a.side) for a in fb.query(schema.SeenAtEnd).all())
     more, left_out = weave_ends(tracklets, ends)
     woven += more
     hidden |= left_out
