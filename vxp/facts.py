@@ -285,11 +285,6 @@ def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
     return x1, y1, x2, y2
 
 
-def _box_at(t: Tracklet, frame: int) -> np.ndarray | None:
-    i = frame - t.start
-    return t.boxes[i] if 0 <= i < len(t) else None
-
-
 def _meet(a: np.ndarray, b: np.ndarray) -> bool:
     return (a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3])
 
