@@ -147,7 +147,9 @@ def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) 
             seen_first.append(now)
         syms = list(m.symbols(shown=True))
         model = Model(sorted(str(s) for s in syms), syms, list(m.cost), m.number)
-        if m.optimality_proven:
+        # a model of a program with nothing to minimise (no tracks: an empty video or window)
+        # is optimal, although clasp does not say so
+        if m.optimality_proven or not m.cost:
             if not t_opt:
                 t_opt.append(now)
             models.append(model)

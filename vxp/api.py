@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +27,7 @@ from vxp.tracking import (
     TrackerConfig,
     Tracklet,
     split_tracklets,
+    tracklets_from_ids,
     tracklets_to_boxes,
 )
 
@@ -232,6 +233,15 @@ def query_sequence(seq: Sequence, domain: Domain, question: str, tracker_overrid
     _, facts = prepare_facts(seq, domain, tracker_overrides)
     return ask(domain.modules, facts.text, question, {**domain.constants, **(constants or {})},
                SolverConfig.from_dict(domain.solver))
+
+
+def with_tracks(seq: Sequence, domain: Domain, tracks: Boxes) -> tuple[Sequence, list[Tracklet]]:
+    """``seq`` with another tracker's output (:func:`vxp.observations.read_tracks`) in place of
+    its detections, and that output as tracklets (bridged over at most the abduction tracker's
+    ``max_lost`` frames), for ``solve_sequence(seq, domain, tracklets=...)``: vxp explains and
+    corrects the given tracks instead of its own."""
+    max_gap = tracker_config(domain, domain.abduction_tracker).max_lost
+    return replace(seq, dets=tracks), tracklets_from_ids(tracks, tracks.ids, max_gap)
 
 
 def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:

@@ -20,7 +20,7 @@ from vxp.domains import Domain
 from vxp.errors import VxpError, atomic_write
 from vxp.observations import Boxes, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
-from vxp.tracking import Tracklet, interpolate_boxes, iou_matrix
+from vxp.tracking import Tracklet, iou_matrix, tracklets_from_ids
 
 COLUMNS = [("MOTA", "MOTA"), ("MOTP", "MOTP"), ("FP", "FP"), ("FN", "misses"),
            ("mismatches", "mismatches"), ("nonrecoverable", "non-rec."), ("recoverable", "rec."),
@@ -355,26 +355,7 @@ def truth_tracklets(dets: Boxes, truth: Boxes, min_iou: float = 0.5, max_gap: in
         rows, cols = linear_sum_assignment(-iou)
         ok = iou[rows, cols] >= min_iou
         owner[di[rows[ok]]] = truth.ids[ti[cols[ok]]]
-    out: list[Tracklet] = []
-    for oid in np.unique(owner[owner >= 0]):
-        rows = np.flatnonzero(owner == oid)
-        rows = rows[np.argsort(dets.frame[rows], kind="stable")]
-        cuts = np.flatnonzero(np.diff(dets.frame[rows]) - 1 > max_gap) + 1
-        for run in np.split(rows, cuts):
-            fr = dets.frame[run]
-            n = int(fr[-1] - fr[0] + 1)
-            at = fr - fr[0]
-            boxes = np.zeros((n, 4))
-            for a, b, ia, ib in zip(run, run[1:], at, at[1:]):
-                boxes[ia + 1:ib] = interpolate_boxes(dets.box[a], dets.box[b], int(ib - ia - 1))
-            boxes[at] = dets.box[run]
-            observed = np.zeros(n, bool)
-            observed[at] = True
-            conf, index = np.zeros(n), np.full(n, -1)
-            conf[at], index[at] = dets.conf[run], run
-            out.append(Tracklet(len(out) + 1, np.arange(fr[0], fr[-1] + 1), boxes, conf, observed,
-                                index, int(dets.cls[run[0]])))
-    return out
+    return tracklets_from_ids(dets, owner, max_gap)
 
 
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:

@@ -106,6 +106,14 @@ def cmd_solve(args) -> int:
         solver["max_models"] = args.max_models
     consts = dict(_const(c) for c in args.const)
     window = {k: v for k, v in (("length", args.window), ("overlap", args.overlap)) if v is not None}
+    given = None
+    if args.tracks:
+        if args.online or args.video:
+            raise VxpError("--tracks explains a finished tracker output: not with --online or --video")
+        from vxp.api import with_tracks
+        from vxp.observations import read_tracks
+
+        seq, given = with_tracks(seq, domain, read_tracks(args.tracks))
     if args.online:
         from vxp.api import solve_online
 
@@ -116,7 +124,7 @@ def cmd_solve(args) -> int:
         run = solve_online(seq, domain, args.delay, args.step, on_final=final)
     else:
         run = solve_sequence(seq, domain, _tracker_overrides(args), solver, args.clingo_args, consts,
-                             window, progress=_progress(args, seq.info.length))
+                             window, progress=_progress(args, seq.info.length), tracklets=given)
     expl = run.explanation
     if not expl.proven_optimal:
         log.warning("solver stopped at its time limit: the explanation is the best found, "
@@ -380,6 +388,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
     s.add_argument("--video", metavar="VIDEO", help="detect in a video first (detections cached "
                    "next to --out as RESULT.txt.det.txt)")
+    s.add_argument("--tracks", metavar="TRACKS.txt",
+                   help="explain and correct another tracker's output (MOTChallenge results: "
+                   "frame,id,left,top,width,height,conf,...) instead of tracking the detections")
     s.add_argument("--out", metavar="RESULT.txt", help="corrected tracks (MOTChallenge format)")
     s.add_argument("--explanation", metavar="EXPL.json", help="the explanation as JSON")
     s.add_argument("--format", choices=("text", "json"), default="text",

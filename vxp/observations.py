@@ -245,6 +245,26 @@ def read_detections(path: str | Path, default_class: int = CLASS_IDS["person"]) 
     return _to_boxes(path, a, lines, cls)
 
 
+def read_tracks(path: str | Path, default_class: int = CLASS_IDS["person"]) -> Boxes:
+    """Read another tracker's output (a MOTChallenge results file: frame, id, left, top,
+    width, height, conf[, ...]): every box has its object's id (>= 0), an object one box a
+    frame."""
+    path = Path(path)
+    b = read_detections(path, default_class)
+    if (b.ids < 0).any():
+        i = int(np.argmax(b.ids < 0))
+        raise VxpError(f"column 2: id {b.ids[i]}: a tracker's output names each box's object "
+                       "(ids >= 0)", path, int(b.line[i]))
+    order = np.lexsort((b.frame, b.ids))
+    same = (np.diff(b.ids[order]) == 0) & (np.diff(b.frame[order]) == 0)
+    if same.any():
+        k = int(np.argmax(same))
+        first, second = sorted((int(b.line[order[k]]), int(b.line[order[k + 1]])))
+        raise VxpError(f"object {b.ids[order[k]]} has a second box in frame {b.frame[order[k]]} "
+                       f"(the first on line {first})", path, second)
+    return b
+
+
 def read_groundtruth(path: str | Path) -> Boxes:
     """Read MOT15 (10-column) or MOT16/17 (9-column) ground truth.
 

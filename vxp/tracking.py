@@ -97,6 +97,32 @@ class Tracklet:
         return int(self.frames.shape[0])
 
 
+def tracklets_from_ids(boxes: Boxes, ids: np.ndarray, max_gap: int) -> list[Tracklet]:
+    """Tracklets from an association made elsewhere (another tracker's output, or the truth
+    of a simulated scene): the rows of ``boxes`` with one id (>= 0; at most one a frame) are
+    one object's, a tracklet per stretch seen no more than ``max_gap`` frames apart, its boxes
+    in between linear (as the tracker bridges a gap) and ``det_index`` the rows. Rows whose id
+    is below 0 are left out. Tracklets are numbered 1.. in order of id and start."""
+    out: list[Tracklet] = []
+    for oid in np.unique(ids[ids >= 0]):
+        rows = np.flatnonzero(ids == oid)
+        rows = rows[np.argsort(boxes.frame[rows], kind="stable")]
+        cuts = np.flatnonzero(np.diff(boxes.frame[rows]) - 1 > max_gap) + 1
+        for run in np.split(rows, cuts):
+            fr = boxes.frame[run]
+            at = fr - fr[0]
+            n = int(at[-1] + 1)
+            box = np.zeros((n, 4))
+            for a, b, ia, ib in zip(run, run[1:], at, at[1:]):
+                box[ia + 1:ib] = interpolate_boxes(boxes.box[a], boxes.box[b], int(ib - ia - 1))
+            box[at] = boxes.box[run]
+            observed, conf, index = np.zeros(n, bool), np.zeros(n), np.full(n, -1)
+            observed[at], conf[at], index[at] = True, boxes.conf[run], run
+            out.append(Tracklet(len(out) + 1, np.arange(fr[0], fr[-1] + 1), box, conf, observed,
+                                index, int(boxes.cls[run[0]])))
+    return out
+
+
 def tracklets_to_boxes(tracklets: list[Tracklet], observed_only: bool = False) -> Boxes:
     """Flatten tracklets into result rows (for writing or scoring)."""
     parts = [(t, t.observed if observed_only else np.ones(len(t), bool)) for t in tracklets]

@@ -57,11 +57,41 @@ def test_solve_json_format_and_clingo_passthrough():
     assert r.returncode == 2 and "Traceback" not in r.stderr
 
 
+def test_solve_explains_another_trackers_output(tmp_path):
+    # vxp's own online tracker stands in for another one: its result file is the input
+    tracks, out, expl = tmp_path / "t.txt", tmp_path / "r.txt", tmp_path / "e.json"
+    assert vxp("track", EXAMPLE, "--out", tracks).returncode == 0
+    r = vxp("solve", EXAMPLE, "--tracks", tracks, "--out", out, "--explanation", expl)
+    assert r.returncode == 0, r.stderr
+    e = json.loads(expl.read_text())
+    # the explanation's tracks are the given tracks' pieces: each holds one given id's boxes
+    given = {}
+    for line in tracks.read_text().splitlines():
+        f, i, x, y, w, h = line.split(",")[:6]
+        given[(int(f), round(float(x), 1), round(float(y), 1))] = int(i)
+    for t in e["tracks"]:
+        ids = {given[(b[0], round(b[1], 1), round(b[2], 1))] for b in t["boxes"]}
+        assert len(ids) == 1
+    assert e["accounting"]["detections"] == len(given)
+    assert out.read_text().strip()
+    # a box without its object, an object twice in a frame: the file and line, no traceback
+    bad = tmp_path / "bad.txt"
+    bad.write_text("1,4,10,20,30,60,1,-1,-1,-1\n2,-1,10,20,30,60,1,-1,-1,-1\n")
+    r = vxp("solve", EXAMPLE, "--tracks", bad, "--out", tmp_path / "x.txt")
+    assert r.returncode == 2 and "bad.txt:2" in r.stderr and "id -1" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "x.txt").exists()
+    bad.write_text("1,4,10,20,30,60,1,-1,-1,-1\n1,4,50,20,30,60,1,-1,-1,-1\n")
+    r = vxp("solve", EXAMPLE, "--tracks", bad)
+    assert r.returncode == 2 and "bad.txt:2" in r.stderr and "second box in frame 1" in r.stderr
+
+
 def test_empty_and_one_frame_sequences(tmp_path):
     empty = make_seq(tmp_path, [], name="empty")
     r = vxp("solve", empty, "--out", tmp_path / "e.txt")
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "e.txt").read_text() == ""
+    # nothing to explain is explained optimally (no time-limit warning)
+    assert "not proven optimal" not in r.stderr + r.stdout
     one = make_seq(tmp_path, ["1,-1,10,20,30,60,50,-1,-1,-1"], length=1, name="one")
     r = vxp("solve", one, "--out", tmp_path / "o.txt")
     assert r.returncode == 0, r.stderr
