@@ -18,7 +18,7 @@ from vxp import schema
 from vxp.abduction import SolverConfig, require_model, solve
 from vxp.correction import correct, weave_ends, weave_sightings
 from vxp.domains import Domain
-from vxp.errors import VxpError
+from vxp.errors import VxpError, warn
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, fact_confidence, make_facts
 from vxp.observations import Boxes, Sequence
@@ -235,13 +235,22 @@ def query_sequence(seq: Sequence, domain: Domain, question: str, tracker_overrid
                SolverConfig.from_dict(domain.solver))
 
 
-def with_tracks(seq: Sequence, domain: Domain, tracks: Boxes) -> tuple[Sequence, list[Tracklet]]:
-    """``seq`` with another tracker's output (:func:`vxp.observations.read_tracks`) in place of
-    its detections, and that output as tracklets (bridged over at most the abduction tracker's
-    ``max_lost`` frames), for ``solve_sequence(seq, domain, tracklets=...)``: vxp explains and
-    corrects the given tracks instead of its own."""
+def with_tracks(seq: Sequence, domain: Domain, tracks: Boxes,
+                path: str | Path | None = None) -> tuple[Sequence, list[Tracklet]]:
+    """``seq`` with another tracker's output (:func:`vxp.observations.read_tracks`, from
+    ``path``) in place of its detections, and that output as tracklets (bridged over at most
+    the abduction tracker's ``max_lost`` frames), for ``solve_sequence(seq, domain,
+    tracklets=...)``: vxp explains and corrects the given tracks instead of its own. Tracks
+    beyond the sequence's length extend it, as detections do (with a warning)."""
+    info = seq.info
+    if len(tracks) and tracks.frame.max() > info.length:
+        if not info.inferred:
+            warn(f"tracks reach frame {tracks.frame.max()}, beyond seqLength={info.length}; "
+                 "extending the sequence", path)
+        info = replace(info, length=int(tracks.frame.max()))
     max_gap = tracker_config(domain, domain.abduction_tracker).max_lost
-    return replace(seq, dets=tracks), tracklets_from_ids(tracks, tracks.ids, max_gap)
+    return (replace(seq, info=info, dets=tracks, det_path=Path(path) if path else None),
+            tracklets_from_ids(tracks, tracks.ids, max_gap))
 
 
 def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:

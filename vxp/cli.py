@@ -113,7 +113,7 @@ def cmd_solve(args) -> int:
         from vxp.api import with_tracks
         from vxp.observations import read_tracks
 
-        seq, given = with_tracks(seq, domain, read_tracks(args.tracks))
+        seq, given = with_tracks(seq, domain, read_tracks(args.tracks), args.tracks)
     if args.online:
         from vxp.api import solve_online
 

@@ -83,6 +83,11 @@ def test_solve_explains_another_trackers_output(tmp_path):
     bad.write_text("1,4,10,20,30,60,1,-1,-1,-1\n1,4,50,20,30,60,1,-1,-1,-1\n")
     r = vxp("solve", EXAMPLE, "--tracks", bad)
     assert r.returncode == 2 and "bad.txt:2" in r.stderr and "second box in frame 1" in r.stderr
+    # tracks beyond the sequence's length extend it, as detections do
+    far = tmp_path / "far.txt"
+    far.write_text("100,4,10,20,30,60,1,-1,-1,-1\n")
+    r = vxp("solve", EXAMPLE, "--tracks", far)
+    assert r.returncode == 0 and "beyond seqLength" in r.stderr
 
 
 def test_empty_and_one_frame_sequences(tmp_path):
