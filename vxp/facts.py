@@ -443,6 +443,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
         out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
     n_occ = 0
+    seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3: the occluder's piece at a gap's end
     occluders = _Occluders.of(tracklets, prior or [], index, cfg.occluder_gaps)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
@@ -460,6 +461,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                                                   t.boxes[t1 - t.start + 1:t2 - t.start], t1, t2,
                                                   t.cls, {i}):
                 out.append(f"gap_occluder({t.id},{t1},{c.id},{p}).")
+                seen_at.add((c.id, t2, d.id))
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((d.id, t2, *_ibox(c2)))
                 n_occ += 1
@@ -475,6 +477,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                                               a.cls, {i, j}):
             out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
                        f"occluder_cover({a.id},{b.id},{c.id},{p}).")
+            seen_at.add((c.id, t2, d.id))
             boxes.add((c.id, t1, *_ibox(c1)))
             boxes.add((d.id, t2, *_ibox(c2)))
             n_occ += 1
@@ -493,6 +496,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                     if v is not None:
                         out.append("sample_velocity(%d,%d,%d,%d)." % (
                             t.id, f, int(round(fps * v[0])), int(round(fps * v[1]))))
+    out.extend("occluder_at(%d,%d,%d)." % o for o in sorted(seen_at))
     out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
     if extra:
         out.append(extra)

@@ -116,6 +116,15 @@ class OccluderCandidate(Predicate):
         name = "occluder_candidate"
 
 
+class OccluderAt(Predicate):
+    trk3 = IntegerField
+    t = IntegerField
+    trk4 = IntegerField
+
+    class Meta:
+        name = "occluder_at"
+
+
 class TrackConfirmed(Predicate):
     trk = IntegerField
 
@@ -251,7 +260,7 @@ class Window(Predicate):
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection,
           EndDetection, Box, Velocity, Height,
-          LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, InnerGap, GapOccluder,
+          LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs

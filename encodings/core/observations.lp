@@ -72,6 +72,13 @@ the hidden object's box (interpolated between the end of Trk1 and the start of T
 %*! inner_gap(Trk,T1,T2)
 The tracker bridged a gap of Trk: detected at T1 and T2, only predicted strictly between.
 *%
+%*! occluder_at(Trk3,T,Trk4)
+The occluder candidate Trk3 (of a link or an inner gap ending at T) is seen at frame T in
+track Trk4: Trk3 itself, or a later piece of the same tracker track that vxp cut apart
+(split_tracklets), across at most facts.occluder_gaps frames the tracker only predicted
+(where the earlier piece stands for it). The cut where two people meet is where one hides the
+other; the occluder is the tracker's track, whoever abduction says continues its pieces.
+*%
 %*! gap_occluder(Trk,T1,Trk3,P)
 Trk3 (of Trk's class) spans the inner gap of Trk that starts at T1, its box meets Trk's at
 both ends of the gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
@@ -118,6 +125,7 @@ The video runs from frame T0 to frame T1.
 #defined occluder_cover/4.
 #defined inner_gap/3.
 #defined gap_occluder/4.
+#defined occluder_at/3.
 #defined tracker_link/2.
 #defined co_visible/2.
 #defined sample/2.

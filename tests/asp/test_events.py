@@ -44,41 +44,41 @@ OCCLUSION = SCENE + (
     + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
     + track_facts(3, 1, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
     + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n"
-    + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
+    + "link_candidate(1,2). occluder_candidate(1,2,3). occluder_at(3,50,3).\n")
+
+
+def _cut_occluder(end3: int, start4: int, seen_in: int) -> str:
+    """OCCLUSION with the occluder's tracker track cut into pieces 3 (1..end3) and 4
+    (start4..100), the tracker's own continuation (tracker_link); the facts name the piece
+    that shows the occluder at the hidden one's gap end, 50 (occluder_at/3)."""
+    return SCENE + (
+        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+        + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
+        + track_facts(3, 1, end3, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + track_facts(4, start4, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+        + f"box(3,40,330,190,380,310). box({seen_in},50,330,190,380,310).\n"
+        + "link_candidate(1,2). link_candidate(3,4). tracker_link(3,4). occluder_candidate(1,2,3).\n"
+        + f"occluder_at(3,50,{seen_in}).\n")
 
 
 def test_occluder_cut_where_it_meets_the_hidden_one_still_occludes(fx):
-    # vxp cut the occluder's track at frame 45 (where the two met): pieces 3 (1..45) and 4
-    # (46..100), which the tracker ran on without a gap (tracker_link); the occluder is
-    # seen at 40 in 3 and at 50 in 4
-    cut = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
-        + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
-        + track_facts(3, 1, 45, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
-        + track_facts(4, 46, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
-        + "box(3,40,330,190,380,310). box(4,50,330,190,380,310).\n"
-        + "link_candidate(1,2). link_candidate(3,4). tracker_link(3,4). occluder_candidate(1,2,3).\n")
+    # vxp cut the occluder's track at frame 45 (where the two met); the occluder is seen at 40
+    # in piece 3 and at 50 in piece 4
+    cut = _cut_occluder(45, 46, 4)
     fx.assert_optimal(cut, contains=["occludes(1,2,3,40,50)", "continues(3,4)"])
-    # without the tracker's continuation, piece 3 ends before the gap does: no occluder
-    fx.assert_optimal(cut.replace("tracker_link(3,4).", ""), excludes=["occludes(1,2,3,40,50)"])
+    # where the facts see no piece of the occluder at the gap's end, it hides nothing
+    fx.assert_optimal(cut.replace("occluder_at(3,50,4).", ""), excludes=["occludes(1,2,3,40,50)"])
     # and an occluder whose later piece is noise occludes nobody
     fx.assert_optimal(cut + ":- not noise(4).\n", excludes=["occludes(1,2,3,40,50)"])
 
 
 def test_occluder_unseen_at_the_gaps_end_stands_where_the_tracker_carried_it(fx):
-    # the occluder's tracker track is cut where the tracker only predicted it (48..52):
-    # pieces 3 (1..47) and 4 (53..100); at the hidden one's gap end (50) piece 3 stands for
-    # it (stands_until/2), the facts giving its box there (facts.occluder_gaps)
-    cut = SCENE + (
-        track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
-        + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 620, 300), v_start=(125, 0))
-        + track_facts(3, 1, 47, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
-        + track_facts(4, 53, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
-        + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n"
-        + "link_candidate(1,2). link_candidate(3,4). tracker_link(3,4). occluder_candidate(1,2,3).\n")
+    # the occluder's track is cut where the tracker only predicted it (48..52): at the hidden
+    # one's gap end (50) piece 3, which ended at 47, stands for it (facts.occluder_gaps), at
+    # the box the facts interpolated there
+    cut = _cut_occluder(47, 53, 3)
     fx.assert_optimal(cut, contains=["occludes(1,2,3,40,50)"])
-    # without the tracker's continuation piece 3 stands for the occluder only up to its end
-    fx.assert_optimal(cut.replace("tracker_link(3,4).", ""), excludes=["occludes(1,2,3,40,50)"])
+    fx.assert_optimal(cut.replace("occluder_at(3,50,3).", ""), excludes=["occludes(1,2,3,40,50)"])
 
 
 def test_gap_while_overlapping_another_track_is_occlusion_not_missing_detection(fx):
@@ -156,7 +156,7 @@ INNER = SCENE + (
     track_facts(1, 1, 100, (100, 200, 140, 300), (600, 200, 620, 300), n=91)
     + "inner_gap(1,40,50). box(1,40,300,200,340,300). box(1,50,350,200,390,300).\n"
     + track_facts(3, 1, 100, (330, 190, 380, 310), (330, 190, 380, 310))
-    + "box(3,40,330,190,380,310). box(3,50,330,190,380,310).\n")
+    + "box(3,40,330,190,380,310). box(3,50,330,190,380,310). occluder_at(3,50,3).\n")
 
 
 def test_gap_inside_a_track_is_explained_by_occlusion_when_the_occluder_covers_it():
@@ -379,7 +379,8 @@ def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(f
         + "box(4,40,320,190,350,310). box(4,48,320,190,350,310). "
         + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n")
     through = ("link_candidate(1,3). link_candidate(3,2). occluder_candidate(1,3,4). "
-               "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80).\n")
+               "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80). "
+               "occluder_at(4,48,4). occluder_at(5,60,5).\n")
     fx.assert_optimal(facts + through, contains=["same_object(1,3)", "same_object(3,2)",
                                                  "occludes(1,3,4,40,48)", "occludes(3,2,5,50,60)"],
                       excludes=["noise(3)", "missing_det(1,2,40,60)"])
@@ -420,7 +421,8 @@ def test_two_tracks_never_hide_each_other_at_once():
     # cross. With events/occludes_depth (the movies domain's) one of them was missed instead.
     both = (INNER + "gap_occluder(1,40,3,80).\n").replace("track_len(3,100).", "track_len(3,93).") + (
         "inner_gap(3,42,48). box(3,42,330,190,380,310). box(3,48,330,190,380,310). "
-        "box(1,42,310,200,350,300). box(1,48,340,200,380,300). gap_occluder(3,42,1,60).\n")
+        "box(1,42,310,200,350,300). box(1,48,340,200,380,300). gap_occluder(3,42,1,60). "
+        "occluder_at(1,48,1).\n")
     # (without events/occludes_ground, which would rule out 1 hiding 3 by 3's lower foot)
     fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50).without("events/occludes_ground")
     fx.assert_optimal(both, contains=["occludes(1,1,3,40,50)", "occludes(3,3,1,42,48)"])

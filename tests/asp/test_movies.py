@@ -20,7 +20,7 @@ def behind(end_x1, start_x1):
                       v_start=(150, 0))
         + track_facts(3, 1, 200, (600, 280, 700, 520), (600, 280, 700, 520), v_start=(0, 0), v_end=(0, 0))
         + "box(3,80,600,280,700,520). box(3,100,600,280,700,520).\n"
-        + "link_candidate(1,2). occluder_candidate(1,2,3).\n")
+        + "link_candidate(1,2). occluder_candidate(1,2,3). occluder_at(3,100,3).\n")
 
 
 def test_passing_behind_when_sides_change(fx):
@@ -35,10 +35,10 @@ def test_no_passing_behind_when_the_object_comes_back_on_the_same_side(fx):
 def test_passing_behind_an_occluder_the_tracker_cut_in_two(fx):
     # the standing occluder is tracks 3 (1-90) and 4 (91-200), which the tracker ran on
     # without a gap (vxp cut its track where the two people met): the sides are judged
-    # against piece 4 at frame 100
+    # against piece 4 at frame 100, where the facts see it (occluder_at/3)
     facts = behind(560, 660).replace(
         "track_end(3,200).", "track_end(3,90).").replace("box(3,200,", "box(3,90,").replace(
-        "box(3,100,600,280,700,520).", "") + (
+        "box(3,100,600,280,700,520).", "").replace("occluder_at(3,100,3).", "occluder_at(3,100,4).") + (
         track_facts(4, 91, 200, (600, 280, 700, 520), (600, 280, 700, 520), v_start=(0, 0), v_end=(0, 0))
         + "box(4,100,600,280,700,520). tracker_link(3,4). link_candidate(3,4).\n")
     fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)", "passing_behind(1,3,80,100)"])

@@ -236,6 +236,7 @@ def test_an_occluder_cut_apart_is_still_one_occluder_for_the_facts():
     text = make_facts([walker, first, second], info, FactConfig(), prior=[(2, 3)]).text
     assert re.search(r"gap_occluder\(1,10,2,\d+\)\.", text)
     assert "box(3,15," in text  # where the occluder is at the gap's far end
+    assert "occluder_at(2,15,3)." in text  # and which piece shows it there
     assert "gap_occluder" not in make_facts([walker, first, second], info, FactConfig()).text
 
 
@@ -253,6 +254,7 @@ def test_an_occluder_unseen_itself_stands_where_the_tracker_carried_it():
     text = facts(3)
     assert re.search(r"gap_occluder\(1,10,2,\d+\)\.", text)
     assert "box(2,10,150,195,200,305)." in text and "box(3,15,170,195,220,305)." in text
+    assert "occluder_at(2,15,3)." in text
     # at frame 11 the occluder's last seen box covers the walker's whole box
     assert "gap_occluder(1,10,2,100)." in text
     # an occluder carried over more frames than occluder_gaps allows is not one
