@@ -1,7 +1,7 @@
 """Explanation accuracy on simulated scenes (issue 5): `vxp solve` then `vxp bench events`,
 sweeping noise levels (miss and false-positive rates) and scene sizes (10..160 objects); on
 the default scenes also with options, and with the tracker's association replaced by the
-truth's (vxp.benchmarking.truth_tracklets), which tells the encodings' errors from Σ_trk's.
+truth's (vxp.benchmarking.truth_tracks), which tells the encodings' errors from Σ_trk's.
 
     python benchmarks/bench_events.py   # writes benchmarks/results/events.json, events.md, events.png
 """
@@ -15,8 +15,8 @@ from pathlib import Path
 
 from common import RESULTS, domain_variant
 
-from vxp.api import solve_sequence
-from vxp.benchmarking import scene_truth, score_events, truth_tracklets
+from vxp.api import solve_sequence, with_tracks
+from vxp.benchmarking import scene_truth, score_events, truth_tracks
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -34,9 +34,8 @@ def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
     seq = read_sequence(p)
     domain = domain_variant(cfg.domain, modules, without, facts)
     given = None
-    if truth_association:  # Σ_trk replaced by the oracle, bridging what the tracker would
-        given = truth_tracklets(seq.dets, scene_truth(p),
-                                max_gap=int(domain.abduction_tracker.get("max_lost", 15)))
+    if truth_association:  # Σ_trk replaced by the oracle: its tracks explained as given
+        seq, given = with_tracks(seq, domain, truth_tracks(seq.dets, scene_truth(p)))
     run = solve_sequence(seq, domain, tracker_overrides=tracker, tracklets=given)
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())

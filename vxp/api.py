@@ -95,7 +95,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     """Track, generate facts, abduce (globally or window by window), and correct a sequence.
 
     ``tracklets``: Σ_trk's output made elsewhere (another tracker, or the truth of a simulated
-    scene, :func:`vxp.benchmarking.truth_tracklets`) to abduce over instead of the domain's
+    scene: :func:`with_tracks`) to abduce over instead of the domain's
     abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
     tracker's are (``facts.split_gaps``, ``facts.split_encounters``)."""
     from vxp.windowing import WindowConfig, solve_windowed, windows

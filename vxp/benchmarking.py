@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from vxp.domains import Domain
 from vxp.errors import VxpError, atomic_write
 from vxp.observations import Boxes, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
-from vxp.tracking import Tracklet, iou_matrix, tracklets_from_ids
+from vxp.tracking import Tracklet, iou_matrix
 
 COLUMNS = [("MOTA", "MOTA"), ("MOTP", "MOTP"), ("FP", "FP"), ("FN", "misses"),
            ("mismatches", "mismatches"), ("nonrecoverable", "non-rec."), ("recoverable", "rec."),
@@ -336,13 +337,11 @@ def scene_truth(sim_dir: str | Path) -> Boxes:
                  np.r_[gt.conf, fp.conf], np.r_[gt.cls, fp.cls], np.r_[gt.line, fp.line])
 
 
-def truth_tracklets(dets: Boxes, truth: Boxes, min_iou: float = 0.5, max_gap: int = 15) -> list[Tracklet]:
-    """Σ_trk as an oracle would do it: each detection given to the true object (or false
-    positive) whose box it overlaps most in its frame (one to one, IoU >= ``min_iou``), each
-    object's detections one tracklet, cut where it goes unseen for more than ``max_gap``
-    frames (the abduction tracker's ``max_lost``), boxes in its gaps linear. Abduction over
-    these (``solve_sequence(..., tracklets=)``) measures the explanations apart from the
-    tracker's association errors. Detections given to no one are left out."""
+def truth_tracks(dets: Boxes, truth: Boxes, min_iou: float = 0.5) -> Boxes:
+    """Σ_trk as an oracle would do it: the detections, each given the id of the true object
+    (or false positive) whose box it overlaps most in its frame (one to one, IoU >=
+    ``min_iou``; -1 for none). Explained as another tracker's output (``api.with_tracks``),
+    they measure the explanations apart from the tracker's association errors."""
     owner = np.full(len(dets), -1)
     t_order = np.argsort(truth.frame, kind="stable")
     t_frames = truth.frame[t_order]
@@ -355,7 +354,7 @@ def truth_tracklets(dets: Boxes, truth: Boxes, min_iou: float = 0.5, max_gap: in
         rows, cols = linear_sum_assignment(-iou)
         ok = iou[rows, cols] >= min_iou
         owner[di[rows[ok]]] = truth.ids[ti[cols[ok]]]
-    return tracklets_from_ids(dets, owner, max_gap)
+    return replace(dets, ids=owner)
 
 
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:

@@ -102,7 +102,7 @@ def tracklets_from_ids(boxes: Boxes, ids: np.ndarray, max_gap: int) -> list[Trac
     of a simulated scene): the rows of ``boxes`` with one id (>= 0; at most one a frame) are
     one object's, a tracklet per stretch seen no more than ``max_gap`` frames apart, its boxes
     in between linear (as the tracker bridges a gap) and ``det_index`` the rows. Rows whose id
-    is below 0 are left out. Tracklets are numbered 1.. in order of id and start."""
+    is below 0 (no object) are left out. Tracklets are numbered 1.. in order of id and start."""
     out: list[Tracklet] = []
     for oid in np.unique(ids[ids >= 0]):
         rows = np.flatnonzero(ids == oid)

@@ -178,18 +178,19 @@ def test_belongs_to_accuracy_judges_the_person_in_each_frame(tmp_path):
     assert res["belongs_to"]["accuracy"] == 0.5
 
 
-def test_truth_tracklets_follow_one_object_each_and_abduction_starts_from_them(tmp_path):
-    from vxp.api import solve_sequence
-    from vxp.benchmarking import scene_truth, truth_tracklets
+def test_truth_tracks_follow_one_object_each_and_abduction_starts_from_them(tmp_path):
+    from vxp.api import solve_sequence, with_tracks
+    from vxp.benchmarking import scene_truth, truth_tracks
     from vxp.domains import get_domain
     from vxp.observations import read_sequence
     from vxp.simulation import write_scene
-    from vxp.tracking import iou_matrix
+    from vxp.tracking import iou_matrix, tracklets_from_ids
 
     cfg = SimConfig(seed=4, frames=150, objects=6)
     path = write_scene(simulate(cfg), cfg, tmp_path / "s")
     seq, truth = read_sequence(path), scene_truth(path)
-    tracklets = truth_tracklets(seq.dets, truth, max_gap=5)
+    tracks = truth_tracks(seq.dets, truth)
+    tracklets = tracklets_from_ids(tracks, tracks.ids, max_gap=5)
     assert tracklets
     owners = []
     for t in tracklets:
@@ -211,6 +212,7 @@ def test_truth_tracklets_follow_one_object_each_and_abduction_starts_from_them(t
     # abduction over them (half of them, so that the tracker's could not pass): its tracks
     # are these tracklets, cut as the tracker's are (each the detections of one of them),
     # covering all they hold
+    seq, tracklets = with_tracks(seq, get_domain("pedestrians"), tracks)
     tracklets = tracklets[::2]
     run = solve_sequence(seq, get_domain("pedestrians"), tracklets=tracklets)
     of = {int(i): k for k, t in enumerate(tracklets) for i in t.det_index[t.observed]}
