@@ -112,10 +112,8 @@ def tracklets_from_ids(boxes: Boxes, ids: np.ndarray, max_gap: int) -> list[Trac
             fr = boxes.frame[run]
             at = fr - fr[0]
             n = int(at[-1] + 1)
-            box = np.zeros((n, 4))
-            for a, b, ia, ib in zip(run, run[1:], at, at[1:]):
-                box[ia + 1:ib] = interpolate_boxes(boxes.box[a], boxes.box[b], int(ib - ia - 1))
-            box[at] = boxes.box[run]
+            # linear between the seen boxes, as interpolate_boxes draws one gap (all at once)
+            box = np.stack([np.interp(np.arange(n), at, boxes.box[run, c]) for c in range(4)], 1)
             observed, conf, index = np.zeros(n, bool), np.zeros(n), np.full(n, -1)
             observed[at], conf[at], index[at] = True, boxes.conf[run], run
             out.append(Tracklet(len(out) + 1, np.arange(fr[0], fr[-1] + 1), box, conf, observed,
