@@ -56,7 +56,9 @@ SPACE = {  # constant: (low, high, step)
     "cost_enters": (0, 40, 5),
     "cost_exits": (0, 40, 5),
     "cost_missing_det": (0, 40, 5),
-    "cost_occludes": (0, 40, 5),
+    # step 1: the onset cost of an occlusion trades against the gap costs' difference per
+    # unseen frame (gap_detector - gap_occlusion, about 1), so the values that matter are small
+    "cost_occludes": (0, 40, 1),
     "gap_detector": (0, 10, 1),
     "gap_occlusion": (0, 10, 1),
     "cost_velocity": (0, 60, 5),
@@ -108,11 +110,14 @@ SIM_TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
 
 
 def ordered(c: dict) -> dict:
-    """The paper's prior, kept by the search: an occlusion explains a gap more cheaply than a
-    detector miss (no dearer per event, cheaper per unseen frame), so the explanation's causes
-    stay meaningful while the objective only scores tracks."""
+    """The paper's prior, kept by the search: "missing detections caused by an occlusion are
+    more likely to be longer (and therefore have a lower cost), than missing detections caused
+    by the detector": an occluded frame is cheaper than a missed one, so the explanation's
+    causes stay meaningful while the objective only scores tracks. The onset of an occlusion
+    may cost more than a detector's miss (until session 8 it could not): a one-frame gap
+    beside another person is a miss far more often than an occlusion (the tuning scenes
+    101-103: 9 of 97 occlusions hide their object one frame, 1045 of 1147 misses do)."""
     c = dict(c)
-    c["cost_occludes"] = min(c["cost_occludes"], c["cost_missing_det"])
     c["gap_detector"] = max(c["gap_detector"], 1)
     c["gap_occlusion"] = min(c["gap_occlusion"], c["gap_detector"] - 1)
     return c
