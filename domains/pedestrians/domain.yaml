@@ -34,9 +34,10 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   cost_vanishes: 130
   cost_enters: 15
   cost_exits: 15
-  # an occlusion's onset costs more than a miss, its frames less: a one-frame gap is a miss,
-  # a longer one beside an occluder an occlusion (tune_abduction.py --sim 101,102,103 --refine
-  # --params cost_occludes,cost_missing_det,gap_detector,gap_occlusion; was 0 / 0 / 3 / 2)
+  # an occlusion's onset costs more than a miss, its frames less: one frame unseen beside an
+  # occluder is as likely a miss (both explanations optimal), two or more are an occlusion
+  # (tune_abduction.py --sim 101,102,103 --refine --params
+  # cost_occludes,cost_missing_det,gap_detector,gap_occlusion; was 0 / 0 / 3 / 2)
   cost_missing_det: 0
   cost_occludes: 2
   gap_detector: 3

@@ -172,6 +172,25 @@ def test_gap_inside_a_track_is_a_missed_detection_when_the_occluder_covers_too_l
     fx.assert_optimal(INNER, contains=["missing_det(1,1,40,50)"], count=1)
 
 
+def _inner(t2: int) -> str:
+    """INNER with its gap from frame 40 to t2, the occluder covering 80 % of it."""
+    return (INNER.replace("inner_gap(1,40,50)", f"inner_gap(1,40,{t2})")
+            .replace("box(1,50,", f"box(1,{t2},").replace("box(3,50,", f"box(3,{t2},")
+            .replace("occluder_at(3,50,3)", f"occluder_at(3,{t2},3)")) + "gap_occluder(1,40,3,80).\n"
+
+
+def test_the_tuned_pedestrians_prior_makes_a_gap_of_frames_an_occlusion_not_one_frame():
+    # the domain's constants: an occlusion's onset costs more than a miss, its frames less; a
+    # single unseen frame beside an occluder is as likely a miss (both optimal, enumerated),
+    # from two frames on the occluder explains the gap
+    fx = Fixture.domain("pedestrians")
+    one = fx.optimal(_inner(42))
+    assert {"occludes(1,1,3,40,42)" in m for m in one} == {True, False}, one
+    assert all("occludes(1,1,3,40,42)" in m or "missing_det(1,1,40,42)" in m for m in one)
+    fx.assert_optimal(_inner(43), contains=["occludes(1,1,3,40,43)"], excludes=["missing_det(1,1,40,43)"])
+    fx.assert_optimal(_inner(50), contains=["occludes(1,1,3,40,50)"], excludes=["missing_det(1,1,40,50)"])
+
+
 def test_gap_inside_a_track_costs_never_tip_noise(fx):
     # a short, unsure track is noise with or without a gap the tracker bridged inside it: the
     # gap's cause is ranked below every other cost (tie_break/1)
