@@ -16,3 +16,10 @@ gap_weight(detector,gap_detector).
 gap_weight(occlusion,gap_occlusion).
 
 cost(E,gap,W) :- gap(E,C,T1,T2), gap_weight(C,PW), W = PW*(T2-T1-1), W > 0.
+
+% Between explanations that cost the same, a detector's miss is preferred to an occlusion: it
+% claims nothing about another object. At priority -1, below every cost, so it only breaks
+% ties (with the pedestrians constants a single unseen frame beside an occluder costs 3 either
+% way), and the enumerated alternatives are the explanations that differ in what they cost.
+:~ happens(E), gap(E,occlusion,_,_). [1@-1,E,occlusion]
+#defined happens/1.

@@ -181,12 +181,12 @@ def _inner(t2: int) -> str:
 
 def test_the_tuned_pedestrians_prior_makes_a_gap_of_frames_an_occlusion_not_one_frame():
     # the domain's constants: an occlusion's onset costs more than a miss, its frames less; a
-    # single unseen frame beside an occluder is as likely a miss (both optimal, enumerated),
-    # from two frames on the occluder explains the gap
+    # single unseen frame beside an occluder costs the same either way, and the tie goes to the
+    # miss, which claims nothing about the other object (costs/gap.lp, priority -1); from two
+    # frames on the occluder explains the gap
     fx = Fixture.domain("pedestrians")
-    one = fx.optimal(_inner(42))
-    assert {"occludes(1,1,3,40,42)" in m for m in one} == {True, False}, one
-    assert all("occludes(1,1,3,40,42)" in m or "missing_det(1,1,40,42)" in m for m in one)
+    fx.assert_optimal(_inner(42), contains=["missing_det(1,1,40,42)"],
+                      excludes=["occludes(1,1,3,40,42)"], count=1)
     fx.assert_optimal(_inner(43), contains=["occludes(1,1,3,40,43)"], excludes=["missing_det(1,1,40,43)"])
     fx.assert_optimal(_inner(50), contains=["occludes(1,1,3,40,50)"], excludes=["missing_det(1,1,40,50)"])
 
