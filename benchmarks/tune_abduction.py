@@ -114,9 +114,10 @@ def ordered(c: dict) -> dict:
     more likely to be longer (and therefore have a lower cost), than missing detections caused
     by the detector": an occluded frame is cheaper than a missed one, so the explanation's
     causes stay meaningful while the objective only scores tracks. The onset of an occlusion
-    may cost more than a detector's miss (until session 8 it could not): a one-frame gap
-    beside another person is a miss far more often than an occlusion (the tuning scenes
-    101-103: 9 of 97 occlusions hide their object one frame, 1045 of 1147 misses do)."""
+    may cost more than a detector's miss (an earlier version of this search forbade it): a
+    one-frame gap beside another person is a miss far more often than an occlusion (the
+    tuning scenes 101-103: 9 of 97 occlusions hide their object one frame, 1045 of 1147
+    misses do)."""
     c = dict(c)
     c["gap_detector"] = max(c["gap_detector"], 1)
     c["gap_occlusion"] = min(c["gap_occlusion"], c["gap_detector"] - 1)

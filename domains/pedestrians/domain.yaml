@@ -35,7 +35,8 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   cost_enters: 15
   cost_exits: 15
   # an occlusion's onset costs more than a miss, its frames less: one frame unseen beside an
-  # occluder is as likely a miss (both explanations optimal), two or more are an occlusion
+  # occluder costs 3 either way (costs/gap.lp breaks the tie toward the miss), two or more
+  # are an occlusion
   # (tune_abduction.py --sim 101,102,103 --refine --params
   # cost_occludes,cost_missing_det,gap_detector,gap_occlusion; was 0 / 0 / 3 / 2)
   cost_missing_det: 0
