@@ -16,7 +16,7 @@ from pathlib import Path
 from common import RESULTS, domain_variant
 
 from vxp.api import solve_sequence, with_tracks
-from vxp.benchmarking import scene_truth, score_events, truth_tracks
+from vxp.benchmarking import FALSE, MISSED, occlusion_errors, scene_truth, score_events, truth_tracks
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -41,9 +41,12 @@ def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
     e.write_text(run.explanation.to_json())
     _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
     ev = score_events(p, e)
-    return {"domain": cfg.domain + label, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
-            "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
-            "events": ev, "seconds": run.timing["total"]}
+    row = {"domain": cfg.domain + label, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
+           "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
+           "events": ev, "seconds": run.timing["total"]}
+    if "occludes" in ev:
+        row["occludes_errors"] = occlusion_errors(p, e)
+    return row
 
 
 def main() -> None:
@@ -99,8 +102,18 @@ def main() -> None:
         i = f"{r['IDF1']:.1f}" if r["IDF1"] is not None else ""
         lines.append(f"| {r['domain']} | {r['objects']} | {r['miss_rate']} | {r['fp_rate']} | {m} | {i} | "
                      + " | ".join(f1) + " |")
+    # what became of the missed and false occlusions, on the rows of the default seeds
+    err = [r for r in rows if "as the domain" in r["domain"] or "from the truth" in r["domain"]]
+    elines = ["| scene | " + " | ".join(f"missed: {k}" for k in MISSED) + " | "
+              + " | ".join(f"false: {k}" for k in FALSE) + " |", "|" + "---|" * (1 + len(MISSED) + len(FALSE))]
+    for r in err:
+        e_ = r.get("occludes_errors", {"missed": {}, "false": {}})
+        elines.append(f"| {r['domain']} | " + " | ".join(str(e_["missed"].get(k, 0)) for k in MISSED) + " | "
+                      + " | ".join(str(e_["false"].get(k, 0)) for k in FALSE) + " |")
     (RESULTS / "events.md").write_text("F1 per event type (frames within 5), vxp solve on simulated scenes\n\n"
-                                       + "\n".join(lines) + "\n")
+                                       + "\n".join(lines) + "\n\n"
+                                       "Occlusions missed and false (`vxp.benchmarking.occlusion_errors`: each "
+                                       "counted under the first reason that applies)\n\n" + "\n".join(elines) + "\n")
     print("\n".join(lines))
     try:
         import matplotlib

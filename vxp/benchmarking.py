@@ -292,11 +292,11 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
     return out
 
 
-def _match(pred: list[dict], true: list[dict], tol: int) -> int:
-    """Greedy one-to-one matching by objects and frames; returns the number of matches."""
+def _pairs(pred: list[dict], true: list[dict], tol: int) -> list[tuple[int, int]]:
+    """Greedy one-to-one matching by objects and frames: (prediction, true event) indices."""
     used = [False] * len(true)
-    hits = 0
-    for p in pred:
+    out = []
+    for j, p in enumerate(pred):
         if None in p["objects"]:
             continue
         best, gap = None, None
@@ -320,8 +320,13 @@ def _match(pred: list[dict], true: list[dict], tol: int) -> int:
                 best, gap = i, d
         if best is not None:
             used[best] = True
-            hits += 1
-    return hits
+            out.append((j, best))
+    return out
+
+
+def _match(pred: list[dict], true: list[dict], tol: int) -> int:
+    """The number of one-to-one matches (``_pairs``)."""
+    return len(_pairs(pred, true, tol))
 
 
 def scene_truth(sim_dir: str | Path) -> Boxes:
@@ -357,8 +362,9 @@ def truth_tracks(dets: Boxes, truth: Boxes, min_iou: float = 0.5) -> Boxes:
     return replace(dets, ids=owner)
 
 
-def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
-    """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
+def _scene_and_explanation(sim_dir: str | Path, expl_path: str | Path):
+    """A simulated scene's true events and boxes and an explanation of it, with the
+    explanation's person and face tracks mapped to ground-truth ids."""
     sim = Path(sim_dir)
     ev_path = sim / "gt" / "events.json"
     try:
@@ -381,6 +387,12 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
     face_owner = {}
     if faces and (sim / "gt" / "faces.txt").is_file():
         face_owner = _owners(faces, read_groundtruth(sim / "gt" / "faces.txt"))
+    return sim, true, expl, gt, persons, faces, owner, face_owner
+
+
+def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
+    """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
+    sim, true, expl, gt, persons, faces, owner, face_owner = _scene_and_explanation(sim_dir, expl_path)
     pred = predicted_events(expl, owner, face_owner)
     out = {}
     for k in sorted({e["type"] for e in true} | {e["type"] for e in pred}):
@@ -421,3 +433,83 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
                              "f1": 2 * prec * rec / (prec + rec) if prec + rec else 0.0,
                              "accuracy": acc, "face_tracks": len(judged)}
     return out
+
+
+#: why a true occlusion was missed, first that applies (``occlusion_errors``)
+MISSED = ("another occluder", "joins two people", "frames off", "a detector miss", "noise",
+          "a track ends or starts", "other")
+#: why a predicted occlusion is false, first that applies
+FALSE = ("a track of no person", "joins two people", "occluder of no person", "hidden by itself",
+         "a detector miss in the truth", "another occluder in the truth", "frames off",
+         "no gap in the truth")
+
+
+def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
+    """What became of the true occlusions the explanation misses, and what the false ones are,
+    matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n}}``
+    with the reasons of ``MISSED`` and ``FALSE``, each event counted under the first that
+    applies. Over the explanation's own events and beliefs, with its tracks named by the people
+    they show (``_owners``): "joins two people" is an identity error of the explanation (the
+    tracks before and after the gap show different people), "noise" a track of the hidden
+    person near the gap called noise, "a track ends or starts" an entry, exit, appearance or
+    vanishing of it near the gap instead."""
+    sim, true, expl, gt, persons, faces, owner, face_owner = _scene_and_explanation(sim_dir, expl_path)
+    g = owner.get
+    occ = [r for r in expl["events"] if r["type"] == "occludes"]
+    pred = predicted_events({"events": occ, "beliefs": [], "tracks": expl["tracks"]}, owner, {})
+    t_occ = [e for e in true if e["type"] == "occludes"]
+    pairs = _pairs(pred, t_occ, tol)
+    hit_p, hit_t = {j for j, _ in pairs}, {i for _, i in pairs}
+    span = {t["id"]: (t["boxes"][0][0], t["boxes"][-1][0]) for t in expl["tracks"] if t.get("boxes")}
+
+    def near(x: int, y: int, a: int, b: int) -> bool:
+        return abs(x - a) <= tol and abs(y - b) <= tol
+
+    missed = dict.fromkeys(MISSED, 0)
+    for i, t in enumerate(t_occ):
+        if i in hit_t:
+            continue
+        (h, o), (a, b) = t["objects"], t["frames"]
+        mine = [r for r in occ if h in (g(r["trk1"]), g(r["trk2"]))]
+        if any(g(r["trk1"]) == g(r["trk2"]) and g(r["trk3"]) != o and near(r["t1"], r["t2"], a, b) for r in mine):
+            why = "another occluder"
+        elif any(g(r["trk1"]) != g(r["trk2"]) and near(r["t1"], r["t2"], a, b) for r in mine):
+            why = "joins two people"
+        elif any(r["t1"] <= b and r["t2"] >= a for r in mine):
+            why = "frames off"
+        elif any(r["type"] == "missing_det" and h in (g(r["trk1"]), g(r["trk2"]))
+                 and near(r["t1"], r["t2"], a, b) for r in expl["events"]):
+            why = "a detector miss"
+        elif any(r["type"] == "noise" and g(r["trk"]) == h and r["trk"] in span
+                 and span[r["trk"]][0] <= b + tol and span[r["trk"]][1] >= a - tol for r in expl["beliefs"]):
+            why = "noise"
+        elif any(r["type"] in ("enters", "exits", "appears", "vanishes") and g(r["trk"]) == h
+                 and a - tol <= r["t"] <= b + tol for r in expl["events"]):
+            why = "a track ends or starts"
+        else:
+            why = "other"
+        missed[why] += 1
+    false = dict.fromkeys(FALSE, 0)
+    for j, r in enumerate(occ):
+        if j in hit_p:
+            continue
+        h1, h2, o = g(r["trk1"]), g(r["trk2"]), g(r["trk3"])
+        here = [t for t in true if t["objects"][0] == h1 and t["type"] in ("occludes", "missing_det")]
+        if h1 is None or h2 is None:
+            why = "a track of no person"
+        elif h1 != h2:
+            why = "joins two people"
+        elif o is None:
+            why = "occluder of no person"
+        elif o == h1:
+            why = "hidden by itself"
+        elif any(t["type"] == "missing_det" and near(*t["frames"], r["t1"], r["t2"]) for t in here):
+            why = "a detector miss in the truth"
+        elif any(t["type"] == "occludes" and near(*t["frames"], r["t1"], r["t2"]) for t in here):
+            why = "another occluder in the truth"
+        elif any(t["frames"][0] <= r["t2"] and t["frames"][1] >= r["t1"] for t in here):
+            why = "frames off"
+        else:
+            why = "no gap in the truth"
+        false[why] += 1
+    return {"missed": missed, "false": false}

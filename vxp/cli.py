@@ -266,11 +266,12 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_bench_events(args) -> int:
-    from vxp.benchmarking import score_events
+    from vxp.benchmarking import occlusion_errors, score_events
 
     res = score_events(args.sim_dir, args.explanation, args.tolerance)
+    errors = occlusion_errors(args.sim_dir, args.explanation, args.tolerance) if args.errors else None
     if args.json:
-        print(json.dumps(res, indent=1))
+        print(json.dumps({**res, "occludes_errors": errors} if errors else res, indent=1))
         return 0
     print(f"{'type':16s} {'precision':>9s} {'recall':>7s} {'F1':>6s} {'pred':>5s} {'true':>5s}  "
           f"(frames within {args.tolerance})")
@@ -278,6 +279,8 @@ def cmd_bench_events(args) -> int:
         extra = f"  accuracy {v['accuracy']:.3f}" if "accuracy" in v else ""
         print(f"{k:16s} {v['precision']:9.3f} {v['recall']:7.3f} {v['f1']:6.3f} "
               f"{v.get('predicted', ''):>5} {v.get('true', ''):>5}{extra}")
+    for side in ("missed", "false") if errors else ():
+        print(f"occludes {side}: " + (", ".join(f"{k} {n}" for k, n in errors[side].items() if n) or "none"))
     return 0
 
 
@@ -448,6 +451,9 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("explanation", metavar="EXPL.json")
     be.add_argument("--tolerance", type=int, default=5, help="frames (default 5)")
     be.add_argument("--json", action="store_true")
+    be.add_argument("--errors", action="store_true",
+                    help="also say what became of the missed and false occlusions "
+                         "(with --json: key occludes_errors)")
     be.set_defaults(func=cmd_bench_events)
     b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
 

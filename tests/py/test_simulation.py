@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from helpers import vxp
-from vxp.benchmarking import _match, score_events
+from vxp.benchmarking import _match, occlusion_errors, score_events
 from vxp.simulation import SimConfig, _coverage, simulate
 
 
@@ -89,6 +89,9 @@ def test_writes_a_sequence_folder_vxp_reads(tmp_path):
     assert r.returncode == 0, r.stderr
     res = json.loads(r.stdout)
     assert all(set(v) >= {"precision", "recall", "f1"} for v in res.values())
+    r = vxp("bench", "events", tmp_path / "s", tmp_path / "e.json", "--errors")
+    assert r.returncode == 0, r.stderr
+    assert "occludes missed: " in r.stdout and "occludes false: " in r.stdout
 
 
 def test_event_matching_by_type_objects_and_frames():
@@ -131,6 +134,41 @@ def test_score_events_on_a_hand_made_explanation(tmp_path):
     res = score_events(sim, tmp_path / "e.json")
     assert res["exits"]["f1"] == 1.0 and res["noise"]["f1"] == 1.0
     assert res["enters"]["precision"] == 0.0 and res["enters"]["true"] == 0
+
+
+def test_occlusion_errors_say_what_became_of_each_missed_and_false_occlusion(tmp_path):
+    # people 1, 2 and 3 stand apart for 60 frames; the truth: 1 hidden by 2 from 10 to 20,
+    # 3 hidden by 2 from 40 to 50
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    x = {1: 100, 2: 300, 3: 500}
+    (sim / "gt" / "gt.txt").write_text("".join(f"{f},{p},{x[p]},100,40,100,1,-1,-1,-1\n"
+                                               for f in range(1, 61) for p in x))
+    (sim / "gt" / "events.json").write_text(json.dumps({"events": [
+        {"type": "occludes", "objects": [1, 2], "frames": [10, 20]},
+        {"type": "occludes", "objects": [3, 2], "frames": [40, 50]}]}))
+
+    def track(tid, person, a, b):
+        return {"id": tid, "boxes": [[f, x[person], 100, 40, 100] for f in range(a, b + 1)]}
+
+    expl = {"events": [
+        # 1 hidden, but by 3: a miss (another occluder) and a false occlusion at once
+        {"type": "occludes", "trk1": 7, "trk2": 8, "trk3": 12, "t1": 10, "t2": 20},
+        # 3's gap explained as the detector's
+        {"type": "missing_det", "trk1": 10, "trk2": 11, "t1": 40, "t2": 50},
+        # 1's track continued by 3's: an identity error
+        {"type": "occludes", "trk1": 8, "trk2": 10, "trk3": 9, "t1": 30, "t2": 31}],
+        "beliefs": [],
+        "tracks": [track(7, 1, 1, 10), track(8, 1, 20, 30), track(9, 2, 1, 60),
+                   track(12, 3, 1, 30), track(10, 3, 31, 40), track(11, 3, 50, 60)]}
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    res = occlusion_errors(sim, tmp_path / "e.json")
+    assert {k: n for k, n in res["missed"].items() if n} == {"another occluder": 1, "a detector miss": 1}
+    assert {k: n for k, n in res["false"].items() if n} == {"another occluder in the truth": 1,
+                                                            "joins two people": 1}
+    occ = score_events(sim, tmp_path / "e.json")["occludes"]
+    assert sum(res["missed"].values()) == occ["true"] - round(occ["recall"] * occ["true"]) == 2
+    assert sum(res["false"].values()) == occ["predicted"] - round(occ["precision"] * occ["predicted"]) == 2
 
 
 def test_a_complex_event_names_the_people_its_object_follows_then():
