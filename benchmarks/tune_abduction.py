@@ -96,6 +96,10 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "facts.min_velocity_frames": [3, 4, 5, 6, 8],
     # added later: the occluder may be unseen itself for this many frames the tracker bridged
     "facts.occluder_gaps": [0, 5, 10, 15],
+    # added later: the abduction tracker's gate (1 - IoU) and its filling of bridged gaps
+    # with the detections left on their interpolated path (0: off)
+    "abduction_tracker.gate": [0.9, 0.8, 0.7],  # first: the value it inherits from tracker:
+    "abduction_tracker.refill_gaps": [0.0, 0.3, 0.5],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)
