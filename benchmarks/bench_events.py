@@ -16,7 +16,7 @@ from pathlib import Path
 from common import RESULTS, domain_variant
 
 from vxp.api import solve_sequence, with_tracks
-from vxp.benchmarking import FALSE, MISSED, occlusion_errors, scene_truth, score_events, truth_tracks
+from vxp.benchmarking import FALSE, MISSED, scene_truth, score_events_and_errors, truth_tracks
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -40,12 +40,12 @@ def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
     _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
-    ev = score_events(p, e)
+    ev, errors = score_events_and_errors(p, e)
     row = {"domain": cfg.domain + label, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
            "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
            "events": ev, "seconds": run.timing["total"]}
     if "occludes" in ev:
-        row["occludes_errors"] = occlusion_errors(p, e)
+        row["occludes_errors"] = errors
     return row
 
 

@@ -46,6 +46,7 @@ from common import MOT15, RESULTS, SEQS, need
 from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.benchmarking import score_events
 from vxp.domains import get_domain
+from vxp.facts import FactConfig
 from vxp.observations import read_sequence
 from vxp.scoring import combine, evaluate_raw
 from vxp.simulation import SimConfig, simulate, write_scene
@@ -98,7 +99,7 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     "facts.occluder_gaps": [0, 5, 10, 15],
     # added later: the abduction tracker's gate (1 - IoU) and its filling of bridged gaps
     # with the detections left on their interpolated path (0: off)
-    "abduction_tracker.gate": [0.9, 0.8, 0.7],  # first: the value it inherits from tracker:
+    "abduction_tracker.gate": [0.7, 0.8, 0.9],
     "abduction_tracker.refill_gaps": [0.0, 0.3, 0.5],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
@@ -204,7 +205,11 @@ def main() -> None:
     t0 = time.time()
     # a constant the domain does not set has its encoding's default, the low end here
     start = ordered({k: base.constants.get(k, lo) for k, (lo, _, _) in SPACE.items()})
-    fstart = tuple(getattr(base, k.split(".")[0]).get(k.split(".")[1], v[0]) for k, v in FACTS.items())
+    # the structure the domain runs with: its settings over the defaults (the abduction
+    # tracker's over the tracker's), not only what its YAML spells out
+    effective = {"facts": FactConfig.from_dict(base.facts),
+                 "abduction_tracker": tracker_config(base, base.abduction_tracker)}
+    fstart = tuple(getattr(effective[k.split(".")[0]], k.split(".")[1]) for k in FACTS)
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
         c = ordered({k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()})

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -362,9 +362,24 @@ def truth_tracks(dets: Boxes, truth: Boxes, min_iou: float = 0.5) -> Boxes:
     return replace(dets, ids=owner)
 
 
-def _scene_and_explanation(sim_dir: str | Path, expl_path: str | Path):
-    """A simulated scene's true events and boxes and an explanation of it, with the
-    explanation's person and face tracks mapped to ground-truth ids."""
+@dataclass
+class _Judged:
+    """A simulated scene's truth and an explanation of it, read once for every measure: the
+    explanation's person and face tracks mapped to ground-truth ids, its events and beliefs
+    over those ids (``pred``)."""
+
+    true: list[dict]
+    expl: dict
+    gt: Boxes
+    persons: list[dict]
+    faces: list[dict]
+    owner: dict[int, int]
+    face_owner: dict[int, int]
+    pred: list[dict]
+
+
+def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
+    """Read a simulated scene and an explanation of it (errors name the file)."""
     sim = Path(sim_dir)
     ev_path = sim / "gt" / "events.json"
     try:
@@ -387,13 +402,38 @@ def _scene_and_explanation(sim_dir: str | Path, expl_path: str | Path):
     face_owner = {}
     if faces and (sim / "gt" / "faces.txt").is_file():
         face_owner = _owners(faces, read_groundtruth(sim / "gt" / "faces.txt"))
-    return sim, true, expl, gt, persons, faces, owner, face_owner
+    return _Judged(true, expl, gt, persons, faces, owner, face_owner,
+                   predicted_events(expl, owner, face_owner))
 
 
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
     """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
-    sim, true, expl, gt, persons, faces, owner, face_owner = _scene_and_explanation(sim_dir, expl_path)
-    pred = predicted_events(expl, owner, face_owner)
+    return _scores(_judge(sim_dir, expl_path), tol)
+
+
+def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
+    """What became of the true occlusions the explanation misses, and what the false ones are,
+    matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n}}``
+    with the reasons of ``MISSED`` and ``FALSE``, each event counted under the first that
+    applies. Over the explanation's own events and beliefs, with its tracks named by the people
+    they show (``_owners``): "joins two people" is an identity error of the explanation (the
+    tracks before and after the gap show different people), "noise" a track of the hidden
+    person near the gap called noise, "a track ends or starts" an entry, exit, appearance or
+    vanishing of it near the gap instead."""
+    return _occlusion_errors(_judge(sim_dir, expl_path), tol)
+
+
+def score_events_and_errors(sim_dir: str | Path, expl_path: str | Path,
+                            tol: int = EVENT_TOLERANCE) -> tuple[dict, dict]:
+    """``score_events`` and ``occlusion_errors`` from one reading of the scene and explanation
+    (mapping the tracks to the truth is the costly part)."""
+    j = _judge(sim_dir, expl_path)
+    return _scores(j, tol), _occlusion_errors(j, tol)
+
+
+def _scores(j: _Judged, tol: int) -> dict:
+    true, expl, gt, persons, faces = j.true, j.expl, j.gt, j.persons, j.faces
+    owner, face_owner, pred = j.owner, j.face_owner, j.pred
     out = {}
     for k in sorted({e["type"] for e in true} | {e["type"] for e in pred}):
         if k == "belongs_to":
@@ -444,22 +484,14 @@ FALSE = ("a track of no person", "joins two people", "occluder of no person", "h
          "no gap in the truth")
 
 
-def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
-    """What became of the true occlusions the explanation misses, and what the false ones are,
-    matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n}}``
-    with the reasons of ``MISSED`` and ``FALSE``, each event counted under the first that
-    applies. Over the explanation's own events and beliefs, with its tracks named by the people
-    they show (``_owners``): "joins two people" is an identity error of the explanation (the
-    tracks before and after the gap show different people), "noise" a track of the hidden
-    person near the gap called noise, "a track ends or starts" an entry, exit, appearance or
-    vanishing of it near the gap instead."""
-    sim, true, expl, gt, persons, faces, owner, face_owner = _scene_and_explanation(sim_dir, expl_path)
-    g = owner.get
+def _occlusion_errors(j: _Judged, tol: int) -> dict:
+    # the reasons, first that applies: see occlusion_errors
+    true, expl, g = j.true, j.expl, j.owner.get
     occ = [r for r in expl["events"] if r["type"] == "occludes"]
-    pred = predicted_events({"events": occ, "beliefs": [], "tracks": expl["tracks"]}, owner, {})
+    pred = [e for e in j.pred if e["type"] == "occludes"]  # in the order of occ
     t_occ = [e for e in true if e["type"] == "occludes"]
     pairs = _pairs(pred, t_occ, tol)
-    hit_p, hit_t = {j for j, _ in pairs}, {i for _, i in pairs}
+    hit_p, hit_t = {k for k, _ in pairs}, {i for _, i in pairs}
     span = {t["id"]: (t["boxes"][0][0], t["boxes"][-1][0]) for t in expl["tracks"] if t.get("boxes")}
 
     def near(x: int, y: int, a: int, b: int) -> bool:
@@ -490,8 +522,8 @@ def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVEN
             why = "other"
         missed[why] += 1
     false = dict.fromkeys(FALSE, 0)
-    for j, r in enumerate(occ):
-        if j in hit_p:
+    for k, r in enumerate(occ):
+        if k in hit_p:
             continue
         h1, h2, o = g(r["trk1"]), g(r["trk2"]), g(r["trk3"])
         here = [t for t in true if t["objects"][0] == h1 and t["type"] in ("occludes", "missing_det")]

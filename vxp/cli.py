@@ -266,10 +266,12 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_bench_events(args) -> int:
-    from vxp.benchmarking import occlusion_errors, score_events
+    from vxp.benchmarking import score_events, score_events_and_errors
 
-    res = score_events(args.sim_dir, args.explanation, args.tolerance)
-    errors = occlusion_errors(args.sim_dir, args.explanation, args.tolerance) if args.errors else None
+    if args.errors:
+        res, errors = score_events_and_errors(args.sim_dir, args.explanation, args.tolerance)
+    else:
+        res, errors = score_events(args.sim_dir, args.explanation, args.tolerance), None
     if args.json:
         print(json.dumps({**res, "occludes_errors": errors} if errors else res, indent=1))
         return 0
