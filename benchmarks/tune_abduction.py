@@ -79,6 +79,7 @@ SPACE = {  # constant: (low, high, step)
     "velocity_min_gap": (1, 10, 1),
     "cost_heading": (0, 40, 5),
     "ground_margin": (0, 20, 5),  # added later (events/occludes_ground), tune with --params
+    "cost_in_turn": (0, 10, 1),  # added later (events/occludes_in_turn), tune with --params
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],
@@ -101,6 +102,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # with the detections left on their interpolated path (0: off)
     "abduction_tracker.gate": [0.7, 0.8, 0.9],
     "abduction_tracker.refill_gaps": [0.0, 0.3, 0.5],
+    # added later: occluder pairs for events/occludes_in_turn (off: no
+    # occlusion in turn is ever a candidate)
+    "facts.occluder_pairs": [False, True],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

@@ -266,6 +266,8 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
     g = owner.get
     objects = {o["id"]: o["tracks"] for o in expl.get("objects", [])}
     by_id = {t["id"]: t for t in expl["tracks"]}
+    in_turn = {(r["trk1"], r["trk2"], r["trk3"], r["t1"], r["t2"]): r["trk4"]
+               for r in expl["events"] if r["type"] == "occluded_in_turn"}
     out = []
     for r in expl["events"] + expl["beliefs"]:
         k = r["type"]
@@ -273,8 +275,12 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
             out.append({"type": k, "objects": [g(r["trk"])], "frames": [r["t"], r["t"]]})
         elif k == "occludes":
             same = g(r["trk1"]) == g(r["trk2"])
-            out.append({"type": k, "objects": [g(r["trk1"]) if same else None, g(r["trk3"])],
-                        "frames": [r["t1"], r["t2"]]})
+            e = {"type": k, "objects": [g(r["trk1"]) if same else None, g(r["trk3"])],
+                 "frames": [r["t1"], r["t2"]]}
+            second = in_turn.get((r["trk1"], r["trk2"], r["trk3"], r["t1"], r["t2"]))
+            if second is not None:  # hidden by two (occluded_in_turn): either may be named
+                e["occluders"] = [g(r["trk3"]), g(second)]
+            out.append(e)
         elif k == "missing_det":
             same = g(r["trk1"]) == g(r["trk2"])
             out.append({"type": k, "objects": [g(r["trk1"]) if same else None],
@@ -292,6 +298,16 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
     return out
 
 
+def _same_objects(p: dict, t: dict) -> bool:
+    """A predicted event names the true event's objects; an occlusion's occluder may be any
+    of the people who hid the object during the gap (``occluders``: it passed from behind one
+    to behind another, or several hid it together), else the one the atom names."""
+    if t["type"] == "occludes":
+        named = p.get("occluders", p["objects"][1:])
+        return p["objects"][0] == t["objects"][0] and bool(set(named) & set(t.get("occluders", t["objects"][1:])))
+    return p["objects"] == t["objects"]
+
+
 def _pairs(pred: list[dict], true: list[dict], tol: int) -> list[tuple[int, int]]:
     """Greedy one-to-one matching by objects and frames: (prediction, true event) indices."""
     used = [False] * len(true)
@@ -301,7 +317,7 @@ def _pairs(pred: list[dict], true: list[dict], tol: int) -> list[tuple[int, int]
             continue
         best, gap = None, None
         for i, t in enumerate(true):
-            if used[i] or t["objects"] != p["objects"]:
+            if used[i] or not _same_objects(p, t):
                 continue
             if p["frames"] is None or t.get("frames") is None:
                 d = 0
@@ -503,7 +519,8 @@ def _occlusion_errors(j: _Judged, tol: int) -> dict:
             continue
         (h, o), (a, b) = t["objects"], t["frames"]
         mine = [r for r in occ if h in (g(r["trk1"]), g(r["trk2"]))]
-        if any(g(r["trk1"]) == g(r["trk2"]) and g(r["trk3"]) != o and near(r["t1"], r["t2"], a, b) for r in mine):
+        if any(g(r["trk1"]) == g(r["trk2"]) and g(r["trk3"]) not in t.get("occluders", [o])
+               and near(r["t1"], r["t2"], a, b) for r in mine):
             why = "another occluder"
         elif any(g(r["trk1"]) != g(r["trk2"]) and near(r["t1"], r["t2"], a, b) for r in mine):
             why = "joins two people"

@@ -119,6 +119,9 @@ class Explanation:
             elif k == "occludes":
                 s = (f"{who(r['trk1'])} is occluded by {who(r['trk3'])} from frame {r['t1']} to "
                      f"{r['t2']}")
+            elif k == "occluded_in_turn":
+                s = (f"{who(r['trk2'])} comes out from behind {who(r['trk4'])} at frame {r['t2']} "
+                     f"(it went behind {who(r['trk3'])} at frame {r['t1']})")
             elif k == "missing_det":
                 s = f"{who(r['trk1'])} is missed by the detector from frame {r['t1']} to {r['t2']}"
             elif k == "appears":

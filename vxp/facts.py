@@ -69,6 +69,10 @@ class FactConfig(Settings):
     #: (a tracker_link across a gap), standing linearly between its pieces; 0: only the pieces
     #: the tracker ran on without a gap
     occluder_gaps: int = 0
+    #: pairs of occluders of a gap (occluder_pair/5, gap_occluder_pair/5) for
+    #: events/occludes_in_turn: the object went behind one person and came out from behind
+    #: another, or two hid it together where neither covers enough alone
+    occluder_pairs: bool = False
 
 
 @dataclass
@@ -196,6 +200,18 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     bx = t.boxes[t.observed]
     fit = np.maximum(a * (bx[:, 1] + bx[:, 3]) + b0, 1.0)
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
+
+
+def _seen_on_path(s: "TrackSummary", tracklets: list[Tracklet], t1: int, t2: int,
+                  hidden: np.ndarray, cls: int, min_iou: float) -> bool:
+    """Whether any tracklet, confident or leftover, lies strictly inside the gap (t1, t2) on
+    the hidden object's path (as ``_sightings``): the object may have been seen there."""
+    for k in np.flatnonzero((s.start > t1) & (s.end < t2) & (s.cls == cls)):
+        u = tracklets[k]
+        iou = box_iou(u.boxes[u.observed], hidden[u.frames[u.observed] - t1 - 1])
+        if len(iou) and float(iou.mean()) >= min_iou:
+            return True
+    return False
 
 
 def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
@@ -347,6 +363,49 @@ class _Occluders:
                 yield (tracklets[self.owner[k][t1 - s]], tracklets[self.owner[k][t2 - s]], c1, c2,
                        _cover(hidden, path[t1 - s + 1:t2 - s]))
 
+    def pairs(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
+              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
+        """Pairs of occluders of an object unseen strictly between t1 and t2 (``hidden``: its
+        box at each of those frames), as ``find`` but two: the first meets ``before`` at t1,
+        the second (another object) ``after`` at t2, both are tracked from t1 to t2, and at
+        every frame between the hidden box meets one of them, so that it is behind someone
+        throughout. Where each meets both ends (two hide it together) one order is given, the
+        one meeting ``before`` most first. Yields (piece of the first at t1, piece of the
+        second at t2, box at t1, box at t2, largest per cent of ``hidden`` both cover)."""
+        if not len(hidden):
+            return
+        ks = [k for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
+              if not skip.intersection(self.chains[k])]
+        if len(ks) < 2:
+            return
+        ends = {k: (self.paths[k][t1 - self.start[k]], self.paths[k][t2 - self.start[k]]) for k in ks}
+        first = [k for k in ks if _meet(before, ends[k][0])]
+        last = {k for k in ks if _meet(after, ends[k][1])}
+        for k1 in first:
+            for k2 in last:
+                if k1 == k2:
+                    continue
+                if k2 in first and k1 in last and \
+                        (box_intersection(before, ends[k1][0]), -k1) < (box_intersection(before, ends[k2][0]), -k2):
+                    continue  # together: the other order is given
+                g1 = self.paths[k1][t1 - self.start[k1] + 1:t2 - self.start[k1]]
+                g2 = self.paths[k2][t1 - self.start[k2] + 1:t2 - self.start[k2]]
+                i1, i2 = box_intersection(hidden, g1), box_intersection(hidden, g2)
+                if not ((i1 > 0) | (i2 > 0)).all():
+                    continue
+                both = box_intersection(hidden, _intersection_box(g1, g2))
+                share = (i1 + i2 - both) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
+                yield (tracklets[self.owner[k1][t1 - self.start[k1]]],
+                       tracklets[self.owner[k2][t2 - self.start[k2]]], ends[k1][0], ends[k2][1],
+                       int(round(100 * float(share.max()))))
+
+
+def _intersection_box(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The boxes (ltwh, n,4) where ``a`` and ``b`` overlap; empty ones have zero width."""
+    lt = np.maximum(a[:, :2], b[:, :2])
+    rb = np.minimum(a[:, :2] + a[:, 2:], b[:, :2] + b[:, 2:])
+    return np.concatenate([lt, np.clip(rb - lt, 0, None)], axis=1)
+
 
 def inner_gaps(t: Tracklet) -> list[tuple[int, int]]:
     """(last detected frame, next detected frame) around each gap the tracker bridged in t."""
@@ -465,6 +524,15 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((d.id, t2, *_ibox(c2)))
                 n_occ += 1
+            if cfg.occluder_pairs and not _seen_on_path(s, tracklets, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
+                                                        t.cls, cfg.gap_detection_iou):
+                for c, d, c1, c2, p in occluders.pairs(tracklets, t.boxes[t1 - t.start],
+                                                       t.boxes[t2 - t.start],
+                                                       t.boxes[t1 - t.start + 1:t2 - t.start],
+                                                       t1, t2, t.cls, {i}):
+                    out.append(f"gap_occluder_pair({t.id},{t1},{c.id},{d.id},{p}).")
+                    boxes.add((c.id, t1, *_ibox(c1)))
+                    boxes.add((d.id, t2, *_ibox(c2)))
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
@@ -481,6 +549,13 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             boxes.add((c.id, t1, *_ibox(c1)))
             boxes.add((d.id, t2, *_ibox(c2)))
             n_occ += 1
+        if cfg.occluder_pairs and not _seen_on_path(s, tracklets, t1, t2, hidden, a.cls,
+                                                    cfg.gap_detection_iou):
+            for c, d, c1, c2, p in occluders.pairs(tracklets, a.boxes[-1], b.boxes[0], hidden,
+                                                   t1, t2, a.cls, {i, j}):
+                out.append(f"occluder_pair({a.id},{b.id},{c.id},{d.id},{p}).")
+                boxes.add((c.id, t1, *_ibox(c1)))
+                boxes.add((d.id, t2, *_ibox(c2)))
     n_pairs = 0
     if cfg.co_visibility:
         k = max(cfg.sample_every, 1)

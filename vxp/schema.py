@@ -194,6 +194,31 @@ class GapOccluder(Predicate):
         name = "gap_occluder"
 
 
+class OccluderPair(Predicate):
+    """Two occluders of a link's gap: Trk3 meets the hidden box at Trk1's end, Trk4 (another
+    object) at Trk2's start; together they cover ``percent`` of it at most (events/occludes_in_turn)."""
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "occluder_pair"
+
+
+class GapOccluderPair(Predicate):
+    """Two occluders of the gap the tracker bridged inside a track, as ``OccluderPair``."""
+    trk = IntegerField
+    t1 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "gap_occluder_pair"
+
+
 class SampleVelocity(Predicate):
     trk = IntegerField
     t = IntegerField
@@ -261,6 +286,7 @@ class Window(Predicate):
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection,
           EndDetection, Box, Velocity, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
+          OccluderPair, GapOccluderPair,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
@@ -293,6 +319,20 @@ class Occludes(Predicate):
 
     class Meta:
         name = "occludes"
+
+
+class OccludedInTurn(Predicate):
+    """The object of trk1/trk2, hidden from t1 to t2, went behind trk3's object and came out
+    from behind trk4's (occludes(trk1,trk2,trk3,t1,t2) holds too)."""
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "occluded_in_turn"
 
 
 class MissingDet(Predicate):
@@ -408,6 +448,6 @@ class MissingPerson(Predicate):
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, MissingDet, Appears, Vanishes, SameObject, Continues,
+           (Enters, Exits, Occludes, OccludedInTurn, MissingDet, Appears, Vanishes, SameObject, Continues,
             IdentitySwitch, SeenInGap, SeenAtEnd, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

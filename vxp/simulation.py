@@ -227,9 +227,13 @@ def _events(cfg, people, seen, vis, occluded_by, fp_rows) -> list[dict]:
             occ = [occluded_by.get((p.id, f)) for f in range(t1 + 1, t2)]
             occ = [o for o in occ if o is not None]
             if occ:
-                o = max(set(occ), key=occ.count)
+                # the atom names the person who hid it longest; a gap where it passed from
+                # behind one person to behind another (or two hid it together) lists them all
+                # (occluders), and an explanation naming any of them is right
+                by = sorted(set(occ), key=lambda o: (-occ.count(o), o))
+                o = by[0]
                 ev.append({"atom": f"occludes({p.id},{p.id},{o},{t1},{t2})", "type": "occludes",
-                           "objects": [p.id, o], "frames": [t1, t2]})
+                           "objects": [p.id, o], "frames": [t1, t2], "occluders": by})
                 a, b_ = box_of[p.id][t1], box_of[p.id][t2]
                 oa, ob = box_of[o].get(t1), box_of[o].get(t2)
                 if oa is not None and ob is not None:

@@ -11,6 +11,7 @@ modules:
   - events/missing_det
   - events/occludes
   - events/occludes_ground
+  - events/occludes_in_turn
   - events/appears
   - events/vanishes
   - beliefs/same_object
@@ -60,6 +61,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   velocity_min_gap: 6
   cost_heading: 20  # added later: tune_abduction.py --sim 101,102,103 --refine --params cost_heading
   ground_margin: 5  # events/occludes_ground: its default, then tune_abduction.py --sim 101,102,103 --refine --params ground_margin
+  cost_in_turn: 3  # events/occludes_in_turn: its default, then tune_abduction.py --sim 101,102,103 --refine --params facts.occluder_pairs,cost_in_turn
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: mixture
   min_conf: 0.8
@@ -95,6 +97,7 @@ facts:
   # are often missed together): tune_abduction.py --sim 101,102,103 --refine
   # --params facts.occluder_gaps
   occluder_gaps: 10
+  occluder_pairs: true  # events/occludes_in_turn
   leftover_links: false  # beliefs/leftovers forbids them
   # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15
   # and the simulated scenes and doubles the solving time (benchmarks/bench_options.py)

@@ -83,6 +83,16 @@ other; the occluder is the tracker's track, whoever abduction says continues its
 Trk3 (of Trk's class) spans the inner gap of Trk that starts at T1, its box meets Trk's at
 both ends of the gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
 *%
+%*! occluder_pair(Trk1,Trk2,Trk3,Trk4,P)
+Two occluders of the gap of link_candidate(Trk1,Trk2), another object each, both spanning it:
+Trk3's box meets Trk1's at the gap's start, Trk4's meets Trk2's at its end, at every frame of
+the gap the hidden object's box (interpolated) meets one of them, no track lies on its path
+there, and at some frame the two cover P per cent of it together (emitted only when the domain
+asks for occluder pairs, for events/occludes_in_turn).
+*%
+%*! gap_occluder_pair(Trk,T1,Trk3,Trk4,P)
+As occluder_pair/5, for the inner gap of Trk that starts at T1 (Trk's predicted boxes).
+*%
 %*! co_visible(Trk1,Trk2)
 Trk1 < Trk2 are visible at once and come close at some sampled frame (emitted only when the
 domain asks for co-visibility, for complex events and part-whole beliefs).
@@ -125,6 +135,8 @@ The video runs from frame T0 to frame T1.
 #defined occluder_cover/4.
 #defined inner_gap/3.
 #defined gap_occluder/4.
+#defined occluder_pair/5.
+#defined gap_occluder_pair/5.
 #defined occluder_at/3.
 #defined tracker_link/2.
 #defined co_visible/2.

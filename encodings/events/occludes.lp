@@ -33,6 +33,14 @@ tie_break(occludes(A,A,C,T1,T2)) :- candidate(occludes(A,A,C,T1,T2)).
 kind(occludes(A,B,C,T1,T2),occludes)    :- candidate(occludes(A,B,C,T1,T2)).
 gap(occludes(A,B,C,T1,T2),occlusion,T1,T2) :- candidate(occludes(A,B,C,T1,T2)).
 occludes(A,B,C,T1,T2) :- happens(occludes(A,B,C,T1,T2)).
+%*! occluder_ends(E,Trk1,T1,Trk3,Trk2,T2,Trk4)
+Occlusion hypothesis E hides the object of Trk1 (ending at T1) behind the occluder's track
+Trk3 and that of Trk2 (starting at T2) behind Trk4: what spatial checks of occlusions
+(events/occludes_ground) compare at the gap's ends, whichever module proposed E. Here Trk4 is
+Trk3's piece at T2 (occluder_at/3); events/occludes_in_turn adds its own.
+*%
+occluder_ends(occludes(A,B,C,T1,T2),A,T1,C,B,T2,D) :- candidate(occludes(A,B,C,T1,T2)),
+    occluder_at(C,T2,D).
 % The occluder is a real object, at both ends of the gap.
 :- occludes(_,_,C,_,_), noise(C).
 :- occludes(_,B,C,_,T2), occluder_at(C,T2,D), noise(D).

@@ -488,3 +488,60 @@ def test_a_short_fragment_without_a_velocity_is_linked_not_dropped():
     fx.assert_optimal(scene((-22, -76)), contains=["noise(2)", "missing_det(1,3,40,51)"])
     fx.assert_optimal(scene(None), contains=["missing_det(1,2,40,44)", "missing_det(2,3,47,51)"],
                       excludes=["noise(2)"])
+
+
+# Occlusion in turn (events/occludes_in_turn): 1 walks right and is lost at 40 beside person
+# 3; it comes out at 50 beside person 4, where 3 no longer reaches; both stand nearer the
+# camera (their boxes end lower) and together cover the gap (occluder_pair/5, from the facts).
+IN_TURN = SCENE + (
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+    + track_facts(2, 50, 100, (350, 200, 390, 300), (600, 200, 640, 300), v_start=(125, 0))
+    + track_facts(3, 1, 100, (290, 190, 345, 310), (290, 190, 345, 310), v_start=(0, 0), v_end=(0, 0))
+    + track_facts(4, 1, 100, (345, 190, 400, 310), (345, 190, 400, 310), v_start=(0, 0), v_end=(0, 0))
+    + "box(3,40,290,190,345,310). box(4,50,345,190,400,310).\n"
+    + "link_candidate(1,2). occluder_pair(1,2,3,4,70).\n")
+
+
+def test_an_object_hidden_by_one_person_then_another_is_occluded_in_turn():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(IN_TURN, contains=["occluded_in_turn(1,2,3,4,40,50)", "occludes(1,2,3,40,50)",
+                                         "same_object(1,2)"], excludes=["missing_det(1,2,40,50)"])
+    # without the module no single occluder meets both ends: the detector missed it
+    fx.without("events/occludes_in_turn").assert_optimal(
+        IN_TURN, contains=["missing_det(1,2,40,50)"], excludes=["occludes(1,2,3,40,50)"])
+    # the two must cover enough of it together
+    fx.assert_optimal(IN_TURN.replace("occluder_pair(1,2,3,4,70)", "occluder_pair(1,2,3,4,30)"),
+                      contains=["missing_det(1,2,40,50)"], excludes=["occluded_in_turn(1,2,3,4,40,50)"])
+    # and both be real people
+    fx.assert_optimal(IN_TURN + ":- not noise(4).\n", excludes=["occluded_in_turn(1,2,3,4,40,50)"])
+
+
+def test_an_occlusion_in_turn_is_checked_on_the_ground_plane_as_any_other():
+    # person 4 stands behind (its box ends 40 px higher than the hidden one's): no occluder
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    behind = IN_TURN.replace("box(4,50,345,190,400,310)", "box(4,50,345,150,400,260)")
+    fx.assert_optimal(behind, contains=["missing_det(1,2,40,50)"],
+                      excludes=["occluded_in_turn(1,2,3,4,40,50)"])
+
+
+def test_one_occluder_that_explains_the_gap_is_preferred_to_two():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    # 3 also meets the hidden box at 50 (seen there, covering enough): it alone hid it
+    one = IN_TURN + ("box(3,50,290,190,355,310). occluder_candidate(1,2,3). occluder_at(3,50,3). "
+                     "occluder_cover(1,2,3,80).\n")
+    fx.assert_optimal(one, contains=["occludes(1,2,3,40,50)"], excludes=["occluded_in_turn(1,2,3,4,40,50)"],
+                      count=1)
+
+
+def test_a_gap_inside_a_track_can_be_occluded_in_turn():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    inner = SCENE + (
+        track_facts(1, 1, 100, (100, 200, 140, 300), (600, 200, 640, 300), v_start=(125, 0), v_end=(125, 0))
+        + "inner_gap(1,40,50). box(1,40,300,200,340,300). box(1,50,350,200,390,300).\n"
+        + track_facts(3, 1, 100, (290, 190, 345, 310), (290, 190, 345, 310))
+        + track_facts(4, 1, 100, (345, 190, 400, 310), (345, 190, 400, 310))
+        + "box(3,40,290,190,345,310). box(4,50,345,190,400,310).\n")
+    fx.assert_optimal(inner + "gap_occluder_pair(1,40,3,4,70).\n",
+                      contains=["occluded_in_turn(1,1,3,4,40,50)", "occludes(1,1,3,40,50)"],
+                      excludes=["missing_det(1,1,40,50)"], count=1)
+    fx.assert_optimal(inner, contains=["missing_det(1,1,40,50)"], count=1)

@@ -274,3 +274,42 @@ def test_a_track_seen_on_fewer_than_min_velocity_frames_has_no_velocity():
         text = make_facts([frag, long_], info, FactConfig(min_velocity_frames=k)).text
         assert bool(re.search(r"velocity\(1,(start|end),", text)) == with_frag
         assert "velocity(2,start,125,0)." in text and "velocity(2,end,125,0)." in text  # 5 px a frame at 25 fps
+
+
+def _pair_scene(a_x, b_x):
+    """The walker of _scene (lost at 10 at x 145..185, back at 15 at x 170..210) and two people
+    standing at a_x and b_x (60 wide, nearer: their boxes end lower)."""
+    walker, _ = _scene(0)
+    a = _track(2, 1, [[a_x, 195, 50, 110]] * 20, [True] * 20)
+    b = _track(3, 1, [[b_x, 195, 50, 110]] * 20, [True] * 20)
+    return [walker, a, b]
+
+
+def test_a_gap_behind_one_person_then_another_names_the_pair_of_occluders():
+    info = SeqInfo("s", 640, 480, 20)
+    # 2 (120..170) meets the walker at 10 only, 3 (185..235) at 15 only; between, the walker's
+    # box always meets one of them
+    tracks = _pair_scene(120, 185)
+    text = make_facts(tracks, info, FactConfig(occluder_pairs=True)).text
+    [p] = re.findall(r"gap_occluder_pair\(1,10,2,3,(\d+)\)\.", text)
+    assert 0 < int(p) <= 100
+    assert "gap_occluder_pair(1,10,3,2," not in text  # 3 does not meet the walker at 10
+    assert "box(2,10," in text and "box(3,15," in text  # what the preconditions compare
+    assert "gap_occluder(" not in text  # neither hides it alone at both ends
+    assert "gap_occluder_pair" not in make_facts(tracks, info, FactConfig()).text  # asked for only
+    # the hidden one seen on its path in the gap (any track): it came out between the two
+    seen = _track(4, 12, [[155, 200, 40, 100], [160, 200, 40, 100]], [True, True])
+    assert "gap_occluder_pair" not in make_facts(tracks + [seen], info, FactConfig(occluder_pairs=True)).text
+    # a stretch of the gap behind nobody: 2 at 100..150 and 3 at 200..250 meet its ends, but
+    # at frame 11 it is at 150..190, clear of both
+    far = _pair_scene(100, 200)
+    assert "gap_occluder_pair" not in make_facts(far, info, FactConfig(occluder_pairs=True)).text
+
+
+def test_two_people_who_hide_a_gap_together_are_named_in_one_order():
+    info = SeqInfo("s", 640, 480, 20)
+    # both meet the walker at both ends; 2 (140..190) overlaps its box at 10 more than 3
+    # (160..210) does, so 2 is the one it went behind
+    text = make_facts(_pair_scene(140, 160), info, FactConfig(occluder_pairs=True)).text
+    assert re.search(r"gap_occluder_pair\(1,10,2,3,\d+\)\.", text)
+    assert "gap_occluder_pair(1,10,3,2," not in text

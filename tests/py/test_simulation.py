@@ -45,6 +45,14 @@ def test_occlusion_events_agree_with_geometry(scene):
                    and boxes[f][o][1] + boxes[f][o][3] > boxes[f][p][1] + boxes[f][p][3]
                    and _coverage(boxes[f][p], boxes[f][o][None]) > 0]
         assert covered, e
+        # everyone it names hid it (was the nearer person covering it most) in some gap frame,
+        # the atom's occluder first
+        assert e["occluders"][0] == o
+        for q in e["occluders"]:
+            assert any(q in boxes.get(f, {}) and p in boxes[f]
+                       and boxes[f][q][1] + boxes[f][q][3] > boxes[f][p][1] + boxes[f][p][3]
+                       and _coverage(boxes[f][p], boxes[f][q][None]) > 0
+                       for f in range(t1 + 1, t2)), (e, q)
 
 
 def test_detections_are_missing_in_detector_gaps(scene):
@@ -257,3 +265,31 @@ def test_truth_tracks_follow_one_object_each_and_abduction_starts_from_them(tmp_
     for t in run.tracklets:
         assert len({of[int(i)] for i in t.det_index[t.observed]}) == 1
     assert {int(i) for t in run.tracklets for i in t.det_index[t.observed]} == set(of)
+
+
+def test_an_occlusion_by_two_people_matches_an_explanation_naming_either(tmp_path):
+    # 1 is hidden from 10 to 20; 2 and 3 stand beside it
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    x = {1: 100, 2: 300, 3: 500}
+    (sim / "gt" / "gt.txt").write_text("".join(f"{f},{p},{x[p]},100,40,100,1,-1,-1,-1\n"
+                                               for f in range(1, 31) for p in x))
+    tracks = [{"id": 7, "boxes": [[f, 100, 100, 40, 100] for f in range(1, 11)]},
+              {"id": 8, "boxes": [[f, 100, 100, 40, 100] for f in range(20, 31)]},
+              {"id": 9, "boxes": [[f, 300, 100, 40, 100] for f in range(1, 31)]},
+              {"id": 12, "boxes": [[f, 500, 100, 40, 100] for f in range(1, 31)]}]
+    by_3 = {"type": "occludes", "trk1": 7, "trk2": 8, "trk3": 12, "t1": 10, "t2": 20}
+
+    def f1(truth: dict, events: list) -> float:
+        (sim / "gt" / "events.json").write_text(json.dumps({"events": [truth]}))
+        (tmp_path / "e.json").write_text(json.dumps({"events": events, "beliefs": [], "tracks": tracks}))
+        return score_events(sim, tmp_path / "e.json")["occludes"]["f1"]
+
+    hidden_by_2 = {"type": "occludes", "objects": [1, 2], "frames": [10, 20]}
+    assert f1(hidden_by_2, [by_3]) == 0.0
+    # the truth says it went from behind 2 to behind 3: naming 3 is right
+    assert f1({**hidden_by_2, "occluders": [2, 3]}, [by_3]) == 1.0
+    # the explanation says it was hidden by 3, then by 2 (occluded_in_turn): right too
+    in_turn = {"type": "occluded_in_turn", "trk1": 7, "trk2": 8, "trk3": 12, "trk4": 9, "t1": 10, "t2": 20}
+    assert f1(hidden_by_2, [by_3, in_turn]) == 1.0
+    assert f1(hidden_by_2, [by_3, {**in_turn, "trk4": 12}]) == 0.0
