@@ -80,6 +80,7 @@ SPACE = {  # constant: (low, high, step)
     "cost_heading": (0, 40, 5),
     "ground_margin": (0, 20, 5),  # added later (events/occludes_ground), tune with --params
     "cost_in_turn": (0, 10, 1),  # added later (events/occludes_in_turn), tune with --params
+    "velocity_slack": (0, 400, 50),  # added later (costs/motion), tune with --params
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 60, 100],

@@ -88,6 +88,9 @@ class TrackSummary:
     v_end: np.ndarray
     cls: np.ndarray
     unsure: np.ndarray  # made of leftover detections
+    #: (n,) px/frame: the standard errors of v_start, v_end (both axes summed), nan if unknown
+    e_start: np.ndarray | None = None
+    e_end: np.ndarray | None = None
 
 
 
@@ -98,6 +101,19 @@ def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
     if denom == 0:
         return np.array([np.nan, np.nan])
     return (f[:, None] * (centres - centres.mean(axis=0))).sum(axis=0) / denom
+
+
+def _velocity_error(frames: np.ndarray, centres: np.ndarray, v: np.ndarray) -> float:
+    """Standard error (px/frame, x and y summed) of the least-squares velocity ``v`` of
+    ``centres`` over ``frames``, from the fit's residuals; nan with fewer than 3 points."""
+    n = len(frames)
+    f = frames - frames.mean()
+    denom = float((f * f).sum())
+    if n < 3 or denom == 0 or not np.isfinite(v).all():
+        return float("nan")
+    res = centres - centres.mean(axis=0) - f[:, None] * v[None, :]
+    sd = np.sqrt((res * res).sum(axis=0) / (n - 2))
+    return float((sd / np.sqrt(denom)).sum())
 
 
 def fact_confidence(dets, cfg: FactConfig) -> np.ndarray:
@@ -113,6 +129,8 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
     eb = np.array([t.boxes[-1] for t in tracklets]).reshape(n, 4)
     vs = np.full((n, 2), np.nan)
     ve = np.full((n, 2), np.nan)
+    es = np.full(n, np.nan)
+    ee = np.full(n, np.nan)
     k = cfg.velocity_frames
     for i, t in enumerate(tracklets):
         obs = np.flatnonzero(t.observed)
@@ -122,10 +140,12 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
         first, last = obs[:k], obs[-k:]
         vs[i] = _fit_velocity(t.frames[first].astype(float), c[first])
         ve[i] = _fit_velocity(t.frames[last].astype(float), c[last])
+        es[i] = _velocity_error(t.frames[first].astype(float), c[first], vs[i])
+        ee[i] = _velocity_error(t.frames[last].astype(float), c[last], ve[i])
     ids = np.array([t.id for t in tracklets], np.int64)
     cls = np.array([t.cls for t in tracklets], np.int64)
     return TrackSummary(ids, start, end, sb, eb, vs, ve, cls,
-                        np.array([t.unsure for t in tracklets], bool))
+                        np.array([t.unsure for t in tracklets], bool), es, ee)
 
 
 def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, float]]:
@@ -469,9 +489,11 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"scale_error({tid},{scale_error(t, plane[t.cls])}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
-        for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
+        for side, v, e in (("start", s.v_start[i], s.e_start[i]), ("end", s.v_end[i], s.e_end[i])):
             if np.isfinite(v).all():
                 out.append(f"velocity({tid},{side},{int(round(fps * v[0]))},{int(round(fps * v[1]))}).")
+                if np.isfinite(e):
+                    out.append(f"velocity_error({tid},{side},{int(round(fps * e))}).")
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
     links = link_candidates(s, cfg)

@@ -82,6 +82,15 @@ class Velocity(Predicate):
         name = "velocity"
 
 
+class VelocityError(Predicate):
+    trk = IntegerField
+    side = ConstantField
+    e = IntegerField
+
+    class Meta:
+        name = "velocity_error"
+
+
 class Height(Predicate):
     trk = IntegerField
     side = ConstantField
@@ -284,7 +293,7 @@ class Window(Predicate):
 
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection,
-          EndDetection, Box, Velocity, Height,
+          EndDetection, Box, Velocity, VelocityError, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)

@@ -45,6 +45,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   gap_detector: 3
   gap_occlusion: 1
   cost_velocity: 45
+  velocity_slack: 0  # costs/motion: its default (off), then tune_abduction.py --sim 101,102,103 --refine --params velocity_slack,cost_velocity
   cost_size: 30
   cost_position: 20
   cost_untracked: 5

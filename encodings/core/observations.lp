@@ -50,6 +50,10 @@ frames that events look at (track starts and ends, and candidate occluders there
 Velocity of Trk's box centre at its start or end (Side), in pixels per second, fitted over
 its first or last observed frames (absent for tracklets too short for a fit).
 *%
+%*! velocity_error(Trk,Side,E)
+The standard error of velocity(Trk,Side,_,_), pixels per second (both axes summed), from the
+fit's residuals: how far jitter alone may have moved the estimate.
+*%
 %*! height(Trk,Side,H)
 Box height of Trk at its start or end (Side) in pixels.
 *%
@@ -135,6 +139,7 @@ The video runs from frame T0 to frame T1.
 #defined occluder_cover/4.
 #defined inner_gap/3.
 #defined gap_occluder/4.
+#defined velocity_error/3.
 #defined occluder_pair/5.
 #defined gap_occluder_pair/5.
 #defined occluder_at/3.

@@ -38,7 +38,23 @@ dv(E,end,  |VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,A,_), velocity(A,e
 dv(E,start,|VX-GX|+|VY-GY|) :- gap_velocity(E,GX,GY), links(E,_,B), velocity(B,start,VX,VY).
 dv(E,across,2*(|AX-BX|+|AY-BY|)) :- short_link(E), links(E,A,B),
     velocity(A,end,AX,AY), velocity(B,start,BX,BY).
-cost(E,velocity(S),W) :- dv(E,S,D), link_height(E,H), H > 0, W = cost_velocity*D/H, W > 0.
+%*! velocity_slack_of(E,Side,X)
+The part X (px/s) of the velocity change dv(E,Side,_) that the velocity fits' own errors
+explain, which costs nothing: velocity_slack per cent of the standard error of the linked
+track's fitted velocity at Side (velocity_error/3); for a short link, of both tracks' (counted
+twice, as its change is). A velocity fitted to a few jittered boxes is uncertain, and a link
+should not pay for that (min_velocity_frames drops such velocities altogether; this grades it).
+*%
+#const velocity_slack = 0.  % per cent of the fits' standard errors
+velocity_slack_of(E,end,velocity_slack*X/100) :- dv(E,end,_), links(E,A,_), velocity_error(A,end,X).
+velocity_slack_of(E,start,velocity_slack*X/100) :- dv(E,start,_), links(E,_,B), velocity_error(B,start,X).
+velocity_slack_of(E,across,2*velocity_slack*(X+Y)/100) :- dv(E,across,_), links(E,A,B),
+    velocity_error(A,end,X), velocity_error(B,start,Y).
+cost(E,velocity(S),W) :- dv(E,S,D), velocity_slack_of(E,S,X), link_height(E,H), H > 0,
+    W = cost_velocity*(D-X)/H, W > 0.
+cost(E,velocity(S),W) :- dv(E,S,D), not velocity_slack_of(E,S,_), link_height(E,H), H > 0,
+    W = cost_velocity*D/H, W > 0.
+
 
 cost(E,size,W) :- links(E,A,B), height(A,end,HA), height(B,start,HB),
     W = cost_size*2*|HA-HB|/(HA+HB), W > 0.
