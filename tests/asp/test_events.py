@@ -516,6 +516,23 @@ def test_an_object_hidden_by_one_person_then_another_is_occluded_in_turn():
     fx.assert_optimal(IN_TURN + ":- not noise(4).\n", excludes=["occluded_in_turn(1,2,3,4,40,50)"])
 
 
+def test_an_occlusion_in_turn_reads_as_one_in_the_narrative():
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    [m] = fx.optimal(IN_TURN)
+    e = Explanation.from_model([clingo.parse_term(a) for a in m], [], objects=[], optimal_models=1,
+                               proven_optimal=True, models_capped=False, cost=[0], timing={},
+                               tracks=[{"id": k, "end": 100} for k in (1, 2, 3, 4)])
+    assert {"type": "occluded_in_turn", "trk1": 1, "trk2": 2, "trk3": 3, "trk4": 4, "t1": 40,
+            "t2": 50} in e.events
+    told = e.narrative()
+    assert any("is occluded by" in s and "from frame 40 to 50" in s for s in told), told
+    assert any("comes out from behind" in s and "track 4" in s and "went behind" in s for s in told), told
+
+
 def test_an_occlusion_in_turn_is_checked_on_the_ground_plane_as_any_other():
     # person 4 stands behind (its box ends 40 px higher than the hidden one's): no occluder
     fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
@@ -545,3 +562,19 @@ def test_a_gap_inside_a_track_can_be_occluded_in_turn():
                       contains=["occluded_in_turn(1,1,3,4,40,50)", "occludes(1,1,3,40,50)"],
                       excludes=["missing_det(1,1,40,50)"], count=1)
     fx.assert_optimal(inner, contains=["missing_det(1,1,40,50)"], count=1)
+
+
+def test_a_velocity_change_within_the_fits_own_error_costs_less():
+    # track 2's start velocity is fitted with a standard error of 100 px/s: with velocity_slack
+    # at 100 %, that much of its change costs nothing, and no more
+    facts = (FRAGMENTS.replace("velocity(2,start,125,0)", "velocity(2,start,400,0)")
+             + "velocity_error(2,start,100).\n:- not same_object(1,2).\n#show cost/3.\n")
+
+    def start_cost(slack: int) -> int:
+        [m] = Fixture.domain("pedestrians", tuned=False, velocity_slack=slack).optimal(facts)
+        return sum(int(a.rsplit(",", 1)[1][:-1]) for a in m if a.startswith("cost(") and "velocity(start)" in a)
+
+    full, less, none = start_cost(0), start_cost(100), start_cost(1000)
+    assert full > less > 0 and none == 0
+    # the change is 400 - 125 (gap velocity) = 275 px/s over a 100 px box: cost_velocity per height
+    assert full - less == 10 * 100 // 100
