@@ -387,9 +387,10 @@ class _Occluders:
               hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
         """Pairs of occluders of an object unseen strictly between t1 and t2 (``hidden``: its
         box at each of those frames), as ``find`` but two: the first meets ``before`` at t1,
-        the second (another object) ``after`` at t2, both are tracked from t1 to t2, and at
-        every frame between the hidden box meets one of them, so that it is behind someone
-        throughout. Where each meets both ends (two hide it together) one order is given, the
+        the second (another object) ``after`` at t2, both are tracked from t1 to t2, at
+        every frame between the hidden box meets one of them (it is behind someone
+        throughout), and each covers more of it than the other at some frame (it passes from
+        one to the other: a bystander who only touches it adds nothing). Where each meets both ends (two hide it together) one order is given, the
         one meeting ``before`` most first. Yields (piece of the first at t1, piece of the
         second at t2, box at t1, box at t2, largest per cent of ``hidden`` both cover)."""
         if not len(hidden):
@@ -411,8 +412,8 @@ class _Occluders:
                 g1 = self.paths[k1][t1 - self.start[k1] + 1:t2 - self.start[k1]]
                 g2 = self.paths[k2][t1 - self.start[k2] + 1:t2 - self.start[k2]]
                 i1, i2 = box_intersection(hidden, g1), box_intersection(hidden, g2)
-                if not ((i1 > 0) | (i2 > 0)).all():
-                    continue
+                if not ((i1 > 0) | (i2 > 0)).all() or not ((i1 > i2).any() and (i2 > i1).any()):
+                    continue  # a stretch behind nobody; or one of them hides less throughout
                 both = box_intersection(hidden, _intersection_box(g1, g2))
                 share = (i1 + i2 - both) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
                 yield (tracklets[self.owner[k1][t1 - self.start[k1]]],

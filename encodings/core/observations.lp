@@ -90,8 +90,9 @@ both ends of the gap, and at some frame of the gap it covers P per cent of Trk's
 %*! occluder_pair(Trk1,Trk2,Trk3,Trk4,P)
 Two occluders of the gap of link_candidate(Trk1,Trk2), another object each, both spanning it:
 Trk3's box meets Trk1's at the gap's start, Trk4's meets Trk2's at its end, at every frame of
-the gap the hidden object's box (interpolated) meets one of them, no track lies on its path
-there, and at some frame the two cover P per cent of it together (emitted only when the domain
+the gap the hidden object's box (interpolated) meets one of them, each hides more of it than
+the other at some frame (it passes from one to the other), no track lies on its path there,
+and at some frame the two cover P per cent of it together (emitted only when the domain
 asks for occluder pairs, for events/occludes_in_turn).
 *%
 %*! gap_occluder_pair(Trk,T1,Trk3,Trk4,P)

@@ -300,6 +300,9 @@ def test_a_gap_behind_one_person_then_another_names_the_pair_of_occluders():
     # the hidden one seen on its path in the gap (any track): it came out between the two
     seen = _track(4, 12, [[155, 200, 40, 100], [160, 200, 40, 100]], [True, True])
     assert "gap_occluder_pair" not in make_facts(tracks + [seen], info, FactConfig(occluder_pairs=True)).text
+    # 3 at 200..250 meets the walker at 15, but 2 hides more of it at every frame between
+    # (they tie at 14): 3 only stands by, and 2 alone is no occluder at 15
+    assert "gap_occluder_pair" not in make_facts(_pair_scene(120, 200), info, FactConfig(occluder_pairs=True)).text
     # a stretch of the gap behind nobody: 2 at 100..150 and 3 at 200..250 meet its ends, but
     # at frame 11 it is at 150..190, clear of both
     far = _pair_scene(100, 200)
