@@ -90,6 +90,11 @@ def main() -> None:
         # the encodings make of these detections)
         rows.append(one(tmp, sim, None, f" (seed {seed}, association from the truth)",
                         truth_association=True))
+        # occlusions by two people in turn, with the tracker's association and with the truth's
+        for truth in (False, True):
+            rows.append(one(tmp, sim, None, f" (seed {seed}, {'association from the truth, ' if truth else ''}"
+                            "without events/occludes_in_turn)", without=("events/occludes_in_turn",),
+                            facts={"occluder_pairs": False}, truth_association=truth))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"
@@ -103,7 +108,7 @@ def main() -> None:
         lines.append(f"| {r['domain']} | {r['objects']} | {r['miss_rate']} | {r['fp_rate']} | {m} | {i} | "
                      + " | ".join(f1) + " |")
     # what became of the missed and false occlusions, on the rows of the default seeds
-    err = [r for r in rows if "as the domain" in r["domain"] or "from the truth" in r["domain"]]
+    err = [r for r in rows if r["domain"].endswith(("as the domain)", "association from the truth)"))]
     elines = ["| scene | " + " | ".join(f"missed: {k}" for k in MISSED) + " | "
               + " | ".join(f"false: {k}" for k in FALSE) + " |", "|" + "---|" * (1 + len(MISSED) + len(FALSE))]
     for r in err:

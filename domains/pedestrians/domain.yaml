@@ -62,7 +62,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   velocity_min_gap: 6
   cost_heading: 20  # added later: tune_abduction.py --sim 101,102,103 --refine --params cost_heading
   ground_margin: 5  # events/occludes_ground: its default, then tune_abduction.py --sim 101,102,103 --refine --params ground_margin
-  cost_in_turn: 3  # events/occludes_in_turn: its default, then tune_abduction.py --sim 101,102,103 --refine --params facts.occluder_pairs,cost_in_turn
+  cost_in_turn: 1  # events/occludes_in_turn: tune_abduction.py --sim 101,102,103 --refine --params facts.occluder_pairs,cost_in_turn
 tracker:  # chosen by benchmarks/tune_tracker.py (grid search, leave-one-sequence-out CV)
   confidence: mixture
   min_conf: 0.8

@@ -7,7 +7,7 @@
 % occlusion_cover, occludes/5, occluder_ends/7) and the facts' occluder pairs
 % (facts.occluder_pairs: occluder_pair/5, gap_occluder_pair/5).
 
-#const cost_in_turn = 3.  % over an occlusion by one occluder: where one explains a gap, it does
+#const cost_in_turn = 1.  % over an occlusion by one occluder: where one explains a gap, it does
 
 %*! occluded_in_turn(Trk1,Trk2,Trk3,Trk4,T1,T2)
 The object of tracks Trk1 and Trk2 is hidden between frames T1 and T2 by the objects of Trk3
