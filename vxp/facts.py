@@ -222,30 +222,27 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
 
 
-def _seen_on_path(s: "TrackSummary", tracklets: list[Tracklet], t1: int, t2: int,
+def _lies_on(u: Tracklet, hidden: np.ndarray, t1: int, min_iou: float) -> bool:
+    """Whether tracklet ``u`` (strictly inside a gap starting at t1) overlaps the hidden
+    object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
+    iou = box_iou(u.boxes[u.observed], hidden[u.frames[u.observed] - t1 - 1])
+    return bool(len(iou)) and float(iou.mean()) >= min_iou
+
+
+def _seen_on_path(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
                   hidden: np.ndarray, cls: int, min_iou: float) -> bool:
     """Whether any tracklet, confident or leftover, lies strictly inside the gap (t1, t2) on
-    the hidden object's path (as ``_sightings``): the object may have been seen there."""
-    for k in np.flatnonzero((s.start > t1) & (s.end < t2) & (s.cls == cls)):
-        u = tracklets[k]
-        iou = box_iou(u.boxes[u.observed], hidden[u.frames[u.observed] - t1 - 1])
-        if len(iou) and float(iou.mean()) >= min_iou:
-            return True
-    return False
+    the hidden object's path: the object may have been seen there."""
+    inside = np.flatnonzero((s.start > t1) & (s.end < t2) & (s.cls == cls))
+    return any(_lies_on(tracklets[k], hidden, t1, min_iou) for k in inside)
 
 
 def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
                hidden: np.ndarray, cls: int, min_iou: float) -> list[Tracklet]:
-    """Leftover tracklets lying strictly inside the gap (t1, t2) whose observed boxes overlap
-    the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
-    out = []
-    for k in np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls)):
-        u = tracklets[k]
-        obs = u.observed
-        iou = box_iou(u.boxes[obs], hidden[u.frames[obs] - t1 - 1])
-        if len(iou) and float(iou.mean()) >= min_iou:
-            out.append(u)
-    return out
+    """Leftover tracklets lying strictly inside the gap (t1, t2) on the hidden object's path
+    (``_lies_on``)."""
+    inside = np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls))
+    return [tracklets[k] for k in inside if _lies_on(tracklets[k], hidden, t1, min_iou)]
 
 
 def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
@@ -390,9 +387,10 @@ class _Occluders:
         the second (another object) ``after`` at t2, both are tracked from t1 to t2, at
         every frame between the hidden box meets one of them (it is behind someone
         throughout), and each covers more of it than the other at some frame (it passes from
-        one to the other: a bystander who only touches it adds nothing). Where each meets both ends (two hide it together) one order is given, the
-        one meeting ``before`` most first. Yields (piece of the first at t1, piece of the
-        second at t2, box at t1, box at t2, largest per cent of ``hidden`` both cover)."""
+        one to the other: a bystander who only touches it adds nothing). Where each meets
+        both ends (two hide it together) one order is given, the one meeting ``before`` most
+        first. Yields (piece of the first at t1, piece of the second at t2, box at t1, box at
+        t2, largest per cent of ``hidden`` both cover)."""
         if not len(hidden):
             return
         ks = [k for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
@@ -547,7 +545,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((d.id, t2, *_ibox(c2)))
                 n_occ += 1
-            if cfg.occluder_pairs and not _seen_on_path(s, tracklets, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
+            if cfg.occluder_pairs and not _seen_on_path(tracklets, s, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
                                                         t.cls, cfg.gap_detection_iou):
                 for c, d, c1, c2, p in occluders.pairs(tracklets, t.boxes[t1 - t.start],
                                                        t.boxes[t2 - t.start],
@@ -572,7 +570,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             boxes.add((c.id, t1, *_ibox(c1)))
             boxes.add((d.id, t2, *_ibox(c2)))
             n_occ += 1
-        if cfg.occluder_pairs and not _seen_on_path(s, tracklets, t1, t2, hidden, a.cls,
+        if cfg.occluder_pairs and not _seen_on_path(tracklets, s, t1, t2, hidden, a.cls,
                                                     cfg.gap_detection_iou):
             for c, d, c1, c2, p in occluders.pairs(tracklets, a.boxes[-1], b.boxes[0], hidden,
                                                    t1, t2, a.cls, {i, j}):

@@ -62,6 +62,9 @@ def labels(expl: dict | None, fps: float) -> dict[int, list[tuple[int, str]]]:
         elif k == "occludes":
             put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]),
                 f"occluded by {obj_of.get(r['trk3'], r['trk3'])}")
+        elif k == "occluded_in_turn":  # beside its occludes label: who hides it at the end
+            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]),
+                f"then by {obj_of.get(r['trk4'], r['trk4'])}")
         elif k == "missing_det":
             put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]), "missed by detector")
         elif k == "passing_behind":

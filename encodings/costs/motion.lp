@@ -55,7 +55,6 @@ cost(E,velocity(S),W) :- dv(E,S,D), velocity_slack_of(E,S,X), link_height(E,H), 
 cost(E,velocity(S),W) :- dv(E,S,D), not velocity_slack_of(E,S,_), link_height(E,H), H > 0,
     W = cost_velocity*D/H, W > 0.
 
-
 cost(E,size,W) :- links(E,A,B), height(A,end,HA), height(B,start,HB),
     W = cost_size*2*|HA-HB|/(HA+HB), W > 0.
 

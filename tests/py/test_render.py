@@ -140,3 +140,13 @@ def test_text_detector_reads_yolo_style_files(tmp_path):
     with pytest.raises(VxpError) as e:
         detect_video(video, [TextDetector(labels, stem="v_")], out)
     assert e.value.line == 1 and "v_000003.txt" in str(e.value)
+
+
+def test_an_occlusion_in_turn_is_labelled_with_both_occluders():
+    from vxp.render import labels
+
+    expl = {"objects": [{"id": 1, "tracks": [7, 8]}, {"id": 2, "tracks": [9]}, {"id": 3, "tracks": [12]}],
+            "events": [{"type": "occludes", "trk1": 7, "trk2": 8, "trk3": 9, "t1": 10, "t2": 20},
+                       {"type": "occluded_in_turn", "trk1": 7, "trk2": 8, "trk3": 9, "trk4": 12,
+                        "t1": 10, "t2": 20}]}
+    assert labels(expl, 25)[15] == [(1, "occluded by 2"), (1, "then by 3")]
