@@ -308,12 +308,20 @@ def _same_objects(p: dict, t: dict) -> bool:
     return p["objects"] == t["objects"]
 
 
+def _unnamed(p: dict) -> bool:
+    """Whether a prediction names someone who is no person (a track mapped to nobody); an
+    occlusion by two needs the hidden one and one of its occluders."""
+    if "occluders" in p:
+        return p["objects"][0] is None or all(o is None for o in p["occluders"])
+    return None in p["objects"]
+
+
 def _pairs(pred: list[dict], true: list[dict], tol: int) -> list[tuple[int, int]]:
     """Greedy one-to-one matching by objects and frames: (prediction, true event) indices."""
     used = [False] * len(true)
     out = []
     for j, p in enumerate(pred):
-        if None in p["objects"]:
+        if _unnamed(p):
             continue
         best, gap = None, None
         for i, t in enumerate(true):

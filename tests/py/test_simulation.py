@@ -293,3 +293,8 @@ def test_an_occlusion_by_two_people_matches_an_explanation_naming_either(tmp_pat
     in_turn = {"type": "occluded_in_turn", "trk1": 7, "trk2": 8, "trk3": 12, "trk4": 9, "t1": 10, "t2": 20}
     assert f1(hidden_by_2, [by_3, in_turn]) == 1.0
     assert f1(hidden_by_2, [by_3, {**in_turn, "trk4": 12}]) == 0.0
+    # the first occluder's track shows nobody (13 stands where no one is); the second is 2
+    tracks.append({"id": 13, "boxes": [[f, 900, 400, 40, 100] for f in range(1, 31)]})
+    nobody = {**by_3, "trk3": 13}
+    assert f1(hidden_by_2, [nobody]) == 0.0
+    assert f1(hidden_by_2, [nobody, {**in_turn, "trk3": 13}]) == 1.0
