@@ -208,8 +208,10 @@ def main() -> None:
         return SIM_WEIGHT * 100 * sum(sum(v.values()) / len(v) for v in f1.values()) / len(f1)
 
     t0 = time.time()
-    # a constant the domain does not set has its encoding's default, the low end here
-    start = ordered({k: base.constants.get(k, lo) for k, (lo, _, _) in SPACE.items()})
+    # the constants the domain solves with: its own over its encodings' #const defaults
+    # (a constant in no loaded module starts at the low end of its range)
+    const = base.effective_constants()
+    start = ordered({k: const.get(k, lo) for k, (lo, _, _) in SPACE.items()})
     # the structure the domain runs with: its settings over the defaults (the abduction
     # tracker's over the tracker's), not only what its YAML spells out
     effective = {"facts": FactConfig.from_dict(base.facts),

@@ -70,6 +70,23 @@ class Domain:
     window: dict = field(default_factory=dict)
     example: Path | None = None
 
+    def effective_constants(self) -> dict[str, int | str]:
+        """Every ``#const`` of the domain's modules as it solves: the encodings' defaults
+        (read with clingo's own parser), overridden by the domain's ``constants``."""
+        import clingo.ast
+
+        found: dict[str, int | str] = {}
+
+        def take(stm) -> None:
+            if stm.ast_type == clingo.ast.ASTType.Definition:
+                v = stm.value
+                sym = v.symbol if v.ast_type == clingo.ast.ASTType.SymbolicTerm else None
+                found.setdefault(stm.name, sym.number if sym is not None and
+                                 sym.type == clingo.SymbolType.Number else str(v))
+
+        clingo.ast.parse_files([str(m) for m in self.modules], take)
+        return {**found, **self.constants}
+
     @property
     def class_ids(self) -> dict[int, str]:
         from vxp.observations import CLASS_IDS

@@ -32,6 +32,19 @@ def test_builtin_domains_load():
         assert all(m.is_file() for m in d.modules)
 
 
+def test_effective_constants_are_the_encodings_defaults_under_the_domains(tmp_path):
+    d = get_domain("pedestrians")
+    c = d.effective_constants()
+    assert c["occlusion_cover"] == 50 == d.constants["occlusion_cover"]  # the YAML's
+    assert "noise_base" not in d.constants and c["noise_base"] == 0  # costs/noise.lp's default
+    mine = copy_domain(tmp_path)
+    (mine / "stops.lp").write_text("#const cost_stops = 7.\n#const stop_kind = slow.\n")
+    y = (mine / "domain.yaml").read_text().replace("modules:\n", "modules:\n  - stops.lp\n", 1)
+    (mine / "domain.yaml").write_text(y)
+    c = load_domain(mine).effective_constants()
+    assert c["cost_stops"] == 7 and c["stop_kind"] == "slow"
+
+
 def test_domain_path_and_environment_variable(tmp_path, monkeypatch):
     copy_domain(tmp_path)
     assert discover([str(tmp_path / "doms")])["mine"][1] == "--domain-path"
