@@ -437,9 +437,10 @@ def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TO
 
 def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
     """What became of the true occlusions the explanation misses, and what the false ones are,
-    matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n}}``
-    with the reasons of ``MISSED`` and ``FALSE``, each event counted under the first that
-    applies. Over the explanation's own events and beliefs, with its tracks named by the people
+    matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n},
+    "cases": [...]}`` with the reasons of ``MISSED`` and ``FALSE``, each event counted under
+    the first that applies; ``cases`` lists each (side, reason, the person by ground-truth id,
+    the occluders, frames, and for a false one the explanation's tracks). Over the explanation's own events and beliefs, with its tracks named by the people
     they show (``_owners``): "joins two people" is an identity error of the explanation (the
     tracks before and after the gap show different people), "noise" a track of the hidden
     person near the gap called noise, "a track ends or starts" an entry, exit, appearance or
@@ -522,6 +523,7 @@ def _occlusion_errors(j: _Judged, tol: int) -> dict:
         return abs(x - a) <= tol and abs(y - b) <= tol
 
     missed = dict.fromkeys(MISSED, 0)
+    cases: list[dict] = []
     for i, t in enumerate(t_occ):
         if i in hit_t:
             continue
@@ -546,6 +548,8 @@ def _occlusion_errors(j: _Judged, tol: int) -> dict:
         else:
             why = "other"
         missed[why] += 1
+        cases.append({"side": "missed", "reason": why, "person": h,
+                      "occluders": t.get("occluders", [o]), "frames": [a, b]})
     false = dict.fromkeys(FALSE, 0)
     for k, r in enumerate(occ):
         if k in hit_p:
@@ -569,4 +573,7 @@ def _occlusion_errors(j: _Judged, tol: int) -> dict:
         else:
             why = "no gap in the truth"
         false[why] += 1
-    return {"missed": missed, "false": false}
+        cases.append({"side": "false", "reason": why, "person": h1 if h1 == h2 else [h1, h2],
+                      "occluders": pred[k].get("occluders", [o]), "frames": [r["t1"], r["t2"]],
+                      "tracks": [r["trk1"], r["trk2"], r["trk3"]]})
+    return {"missed": missed, "false": false, "cases": cases}

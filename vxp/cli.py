@@ -283,6 +283,12 @@ def cmd_bench_events(args) -> int:
               f"{v.get('predicted', ''):>5} {v.get('true', ''):>5}{extra}")
     for side in ("missed", "false") if errors else ():
         print(f"occludes {side}: " + (", ".join(f"{k} {n}" for k, n in errors[side].items() if n) or "none"))
+    for c in errors["cases"] if errors else ():
+        who = c["person"] if not isinstance(c["person"], list) else "->".join(map(str, c["person"]))
+        by = " or ".join(str(o) for o in c["occluders"])
+        trk = f" (tracks {c['tracks'][0]}, {c['tracks'][1]} by {c['tracks'][2]})" if "tracks" in c else ""
+        print(f"  {c['side']:6s} person {who} hidden by {by}, frames {c['frames'][0]}-{c['frames'][1]}"
+              f"{trk}: {c['reason']}")
     return 0
 
 
@@ -454,7 +460,8 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--tolerance", type=int, default=5, help="frames (default 5)")
     be.add_argument("--json", action="store_true")
     be.add_argument("--errors", action="store_true",
-                    help="also say what became of the missed and false occlusions "
+                    help="also say what became of the missed and false occlusions, "
+                         "counted by reason and listed one by one "
                          "(with --json: key occludes_errors)")
     be.set_defaults(func=cmd_bench_events)
     b.set_defaults(func=lambda a: (b.print_help(), 0)[1])

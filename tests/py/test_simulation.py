@@ -174,6 +174,12 @@ def test_occlusion_errors_say_what_became_of_each_missed_and_false_occlusion(tmp
     assert {k: n for k, n in res["missed"].items() if n} == {"another occluder": 1, "a detector miss": 1}
     assert {k: n for k, n in res["false"].items() if n} == {"another occluder in the truth": 1,
                                                             "joins two people": 1}
+    # and one by one, by ground-truth ids (a false one with the explanation's tracks)
+    assert {"side": "missed", "reason": "another occluder", "person": 1, "occluders": [2],
+            "frames": [10, 20]} in res["cases"]
+    assert {"side": "false", "reason": "joins two people", "person": [1, 3], "occluders": [2],
+            "frames": [30, 31], "tracks": [8, 10, 9]} in res["cases"]
+    assert len(res["cases"]) == 4
     occ = score_events(sim, tmp_path / "e.json")["occludes"]
     assert sum(res["missed"].values()) == occ["true"] - round(occ["recall"] * occ["true"]) == 2
     assert sum(res["false"].values()) == occ["predicted"] - round(occ["precision"] * occ["predicted"]) == 2
