@@ -303,8 +303,8 @@ def _same_objects(p: dict, t: dict) -> bool:
     of the people who hid the object during the gap (``occluders``: it passed from behind one
     to behind another, or several hid it together), else the one the atom names."""
     if t["type"] == "occludes":
-        named = p.get("occluders", p["objects"][1:])
-        return p["objects"][0] == t["objects"][0] and bool(set(named) & set(t.get("occluders", t["objects"][1:])))
+        named = set(p.get("occluders", p["objects"][1:]))
+        return p["objects"][0] == t["objects"][0] and bool(named & set(t.get("occluders", t["objects"][1:])))
     return p["objects"] == t["objects"]
 
 
@@ -440,8 +440,9 @@ def occlusion_errors(sim_dir: str | Path, expl_path: str | Path, tol: int = EVEN
     matched as ``score_events`` matches them: ``{"missed": {reason: n}, "false": {reason: n},
     "cases": [...]}`` with the reasons of ``MISSED`` and ``FALSE``, each event counted under
     the first that applies; ``cases`` lists each (side, reason, the person by ground-truth id,
-    the occluders, frames, and for a false one the explanation's tracks). Over the explanation's own events and beliefs, with its tracks named by the people
-    they show (``_owners``): "joins two people" is an identity error of the explanation (the
+    the occluders, frames, and for a false one the explanation's tracks). Over the
+    explanation's own events and beliefs, with its tracks named by the people they show
+    (``_owners``): "joins two people" is an identity error of the explanation (the
     tracks before and after the gap show different people), "noise" a track of the hidden
     person near the gap called noise, "a track ends or starts" an entry, exit, appearance or
     vanishing of it near the gap instead."""

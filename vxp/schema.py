@@ -205,7 +205,8 @@ class GapOccluder(Predicate):
 
 class OccluderPair(Predicate):
     """Two occluders of a link's gap: Trk3 meets the hidden box at Trk1's end, Trk4 (another
-    object) at Trk2's start; together they cover ``percent`` of it at most (events/occludes_in_turn)."""
+    object) at Trk2's start; together they cover ``percent`` of it at most
+    (events/occludes_in_turn)."""
     trk1 = IntegerField
     trk2 = IntegerField
     trk3 = IntegerField

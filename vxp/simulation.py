@@ -15,7 +15,9 @@ true detections). Everything is drawn from one seeded generator: a seed gives on
 Output, a MOTChallenge folder: ``seqinfo.ini``, ``det/det.txt`` (class in column 8),
 ``gt/gt.txt`` (MOT15 form), ``gt/false_positives.txt`` (the false detections, ids from
 100001, so that a scorer can tell them apart) and ``gt/events.json``: the true events and
-beliefs as atoms in the explanation's syntax, over ground-truth object ids.
+beliefs as atoms in the explanation's syntax, over ground-truth object ids (an occlusion's
+atom names the person who hid the object longest in the gap, its ``occluders`` everyone who
+hid it there).
 """
 
 from __future__ import annotations
