@@ -183,8 +183,23 @@ def _const(text: str) -> tuple[str, int]:
 
 
 def cmd_domains(args) -> int:
-    from vxp.domains import discover, load_domain
+    from vxp.domains import discover, get_domain, load_domain
 
+    if args.show:
+        d = get_domain(args.show, args.domain_path)
+        consts = d.effective_constants()  # reads the modules: fails before anything is printed
+        print(f"{d.name} ({d.origin}, {d.folder}): {d.description}")
+        print("modules:")
+        for m in d.modules:
+            print(f"  {m}")
+        # every constant the modules declare, as the domain solves with it
+        print("constants (* set by the domain, else the encoding's #const default):")
+        for k, v in sorted(consts.items()):
+            print(f"  {k} = {v}{' *' if k in d.constants else ''}")
+        for section in ("tracker", "abduction_tracker", "facts", "solver", "window"):
+            if getattr(d, section):
+                print(f"{section}: " + ", ".join(f"{k}={v}" for k, v in getattr(d, section).items()))
+        return 0
     for name, (folder, origin) in sorted(discover(args.domain_path).items()):
         try:
             d = load_domain(folder, origin)
@@ -523,6 +538,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     d = sub.add_parser("domains", help="list the domains found, with description and origin")
     d.add_argument("--domain-path", action="append", default=[], metavar="DIR")
+    d.add_argument("--show", metavar="NAME", help="one domain's modules, the constants it solves "
+                   "with (its own and its encodings' defaults) and its settings")
     d.set_defaults(func=cmd_domains)
     return p
 

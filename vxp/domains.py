@@ -84,7 +84,13 @@ class Domain:
                 found.setdefault(stm.name, sym.number if sym is not None and
                                  sym.type == clingo.SymbolType.Number else str(v))
 
-        clingo.ast.parse_files([str(m) for m in self.modules], take)
+        messages: list[str] = []
+        try:
+            clingo.ast.parse_files([str(m) for m in self.modules], take,
+                                   logger=lambda code, msg: messages.append(msg.strip()))
+        except RuntimeError:
+            msg = messages[0].splitlines()[0] if messages else "syntax error in an encoding"
+            raise VxpError(msg.replace(": error: ", ": ", 1) + " (clingo)") from None
         return {**found, **self.constants}
 
     @property

@@ -147,3 +147,18 @@ def test_query_answers_over_optimal_models():
     assert r.returncode == 0 and "holds in" in r.stdout
     r = vxp("query", "occludes(A,B")
     assert r.returncode == 2 and "question" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_domains_show_lists_modules_and_the_constants_a_domain_solves_with(tmp_path):
+    r = vxp("domains", "--show", "pedestrians")
+    assert r.returncode == 0, r.stderr
+    assert "events/occludes_in_turn.lp" in r.stdout
+    assert "  occlusion_cover = 50 *" in r.stdout and "  noise_base = 0\n" in r.stdout
+    # an encoding that does not parse: the file and line, exit 2, nothing on stdout
+    mine = copy_domain(tmp_path)
+    (mine / "bad.lp").write_text("ok.\nbroken( :- .\n")
+    y = (mine / "domain.yaml").read_text().replace("modules:\n", "modules:\n  - bad.lp\n", 1)
+    (mine / "domain.yaml").write_text(y)
+    r = vxp("domains", "--domain-path", tmp_path / "doms", "--show", "mine")
+    assert r.returncode == 2 and r.stdout == ""
+    assert "bad.lp:2:" in r.stderr and "Traceback" not in r.stderr
