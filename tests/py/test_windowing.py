@@ -152,3 +152,30 @@ def test_complex_events_over_committed_hypotheses_survive_later_windows(tmp_path
     assert any(k == "passing_behind" for k, _, _ in glob)
     n, windowed = complex_events(None)  # the domain's windows
     assert n > 2 and windowed == glob
+
+
+def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
+    # a simulated crowd given the truth's association: its occlusion in turn (67-78) lies in
+    # the overlap of the first two 100-frame windows (1-100, 51-150); one window commits it
+    # and the next derives occludes/5 and occluded_in_turn/6 from it again: the same as one
+    # global window
+    from vxp.api import with_tracks
+    from vxp.benchmarking import scene_truth, truth_tracks
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(seed=31, frames=300, objects=20)
+    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    d = get_domain("pedestrians")
+    seq, given = with_tracks(read_sequence(tmp_path / "s"), d,
+                             truth_tracks(read_sequence(tmp_path / "s").dets, scene_truth(tmp_path / "s")))
+
+    def in_turn(window: dict) -> tuple[list, set]:
+        ev = solve_sequence(seq, d, tracklets=given, window_overrides=window).explanation.events
+        occ = {(e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) for e in ev if e["type"] == "occludes"}
+        return [e for e in ev if e["type"] == "occluded_in_turn"], occ
+
+    whole, _ = in_turn({"length": 1000})
+    assert whole, "the scene should hold an occlusion in turn"
+    windowed, occ = in_turn({"length": 100, "overlap": 50})
+    assert windowed == whole
+    assert all((e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) in occ for e in windowed)
