@@ -83,7 +83,7 @@ SPACE = {  # constant: (low, high, step)
     "velocity_slack": (0, 400, 50),  # added later (costs/motion), tune with --params
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
-    "facts.max_gap": [30, 60, 100],
+    "facts.max_gap": [30, 45, 60, 100],
     "facts.link_gate": [1.0, 1.5, 2.5],
     "abduction_tracker.confidence": ["rank", "mixture"],
     "abduction_tracker.min_conf": [0.3, 0.4, 0.5, 0.7, 0.9, 0.95],
