@@ -81,6 +81,7 @@ SPACE = {  # constant: (low, high, step)
     "ground_margin": (0, 20, 5),  # added later (events/occludes_ground), tune with --params
     "cost_in_turn": (0, 10, 1),  # added later (events/occludes_in_turn), tune with --params
     "velocity_slack": (0, 400, 50),  # added later (costs/motion), tune with --params
+    "keep_cover": (0, 400, 50),  # added later (costs/noise, facts.track_cover), tune with --params
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 45, 60, 100],

@@ -61,6 +61,8 @@ class FactConfig(Settings):
     #: so that each part of the gap gets its own cause (hidden by one person, then by another);
     #: beliefs/seen_in_gap lets such a leftover be linked only between two of an object's tracks
     sighting_links: bool = False
+    #: emit track_cover/2 (each track's mean cover by others, for costs/noise.lp's keep_cover)
+    track_cover: bool = False
     #: link candidates to and from leftover tracklets (track_unsure/1): needed by
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
@@ -220,6 +222,34 @@ def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
     bx = t.boxes[t.observed]
     fit = np.maximum(a * (bx[:, 1] + bx[:, 3]) + b0, 1.0)
     return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
+
+
+def track_covers(tracklets: list[Tracklet]) -> dict[int, int]:
+    """Each track's mean cover (per cent) by others of its class: over its observed boxes, the
+    largest share of the box that another track's box (observed or carried by the tracker;
+    never a leftover's) covers in that frame. A person behind others is detected with less
+    confidence (a detector sees less of it), which ``track_cover/2`` lets the keep cost
+    forgive."""
+    at: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # frame -> (track, class, box)
+    for i, t in enumerate(tracklets):
+        if t.unsure:
+            continue
+        for f, b in zip(t.frames, t.boxes):
+            at.setdefault(int(f), []).append((i, t.cls, b))
+    out = {}
+    for i, t in enumerate(tracklets):
+        obs = np.flatnonzero(t.observed)
+        if not len(obs):
+            continue
+        total = 0.0
+        for k in obs:
+            others = [b for j, c, b in at.get(int(t.frames[k]), ()) if j != i and c == t.cls]
+            if others:
+                b = t.boxes[k]
+                inter = box_intersection(b[None, :], np.array(others))
+                total += float(inter.max()) / max(float(b[2] * b[3]), 1e-9)
+        out[t.id] = int(round(100 * total / len(obs)))
+    return out
 
 
 def _lies_on(u: Tracklet, hidden: np.ndarray, t1: int, min_iou: float) -> bool:
@@ -468,6 +498,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                       f"{schema.FrameRate.meta.name}({fps})."]
     s = summarise(tracklets, cfg)
     plane = ground_plane(tracklets, cfg)
+    covers = track_covers(tracklets) if cfg.track_cover else {}
     boxes: set[tuple] = set()
     for i, t in enumerate(tracklets):
         obs = t.observed
@@ -484,6 +515,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"track_unsure({tid}).")
         elif t.confirmed:
             out.append(f"track_confirmed({tid}).")
+        if covers.get(tid):
+            out.append(f"track_cover({tid},{covers[tid]}).")
         if n_obs and t.cls in plane:
             out.append(f"scale_error({tid},{scale_error(t, plane[t.cls])}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "

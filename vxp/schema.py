@@ -156,6 +156,14 @@ class ScaleError(Predicate):
         name = "scale_error"
 
 
+class TrackCover(Predicate):
+    trk = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "track_cover"
+
+
 class GapDetection(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -293,7 +301,7 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, GapDetection,
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, TrackCover, GapDetection,
           EndDetection, Box, Velocity, VelocityError, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair,

@@ -32,6 +32,11 @@ foot row has, fitted over all tracks of the class in the window): the median of
 |log(height / fitted height)| over Trk's observed boxes, in hundredths of the scene's robust
 spread of that quantity (100 = one sigma). Absent when the scene gives no fit.
 *%
+%*! track_cover(Trk,P)
+How much others hide Trk: over its observed boxes, the mean of the largest share (per cent)
+another track of its class (not a leftover) covers of it in that frame. Absent when 0 or
+without facts.track_cover.
+*%
 %*! gap_detection(Trk1,Trk2,L)
 Leftover tracklet L (track_unsure) lies strictly inside the gap between the end of Trk1 and
 the start of Trk2 (a link candidate), or inside a gap the tracker bridged in Trk1 = Trk2, and
@@ -130,6 +135,7 @@ The video runs from frame T0 to frame T1.
 #defined track_unsure/1.
 #defined track_confirmed/1.
 #defined scale_error/2.
+#defined track_cover/2.
 #defined gap_detection/3.
 #defined end_detection/3.
 #defined box/6.

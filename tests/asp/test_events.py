@@ -333,6 +333,26 @@ def test_a_sighting_reads_as_one_in_the_narrative():
     assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
 
 
+# ------------------------------------------- an unsure track behind another (costs/noise keep_cover)
+
+# 1 stands in front the whole video; 2, behind it, is seen the whole video too, but unsurely
+BEHIND = SCENE + (track_facts(1, 1, 100, (280, 190, 330, 300), (280, 190, 330, 300))
+                  + track_facts(2, 1, 100, (300, 200, 340, 300), (300, 200, 340, 300), conf=100))
+
+
+def test_an_unsure_track_others_cover_is_forgiven_its_keep_cost():
+    # tuned: keeping a track of confidence 100 costs more than calling it noise
+    fx = Fixture.domain("pedestrians", keep_cover=200)
+    fx.assert_optimal(BEHIND, contains=["noise(2)"])
+    # covered by half on the mean, its keep cost is forgiven: it stays
+    fx.assert_optimal(BEHIND + "track_cover(2,50).", excludes=["noise(2)"])
+    # by a twentieth, only a tenth of it: still noise
+    fx.assert_optimal(BEHIND + "track_cover(2,5).", contains=["noise(2)"])
+    # keep_cover 0 (off): the cover changes nothing
+    Fixture.domain("pedestrians", keep_cover=0).assert_optimal(BEHIND + "track_cover(2,50).",
+                                                               contains=["noise(2)"])
+
+
 # ------------------------------------ leftover detections at an object's ends (beliefs/seen_at_end)
 
 # 1 is tracked from 40, walking right from x 60; 2 is a short leftover tracklet (weak

@@ -316,3 +316,24 @@ def test_two_people_who_hide_a_gap_together_are_named_in_one_order():
     text = make_facts(_pair_scene(140, 160), info, FactConfig(occluder_pairs=True)).text
     assert re.search(r"gap_occluder_pair\(1,10,2,3,\d+\)\.", text)
     assert "gap_occluder_pair(1,10,3,2," not in text
+
+
+# ------------------------------------------------------------------ cover by others
+
+def test_track_cover_is_the_mean_share_others_hide_of_its_observed_boxes():
+    info = SeqInfo("s", 640, 480, 20)
+    # 1 stands still; 2 covers its left half in every frame, 3 (a leftover) all of it
+    behind = _track(1, 1, [[100, 200, 40, 100]] * 20, [True] * 20)
+    front = _track(2, 1, [[80, 200, 40, 100]] * 20, [True] * 20)
+    text = make_facts([behind, front], info, FactConfig(track_cover=True)).text
+    assert "track_cover(1,50)." in text and "track_cover(2,50)." in text
+    # only its observed boxes count: uncovered where detected, covered where predicted
+    half = _track(1, 1, [[100, 200, 40, 100]] * 10 + [[300, 200, 40, 100]] * 10,
+                  [False] * 10 + [True] * 10)
+    text = make_facts([half, front], info, FactConfig(track_cover=True)).text
+    assert "track_cover(1," not in text
+    leftover = _track(3, 1, [[100, 200, 40, 100]] * 20, [True] * 20)
+    leftover.unsure = True
+    text = make_facts([behind, leftover], info, FactConfig(track_cover=True)).text
+    assert "track_cover(1," not in text and "track_cover(3,100)." in text
+    assert "track_cover" not in make_facts([behind, front], info, FactConfig()).text
