@@ -86,8 +86,10 @@ abduction_tracker:  # chosen by benchmarks/tune_abduction.py, as the constants
   leftovers: true
   low_lost: 15
 facts:
-  max_gap: 30
-  link_gate: 2.5
+  # rechecked with occlusions in turn (tune_abduction.py --sim 101,102,103 --refine
+  # --params facts.max_gap,facts.link_gate): 30 -> 45 and 2.5 -> 1.5
+  max_gap: 45
+  link_gate: 1.5
   split_gaps: 3
   split_encounters: 0.3
   max_links_per_track: 4
