@@ -24,9 +24,11 @@ seeds apart from the benchmark's 11, 21, 31 and 12) add SIM_WEIGHT x 100 x the m
 of enters, exits, occludes, missing_det and noise (`vxp bench events`), so that the costs
 that make MOT15's tracks also have to give the right reasons on scenes whose truth is known.
 ``--refine`` skips the random search: coordinate descent from the domain's current point;
-``--params a,b`` descends on those parameters only (a parameter added to the search later).
+``--params a,b`` descends on those parameters only (a parameter added to the search later);
+``--scan`` first tries every value of their grids one at a time (a descent from a value
+whose neighbours score alike stops there). Each point is run once.
 
-    python benchmarks/tune_abduction.py [N] [DET[,DET...]] [--sim 101,102,103] [--refine] [--params P,...]
+    python benchmarks/tune_abduction.py [N] [DET[,DET...]] [--sim 101,102,103] [--refine] [--params P,...] [--scan]
     # writes benchmarks/results/tune_abduction*.json
 """
 
@@ -142,6 +144,8 @@ def main() -> None:
     ap.add_argument("--sim", default="", help="seeds of simulated scenes scored for events")
     ap.add_argument("--refine", action="store_true", help="no random search")
     ap.add_argument("--params", default="", help="descend on these parameters only (comma list)")
+    ap.add_argument("--scan", action="store_true",
+                    help="with --params: first try every value of their grids, one at a time")
     args = ap.parse_args()
     need(MOT15)
     n_random = 0 if args.refine else args.n_random
@@ -158,7 +162,14 @@ def main() -> None:
     evaluated: list[tuple[dict, tuple, dict]] = []  # (constants, structure key, raw per sequence)
     events: dict[tuple, dict] = {}  # point -> seed -> F1 per type
 
+    scores: dict[tuple, float] = {}  # point -> objective: a point is run once
+
     def run(consts: dict, fkey: tuple) -> float:
+        if point_key(consts, fkey) not in scores:
+            scores[point_key(consts, fkey)] = evaluate(consts, fkey)
+        return scores[point_key(consts, fkey)]
+
+    def evaluate(consts: dict, fkey: tuple) -> float:
         d = copy.deepcopy(base)
         for k, v in zip(FACTS, fkey):
             section, name = k.split(".")
@@ -226,6 +237,19 @@ def main() -> None:
         if score > best[0]:
             best = (score, c, f)
             print(f"random: {score:.2f} {c} {f}", file=sys.stderr)
+    if args.scan:  # each parameter's whole grid from the start: descent stops on a plateau
+        for k in sorted(only):
+            if k in SPACE:
+                lo, hi, st = SPACE[k]
+                points = [(ordered({**best[1], k: v}), best[2]) for v in range(lo, hi + 1, st)]
+            else:
+                i = list(FACTS).index(k)
+                points = [(best[1], best[2][:i] + (v,) + best[2][i + 1:]) for v in FACTS[k]]
+            for c, f in points:
+                score = run(c, f)
+                if score > best[0]:
+                    best = (score, c, f)
+                    print(f"scan: {score:.2f} {k}={c.get(k, f)}", file=sys.stderr)
     for _ in range(2):  # coordinate descent
         for k, (lo, hi, st) in SPACE.items():
             if only and k not in only:
@@ -279,7 +303,7 @@ def main() -> None:
     RESULTS.mkdir(exist_ok=True)
     name = "tune_abduction" + ("" if dets == ["det/det.txt"] else
                                "_" + "+".join(d.split("/")[0] for d in dets)) + ("_sim" if sims else "") + \
-        ("_" + "+".join(sorted(only)) if only else "") + ".json"
+        ("_" + "+".join(sorted(only)) if only else "") + ("_scan" if args.scan else "") + ".json"
     (RESULTS / name).write_text(json.dumps(out, indent=1))
     print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
     for det in dets:
