@@ -46,7 +46,7 @@ constants:  # chosen by benchmarks/tune_abduction.py (search with leave-one-sequ
   gap_occlusion: 1
   cost_velocity: 45
   velocity_slack: 0  # costs/motion: its default (off), then tune_abduction.py --sim 101,102,103 --refine --params velocity_slack,cost_velocity
-  keep_cover: 0  # costs/noise: its default (off), kept by tune_abduction.py --sim 101,102,103 --refine --params keep_cover (facts.track_cover on)
+  keep_cover: 300  # costs/noise: from its default 0 (off) by tune_abduction.py --sim 101,102,103 --refine --params keep_cover --scan
   cost_size: 30
   cost_position: 20
   cost_untracked: 5
@@ -102,7 +102,7 @@ facts:
   # --params facts.occluder_gaps
   occluder_gaps: 10
   occluder_pairs: true  # events/occludes_in_turn
-  track_cover: false  # track_cover/2, for costs/noise.lp keep_cover (searched, stays 0)
+  track_cover: true  # track_cover/2, for costs/noise.lp keep_cover
   leftover_links: false  # beliefs/leftovers forbids them
   # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15
   # and the simulated scenes and doubles the solving time (benchmarks/bench_options.py)
