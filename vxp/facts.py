@@ -230,26 +230,31 @@ def track_covers(tracklets: list[Tracklet]) -> dict[int, int]:
     never a leftover's) covers in that frame. A person behind others is detected with less
     confidence (a detector sees less of it), which ``track_cover/2`` lets the keep cost
     forgive."""
-    at: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # frame -> (track, class, box)
-    for i, t in enumerate(tracklets):
-        if t.unsure:
+    if not tracklets:
+        return {}
+    # every box once, sorted by frame; per frame one intersection matrix (a loop over boxes
+    # took 0.18 s on Venice-2)
+    idx = np.concatenate([np.full(len(t), i) for i, t in enumerate(tracklets)])
+    frames = np.concatenate([t.frames for t in tracklets]).astype(np.int64)
+    boxes = np.concatenate([t.boxes for t in tracklets]).reshape(-1, 4)
+    observed = np.concatenate([t.observed for t in tracklets]).astype(bool)
+    cls = np.array([t.cls for t in tracklets])[idx]
+    covers = ~np.array([t.unsure for t in tracklets], bool)[idx]  # leftovers hide nothing
+    order = np.argsort(frames, kind="stable")
+    cut = np.flatnonzero(np.diff(frames[order])) + 1
+    share = np.zeros(len(idx))
+    for rows in np.split(order, cut):
+        if len(rows) < 2:
             continue
-        for f, b in zip(t.frames, t.boxes):
-            at.setdefault(int(f), []).append((i, t.cls, b))
-    out = {}
-    for i, t in enumerate(tracklets):
-        obs = np.flatnonzero(t.observed)
-        if not len(obs):
-            continue
-        total = 0.0
-        for k in obs:
-            others = [b for j, c, b in at.get(int(t.frames[k]), ()) if j != i and c == t.cls]
-            if others:
-                b = t.boxes[k]
-                inter = box_intersection(b[None, :], np.array(others))
-                total += float(inter.max()) / max(float(b[2] * b[3]), 1e-9)
-        out[t.id] = int(round(100 * total / len(obs)))
-    return out
+        inter = box_intersection(boxes[rows][:, None, :], boxes[rows][None, :, :])
+        other = (idx[rows][:, None] != idx[rows][None, :]) & (cls[rows][:, None] == cls[rows][None, :]) \
+            & covers[rows][None, :]
+        inter = np.where(other, inter, 0.0)
+        area = np.maximum(boxes[rows, 2] * boxes[rows, 3], 1e-9)
+        share[rows] = inter.max(axis=1) / area
+    n = np.bincount(idx[observed], minlength=len(tracklets))
+    total = np.bincount(idx[observed], share[observed], minlength=len(tracklets))
+    return {t.id: int(round(100 * total[i] / n[i])) for i, t in enumerate(tracklets) if n[i]}
 
 
 def _lies_on(u: Tracklet, hidden: np.ndarray, t1: int, min_iou: float) -> bool:
