@@ -241,15 +241,15 @@ def main() -> None:
         for k in sorted(only):
             if k in SPACE:
                 lo, hi, st = SPACE[k]
-                points = [(ordered({**best[1], k: v}), best[2]) for v in range(lo, hi + 1, st)]
+                points = [(v, ordered({**best[1], k: v}), best[2]) for v in range(lo, hi + 1, st)]
             else:
                 i = list(FACTS).index(k)
-                points = [(best[1], best[2][:i] + (v,) + best[2][i + 1:]) for v in FACTS[k]]
-            for c, f in points:
+                points = [(v, best[1], best[2][:i] + (v,) + best[2][i + 1:]) for v in FACTS[k]]
+            for v, c, f in points:
                 score = run(c, f)
                 if score > best[0]:
                     best = (score, c, f)
-                    print(f"scan: {score:.2f} {k}={c.get(k, f)}", file=sys.stderr)
+                    print(f"scan: {score:.2f} {k}={v}", file=sys.stderr)
     for _ in range(2):  # coordinate descent
         for k, (lo, hi, st) in SPACE.items():
             if only and k not in only:

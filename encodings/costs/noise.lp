@@ -27,20 +27,19 @@ cost(noise(Trk),confirmed,noise_confirmed) :- candidate(noise(Trk)), track_confi
 
 % A sighting (sighting/1: a leftover tracklet seen in a gap or at an end of an object) is not
 % kept as a track of its own: the object's track vouches for it, and it only gives its boxes.
-% A detector sees less of a person behind others and is less sure of it: with keep_cover, the
-% keep cost shrinks with the track's mean cover by others (track_cover/2, facts.track_cover),
-% by keep_cover per cent of it per per cent covered, to nothing at 100/keep_cover per cent.
-#const keep_cover = 0.
 :~ track(Trk), not noise(Trk), not sighting(Trk), noise_len(Trk,L), track_conf(Trk,C),
    C < keep_conf, keep_forgiven(Trk,F), W = keep_per_frame*L*(keep_conf - C)*(100 - F)/100000,
    W > 0. [W@1,Trk,keep]
 #defined sighting/1.
 
+% A detector sees less of a person behind others and is less sure of it: with keep_cover, the
+% keep cost shrinks with the track's mean cover by others (track_cover/2, facts.track_cover),
+% by keep_cover per cent of it per per cent covered, to nothing at 100/keep_cover per cent.
+#const keep_cover = 0.
 %*! keep_forgiven(Trk,F)
 The per cent of Trk's keep cost forgiven since others cover it (0 without track_cover/2 or
-keep_cover; at most 100).
+with keep_cover 0; at most 100, min written with |.|).
 *%
 keep_forgiven(Trk,0) :- track(Trk), not track_cover(Trk,_).
-keep_forgiven(Trk,0) :- track(Trk), keep_cover = 0.
-keep_forgiven(Trk,(F + 100 - |F - 100|)/2) :- track_cover(Trk,P), keep_cover > 0, F = P*keep_cover/100.
+keep_forgiven(Trk,(F + 100 - |F - 100|)/2) :- track_cover(Trk,P), F = P*keep_cover/100.
 #defined track_cover/2.
