@@ -109,6 +109,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later: occluder pairs for events/occludes_in_turn (off: no
     # occlusion in turn is ever a candidate)
     "facts.occluder_pairs": [False, True],
+    # added later: tentative tracks compete for detections in the first round at this extra
+    # cost (None: ByteTrack's order, they get what the confirmed tracks leave)
+    "abduction_tracker.tentative_penalty": [None, 0.0, 0.1, 0.2, 0.3],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

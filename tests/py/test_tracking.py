@@ -174,3 +174,20 @@ def test_refill_gaps_gives_a_bridged_gap_the_detection_the_online_tracker_missed
     off = walker(10, 5, range(1, 31), skip=range(12, 25)) + [(18, 400, 100, 40, 100, 0.3)]
     [t] = Tracker(TrackerConfig(**{**cfg.__dict__, "refill_gaps": 0.3})).run(boxes(sorted(off)))
     assert not t.observed[t.frames == 18].any()
+
+
+def test_tentative_penalty_keeps_a_new_track_its_detection_when_a_neighbours_is_missing():
+    # A stands at x=100 and is missed at frame 12; B appears beside it at frame 11 (IoU 0.23
+    # with A, inside the gate). ByteTrack's order lets A take B's detection at 12 and B dies;
+    # competing in the first round, B keeps it.
+    a = walker(100, 0, range(1, 21), skip=(12,))
+    b = walker(125, 0, range(11, 21))
+    cfg = TrackerConfig(min_conf=0.5, hits_to_confirm=2, max_lost=10, gate=0.9)
+    def tracks(**kw):
+        tl = Tracker(TrackerConfig(**{**cfg.__dict__, **kw})).run(boxes(sorted(a + b)))
+        return {(t.start, t.end, int(t.observed.sum())) for t in tl}
+    assert (1, 20, 20) in tracks()  # A took B's detection at 12 ...
+    assert (1, 20, 19) in tracks(tentative_penalty=0.0)  # ... or bridged its own miss
+    assert (11, 20, 10) in tracks(tentative_penalty=0.0)
+    assert (13, 20, 8) in tracks()  # B started again after its detection was taken
+    assert tracks(tentative_penalty=0.8) == tracks()  # B's cost 0 + 0.8 > A's 1 - 0.23
