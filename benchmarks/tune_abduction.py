@@ -147,6 +147,10 @@ def main() -> None:
     ap.add_argument("--sim", default="", help="seeds of simulated scenes scored for events")
     ap.add_argument("--refine", action="store_true", help="no random search")
     ap.add_argument("--params", default="", help="descend on these parameters only (comma list)")
+    ap.add_argument("--time-limit", type=float, default=3.0,
+                    help="seconds a window may take to prove optimal; a point that needs more loses "
+                         "(so chosen constants keep solving fast; raise it on a slower machine, where "
+                         "the current point itself may not make 3 s)")
     ap.add_argument("--scan", action="store_true",
                     help="with --params: first try every value of their grids, one at a time")
     args = ap.parse_args()
@@ -178,7 +182,7 @@ def main() -> None:
             section, name = k.split(".")
             getattr(d, section)[name] = v
         d.constants.update(consts)
-        d.solver.update(time_limit=3, max_models=1)
+        d.solver.update(time_limit=args.time_limit, max_models=1)
         raws = {}
         for key, q in seqs.items():
             run_ = solve_sequence(q, d)  # as deployed: windowed, committed decisions
@@ -298,7 +302,7 @@ def main() -> None:
                                      f"{REGRESSION_PENALTY} x per-sequence points below tracking alone (an "
                                      f"extra IDSW: {IDSW_WEIGHT}); summed over the detection files",
            "evaluations": len(evaluated), "seconds": elapsed,
-           "sim_seeds": sorted(sims), "sim_objective": f"{SIM_WEIGHT} x 100 x mean F1 of {', '.join(SIM_TYPES)}",
+           "time_limit": args.time_limit, "sim_seeds": sorted(sims), "sim_objective": f"{SIM_WEIGHT} x 100 x mean F1 of {', '.join(SIM_TYPES)}",
            "best": {"constants": c, "facts": dict(zip(FACTS, f)), **per_det(raws),
                     "events": events[point_key(c, f)]},
            "start": {**per_det(evaluated[0][2]), "events": events[point_key(evaluated[0][0], evaluated[0][1])]},
