@@ -84,6 +84,10 @@ SPACE = {  # constant: (low, high, step)
     "cost_in_turn": (0, 10, 1),  # added later (events/occludes_in_turn), tune with --params
     "velocity_slack": (0, 400, 50),  # added later (costs/motion), tune with --params
     "keep_cover": (0, 400, 50),  # added later (costs/noise, facts.track_cover), tune with --params
+    # added later: the share of the hidden box an occluder must cover (events/occludes); the
+    # simulator's definition is 50, but the facts estimate it from one tracked occluder's
+    # jittered boxes against the interpolated hidden box
+    "occlusion_cover": (30, 60, 5),
 }
 FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts from
     "facts.max_gap": [30, 45, 60, 100],
