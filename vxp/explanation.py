@@ -122,6 +122,11 @@ class Explanation:
             elif k == "occluded_in_turn":
                 s = (f"{who(r['trk2'])} comes out from behind {who(r['trk4'])} at frame {r['t2']} "
                      f"(it went behind {who(r['trk3'])} at frame {r['t1']})")
+            elif k == "occludes_in_turn":
+                continue  # its derived occluded_in_turn tells it
+            elif k == "occludes_crossed":
+                s = (f"{who(r['trk2'])} comes out from behind {who(r['trk3'])} (seen as track "
+                     f"{r['trk4']}) at frame {r['t2']}, where the tracker had swapped the two")
             elif k == "missing_det":
                 s = f"{who(r['trk1'])} is missed by the detector from frame {r['t1']} to {r['t2']}"
             elif k == "appears":

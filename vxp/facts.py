@@ -75,6 +75,11 @@ class FactConfig(Settings):
     #: events/occludes_in_turn: the object went behind one person and came out from behind
     #: another, or two hid it together where neither covers enough alone
     occluder_pairs: bool = False
+    #: occluders whose tracker track ran into the hidden object's later track where they
+    #: crossed (the tracker swapped the two): the occluder's pieces up to the swap, then the
+    #: piece the tracker continued the hidden object by (occluder_crossed/7, for
+    #: events/occludes_crossed)
+    crossed_occluders: bool = False
 
 
 @dataclass
@@ -377,6 +382,7 @@ class _Occluders:
     cls: np.ndarray
     paths: list[np.ndarray]  # per chain, a box per frame from its start to its end
     owner: list[np.ndarray]  # per chain and frame, the piece standing there (the last started)
+    chain_of: dict[int, int]  # piece index -> its chain
 
     @classmethod
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
@@ -398,7 +404,34 @@ class _Occluders:
             owner.append(np.concatenate(who))
         return cls(found, np.array([tracklets[c[0]].start for c in found], np.int64),
                    np.array([tracklets[c[-1]].end for c in found], np.int64),
-                   np.array([tracklets[c[0]].cls for c in found], np.int64), paths, owner)
+                   np.array([tracklets[c[0]].cls for c in found], np.int64), paths, owner,
+                   {i: k for k, c in enumerate(found) for i in c})
+
+    def crossed(self, tracklets: list[Tracklet], p: int, x: int, before: np.ndarray,
+                after: np.ndarray, hidden: np.ndarray, t1: int, t2: int, max_gap: int):
+        """The occluder of an object unseen strictly between t1 and t2 whose tracker track
+        swapped with it in the gap: the occluder's chain up to piece ``p`` (which the tracker
+        continued by the object's later track), then piece ``x`` (which it continued the
+        object's earlier track by) and x's chain on, across at most ``max_gap`` frames
+        between them, both within the gap. As ``find``, if that path meets both ends."""
+        kp, kx = self.chain_of.get(p), self.chain_of.get(x)
+        if kp is None or kx is None or kp == kx:
+            return
+        a, b = tracklets[p], tracklets[x]
+        n = b.start - a.end - 1
+        sp, sx = int(self.start[kp]), int(self.start[kx])
+        if not (0 <= n <= max_gap and t1 <= a.end and b.start <= t2 and sp <= t1
+                and self.end[kx] >= t2):
+            return
+        path = np.concatenate([self.paths[kp][:a.end - sp + 1],
+                               interpolate_boxes(a.boxes[-1], b.boxes[0], n),
+                               self.paths[kx][b.start - sx:]])
+        owner = np.concatenate([self.owner[kp][:a.end - sp + 1], np.full(n, p),
+                                self.owner[kx][b.start - sx:]])
+        c1, c2 = path[t1 - sp], path[t2 - sp]
+        if _meet(before, c1) and _meet(after, c2):
+            yield (tracklets[owner[t1 - sp]], tracklets[owner[t2 - sp]], c1, c2,
+                   _cover(hidden, path[t1 - sp + 1:t2 - sp]))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -452,6 +485,29 @@ class _Occluders:
                 yield (tracklets[self.owner[k1][t1 - self.start[k1]]],
                        tracklets[self.owner[k2][t2 - self.start[k2]]], ends[k1][0], ends[k2][1],
                        int(round(100 * float(share.max()))))
+
+
+def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list[tuple[int, int]],
+                      index: dict[int, int], occluders: _Occluders, cfg: FactConfig,
+                      out: list[str], boxes: set) -> None:
+    """occluder_crossed/7 for the links A -> B where the tracker swapped identities in the gap:
+    it continued A by X and the occluder's piece P by B, so that its chains cross; the
+    occluder is P's chain, then X's. Only where P -> X is a link candidate too, so that the
+    explanation can make the occluder one object (events/occludes_crossed requires it)."""
+    nxt = {a: b for a, b in prior if a in index and b in index}
+    prv = {b: a for a, b in nxt.items()}
+    linked = {(tracklets[i].id, tracklets[j].id) for i, j, _ in links}
+    for i, j, _ in links:
+        a, b = tracklets[i], tracklets[j]
+        x, p = nxt.get(a.id), prv.get(b.id)
+        if x is None or p is None or x == b.id or p == a.id or (p, x) not in linked:
+            continue
+        for c, d, c1, c2, cov in occluders.crossed(tracklets, index[p], index[x], a.boxes[-1],
+                                                   b.boxes[0], paths[i, j], a.end, b.start,
+                                                   cfg.occluder_gaps):
+            out.append(f"occluder_crossed({a.id},{b.id},{c.id},{d.id},{p},{x},{cov}).")
+            boxes.add((c.id, a.end, *_ibox(c1)))
+            boxes.add((d.id, b.start, *_ibox(c2)))
 
 
 def _intersection_box(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -615,6 +671,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 out.append(f"occluder_pair({a.id},{b.id},{c.id},{d.id},{p}).")
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((d.id, t2, *_ibox(c2)))
+    if cfg.crossed_occluders:
+        crossed_occluders(tracklets, links, paths, prior or [], index, occluders, cfg, out, boxes)
     n_pairs = 0
     if cfg.co_visibility:
         k = max(cfg.sample_every, 1)

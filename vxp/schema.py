@@ -237,6 +237,21 @@ class GapOccluderPair(Predicate):
         name = "gap_occluder_pair"
 
 
+class OccluderCrossed(Predicate):
+    """An occluder the tracker swapped with the hidden object of a link's gap: Trk3 at Trk1's
+    end, Trk4 at Trk2's start, across the link P -> X (events/occludes_crossed)."""
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    p = IntegerField
+    x = IntegerField
+    percent = IntegerField
+
+    class Meta:
+        name = "occluder_crossed"
+
+
 class SampleVelocity(Predicate):
     trk = IntegerField
     t = IntegerField
@@ -304,7 +319,7 @@ class Window(Predicate):
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, TrackCover, GapDetection,
           EndDetection, Box, Velocity, VelocityError, Height,
           LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
-          OccluderPair, GapOccluderPair,
+          OccluderPair, GapOccluderPair, OccluderCrossed,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 
 # ---------------------------------------------------------------------------- outputs
@@ -351,6 +366,35 @@ class OccludedInTurn(Predicate):
 
     class Meta:
         name = "occluded_in_turn"
+
+
+class OccludesInTurn(Predicate):
+    """The hypothesis term of an occlusion in turn (events/occludes_in_turn): as
+    ``OccludedInTurn``, which it derives."""
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "occludes_in_turn"
+
+
+class OccludesCrossed(Predicate):
+    """The hypothesis term of an occlusion across the tracker's swap (events/occludes_crossed):
+    the object of trk1/trk2 hidden from t1 to t2 by the occluder seen as trk3 at t1 and trk4
+    at t2; it derives occludes(trk1,trk2,trk3,t1,t2)."""
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    trk4 = IntegerField
+    t1 = IntegerField
+    t2 = IntegerField
+
+    class Meta:
+        name = "occludes_crossed"
 
 
 class MissingDet(Predicate):
@@ -466,6 +510,6 @@ class MissingPerson(Predicate):
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, OccludedInTurn, MissingDet, Appears, Vanishes, SameObject, Continues,
+           (Enters, Exits, Occludes, OccludedInTurn, OccludesInTurn, OccludesCrossed, MissingDet, Appears, Vanishes, SameObject, Continues,
             IdentitySwitch, SeenInGap, SeenAtEnd, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

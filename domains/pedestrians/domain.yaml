@@ -12,6 +12,7 @@ modules:
   - events/occludes
   - events/occludes_ground
   - events/occludes_in_turn
+  - events/occludes_crossed
   - events/appears
   - events/vanishes
   - beliefs/same_object
@@ -102,6 +103,7 @@ facts:
   # --params facts.occluder_gaps
   occluder_gaps: 10
   occluder_pairs: true  # events/occludes_in_turn
+  crossed_occluders: true  # events/occludes_crossed
   track_cover: true  # track_cover/2, for costs/noise.lp keep_cover
   leftover_links: false  # beliefs/leftovers forbids them
   # sighting_links (through the leftovers seen in a gap) is left off: it barely moves MOT15

@@ -103,6 +103,15 @@ asks for occluder pairs, for events/occludes_in_turn).
 %*! gap_occluder_pair(Trk,T1,Trk3,Trk4,P)
 As occluder_pair/5, for the inner gap of Trk that starts at T1 (Trk's predicted boxes).
 *%
+%*! occluder_crossed(Trk1,Trk2,Trk3,Trk4,P,X,Cover)
+The tracker swapped the object of link_candidate(Trk1,Trk2) with its occluder in the gap: it
+continued Trk1 by X and the occluder's piece P by Trk2. The occluder is then P's tracker track
+up to P, and X's from X on (at most facts.occluder_gaps frames between them, both within the
+gap): Trk3 is its piece at Trk1's end, Trk4 at Trk2's start, their boxes meet the hidden one's
+there, at some frame of the gap it covers Cover per cent of the hidden box, and
+link_candidate(P,X) holds (emitted only when the domain asks for crossed occluders, for
+events/occludes_crossed).
+*%
 %*! co_visible(Trk1,Trk2)
 Trk1 < Trk2 are visible at once and come close at some sampled frame (emitted only when the
 domain asks for co-visibility, for complex events and part-whole beliefs).
@@ -149,6 +158,7 @@ The video runs from frame T0 to frame T1.
 #defined velocity_error/3.
 #defined occluder_pair/5.
 #defined gap_occluder_pair/5.
+#defined occluder_crossed/7.
 #defined occluder_at/3.
 #defined tracker_link/2.
 #defined co_visible/2.

@@ -584,6 +584,35 @@ def test_a_gap_inside_a_track_can_be_occluded_in_turn():
     fx.assert_optimal(inner, contains=["missing_det(1,1,40,50)"], count=1)
 
 
+# An occluder the tracker swapped with the hidden walker (events/occludes_crossed): 1 walks
+# right and is lost at 40 beside person 2, who stands; the tracker continued 1 by 3 and 2 by
+# 4, so its chains cross, and the facts give the occluder of 1 -> 4 as 2, then 3
+# (occluder_crossed/7).
+CROSSED = SCENE + (
+    track_facts(1, 1, 40, (100, 200, 140, 300), (300, 200, 340, 300), v_end=(125, 0))
+    + track_facts(4, 50, 100, (350, 200, 390, 300), (600, 200, 640, 300), v_start=(125, 0))
+    + track_facts(2, 1, 45, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+    + track_facts(3, 46, 100, (330, 190, 380, 310), (330, 190, 380, 310), v_start=(0, 0), v_end=(0, 0))
+    + "box(2,40,330,190,380,310). box(3,50,330,190,380,310).\n"
+    + "tracker_link(1,3). tracker_link(2,4). link_candidate(1,3). link_candidate(2,4).\n"
+    + "link_candidate(1,4). link_candidate(2,3). occluder_crossed(1,4,2,3,2,3,100).\n")
+
+
+def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_hides_it():
+    fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
+    fx.assert_optimal(CROSSED, contains=["occludes(1,4,2,40,50)", "same_object(1,4)", "same_object(2,3)",
+                                         "identity_switch(1,3,4)"], excludes=["missing_det(1,4,40,50)"])
+    # without the module the gap has no occluder: the detector missed it
+    fx.without("events/occludes_crossed").assert_optimal(
+        CROSSED, contains=["missing_det(1,4,40,50)", "same_object(1,4)"], excludes=["occludes(1,4,2,40,50)"])
+    # the occluder must be one object across the swap ...
+    apart = ":- same_object(2,3). :- same_object(1,3). :- same_object(2,4).\n"
+    fx.assert_optimal(CROSSED + apart, contains=["missing_det(1,4,40,50)"], excludes=["occludes(1,4,2,40,50)"])
+    # ... cover enough of the hidden box, and be real at both ends
+    fx.assert_optimal(CROSSED.replace("3,100)", "3,30)"), excludes=["occludes(1,4,2,40,50)"])
+    fx.assert_optimal(CROSSED + ":- not noise(3).\n", excludes=["occludes(1,4,2,40,50)"])
+
+
 def test_a_velocity_change_within_the_fits_own_error_costs_less():
     # track 2's start velocity is fitted with a standard error of 100 px/s: with velocity_slack
     # at 100 %, that much of its change costs nothing, and no more

@@ -337,3 +337,30 @@ def test_track_cover_is_the_mean_share_others_hide_of_its_observed_boxes():
     text = make_facts([behind, leftover], info, FactConfig(track_cover=True)).text
     assert "track_cover(1," not in text and "track_cover(3,100)." in text
     assert "track_cover" not in make_facts([behind, front], info, FactConfig()).text
+
+
+def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_the_swap():
+    # the walker (1 until 10, 4 from 15) passes behind a person standing at x=150, whom the
+    # tracker follows as 2 (1..12) and 3 (13..20); but the tracker continued 1 by 3 and 2 by 4
+    # (it swapped them): the occluder of the link 1 -> 4 is 2 up to the swap, then 3
+    walker = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    after = _track(4, 15, [[170 + 5 * k, 200, 40, 100] for k in range(6)], [True] * 6)
+    before_swap = _track(2, 1, [[150, 195, 50, 110]] * 12, [True] * 12)
+    after_swap = _track(3, 13, [[150, 195, 50, 110]] * 8, [True] * 8)
+    info = SeqInfo("s", 640, 480, 20)
+    tracks = [walker, before_swap, after_swap, after]
+
+    def facts(prior, **kw):
+        return make_facts(tracks, info, FactConfig(crossed_occluders=True, **kw), prior=prior).text
+
+    text = facts([(1, 3), (2, 4)])
+    [cov] = re.findall(r"occluder_crossed\(1,4,2,3,2,3,(\d+)\)\.", text)
+    assert int(cov) == 100  # the standing person covers the walker's whole box in the gap
+    assert "link_candidate(2,3)." in text  # the occluder's own link, which it needs
+    assert "box(2,10," in text and "box(3,15," in text
+    assert not re.search(r"occluder_candidate\(1,4,", text)  # both chains run into the walker
+    # the tracker did not swap them: an ordinary occluder, nothing crossed
+    plain = facts([(2, 3)])
+    assert "occluder_crossed" not in plain and re.search(r"occluder_candidate\(1,4,2\)\.", plain)
+    # asked for only
+    assert "occluder_crossed" not in make_facts(tracks, info, FactConfig(), prior=[(1, 3), (2, 4)]).text
