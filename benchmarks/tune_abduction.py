@@ -116,6 +116,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later: tentative tracks compete for detections in the first round at this extra
     # cost (None: ByteTrack's order, they get what the confirmed tracks leave)
     "abduction_tracker.tentative_penalty": [None, 0.0, 0.1, 0.2, 0.3],
+    # added later: the scale of track_conf/2 (per-sequence ranks; or the detector's upper
+    # mode's probability, which does not call the lowest tenth unsure whatever it holds)
+    "facts.confidence": ["rank", "mixture"],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)
