@@ -90,6 +90,10 @@ def main() -> None:
         # the encodings make of these detections)
         rows.append(one(tmp, sim, None, f" (seed {seed}, association from the truth)",
                         truth_association=True))
+        # occluders the tracker swapped with the hidden person (the truth's association never
+        # swaps, so only the tracker's)
+        rows.append(one(tmp, sim, None, f" (seed {seed}, without events/occludes_crossed)",
+                        without=("events/occludes_crossed",), facts={"crossed_occluders": False}))
         # occlusions by two people in turn, with the tracker's association and with the truth's
         for truth in (False, True):
             rows.append(one(tmp, sim, None, f" (seed {seed}, {'association from the truth, ' if truth else ''}"
