@@ -15,7 +15,7 @@ from pathlib import Path
 
 from common import RESULTS, domain_variant
 
-from vxp.api import solve_sequence, with_tracks
+from vxp.api import solve_sequence, track_only, tracker_config, with_tracks
 from vxp.benchmarking import FALSE, MISSED, scene_truth, score_events_and_errors, truth_tracks
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
@@ -40,10 +40,15 @@ def one(tmp: Path, cfg: SimConfig, tracker: dict | None = None, label: str = "",
     e = p / "expl.json"
     e.write_text(run.explanation.to_json())
     _, c = evaluate([("s", seq.gt, run.corrected, seq.info.length)]) if cfg.domain != "faces" else (None, None)
+    # the domain's tracker alone (vxp track), on the scenes of the noise and size sweeps
+    alone = None
+    if cfg.domain == "pedestrians" and not label:
+        _, alone = evaluate([("s", seq.gt, track_only(seq, tracker_config(domain)), seq.info.length)])
     ev, errors = score_events_and_errors(p, e)
     row = {"domain": cfg.domain + label, "objects": cfg.objects, "miss_rate": cfg.miss_rate, "fp_rate": cfg.fp_rate,
            "MOTA": c["MOTA"] if c else None, "IDF1": c["IDF1"] if c else None,
-           "events": ev, "seconds": run.timing["total"]}
+           "events": ev, "seconds": run.timing["total"],
+           "track_MOTA": alone["MOTA"] if alone else None, "track_IDF1": alone["IDF1"] if alone else None}
     if "occludes" in ev:
         row["occludes_errors"] = errors
     return row
@@ -101,16 +106,17 @@ def main() -> None:
                             facts={"occluder_pairs": False}, truth_association=truth))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
-    head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " |"
-    lines = [head, "|" + "---|" * (6 + len(TYPES))]
+    head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " | vxp track MOTA / IDF1 |"
+    lines = [head, "|" + "---|" * (7 + len(TYPES))]
     for r in rows:
         f1 = [f"{r['events'][t]['f1']:.2f}" if t in r["events"] else "" for t in TYPES]
         if "belongs_to" in r["events"]:
             f1[-1] = f"acc {r['events']['belongs_to']['accuracy']:.2f}"
         m = f"{r['MOTA']:.1f}" if r["MOTA"] is not None else ""
         i = f"{r['IDF1']:.1f}" if r["IDF1"] is not None else ""
+        alone = f"{r['track_MOTA']:.1f} / {r['track_IDF1']:.1f}" if r.get("track_MOTA") is not None else ""
         lines.append(f"| {r['domain']} | {r['objects']} | {r['miss_rate']} | {r['fp_rate']} | {m} | {i} | "
-                     + " | ".join(f1) + " |")
+                     + " | ".join(f1) + f" | {alone} |")
     # what became of the missed and false occlusions, on the rows of the default seeds
     err = [r for r in rows if r["domain"].endswith(("as the domain)", "association from the truth)"))]
     elines = ["| scene | " + " | ".join(f"missed: {k}" for k in MISSED) + " | "
