@@ -8,10 +8,11 @@
 % also makes P and X one object. Needs events/occludes (occlusion_cover, occludes/5,
 % occluder_ends/7) and beliefs/same_object.
 
-%*! occludes_crossed(Trk1,Trk2,Trk3,Trk4,T1,T2)
-Hypothesis: the object of Trk1 (ending at T1) and Trk2 (starting at T2) is occluded by the
-object the tracker followed as Trk3 at T1 and Trk4 at T2 across a swap of the two
-(occluder_crossed/7). It derives occludes(Trk1,Trk2,Trk3,T1,T2).
+%*! occluded_crossed(Trk1,Trk2,Trk3,Trk4,T1,T2)
+The object of Trk1 (ending at T1) and Trk2 (starting at T2) is occluded by the object the
+tracker followed as Trk3 at T1 and Trk4 at T2 across a swap of the two (occluder_crossed/7);
+occludes(Trk1,Trk2,Trk3,T1,T2) holds too. Its hypothesis is occludes_crossed(...), the same
+arguments.
 *%
 rcc_query(at(A,T1),at(C,T1)) :- occluder_crossed(A,B,C,D,_,_,_), track_end(A,T1).
 rcc_query(at(B,T2),at(D,T2)) :- occluder_crossed(A,B,C,D,_,_,_), track_start(B,T2).
@@ -27,7 +28,8 @@ kind(occludes_crossed(A,B,C,D,T1,T2),occludes)  :- candidate(occludes_crossed(A,
 gap(occludes_crossed(A,B,C,D,T1,T2),occlusion,T1,T2) :- candidate(occludes_crossed(A,B,C,D,T1,T2)).
 occluder_ends(occludes_crossed(A,B,C,D,T1,T2),A,T1,C,B,T2,D) :-
     candidate(occludes_crossed(A,B,C,D,T1,T2)).
-occludes(A,B,C,T1,T2) :- happens(occludes_crossed(A,B,C,D,T1,T2)).
+occluded_crossed(A,B,C,D,T1,T2) :- happens(occludes_crossed(A,B,C,D,T1,T2)).
+occludes(A,B,C,T1,T2) :- occluded_crossed(A,B,C,D,T1,T2).
 % The occluder is one object across the swap, and a real one at both ends.
 :- happens(occludes_crossed(A,B,C,D,T1,T2)), occluder_crossed(A,B,C,D,P,X,_),
    not same_object(P,X).
@@ -36,3 +38,4 @@ occludes(A,B,C,T1,T2) :- happens(occludes_crossed(A,B,C,D,T1,T2)).
 #defined occluder_crossed/7.
 #defined same_object/2.
 #defined noise/1.
+#show occluded_crossed/6.

@@ -600,8 +600,9 @@ CROSSED = SCENE + (
 
 def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_hides_it():
     fx = Fixture.domain("pedestrians", tuned=False, occlusion_cover=50)
-    fx.assert_optimal(CROSSED, contains=["occludes(1,4,2,40,50)", "same_object(1,4)", "same_object(2,3)",
-                                         "identity_switch(1,3,4)"], excludes=["missing_det(1,4,40,50)"])
+    fx.assert_optimal(CROSSED, contains=["occludes(1,4,2,40,50)", "occluded_crossed(1,4,2,3,40,50)",
+                                         "same_object(1,4)", "same_object(2,3)", "identity_switch(1,3,4)"],
+                      excludes=["missing_det(1,4,40,50)"])
     # without the module the gap has no occluder: the detector missed it
     fx.without("events/occludes_crossed").assert_optimal(
         CROSSED, contains=["missing_det(1,4,40,50)", "same_object(1,4)"], excludes=["occludes(1,4,2,40,50)"])

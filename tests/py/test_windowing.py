@@ -179,3 +179,24 @@ def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
     windowed, occ = in_turn({"length": 100, "overlap": 50})
     assert windowed == whole
     assert all((e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) in occ for e in windowed)
+
+
+def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
+    # seed 11's person 17 passes behind person 7 at frames 559-571, where the tracker swaps the
+    # two (events/occludes_crossed); it lies in the overlap of two 100-frame windows
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(seed=11, frames=600, objects=20)
+    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    seq, d = read_sequence(tmp_path / "s"), get_domain("pedestrians")
+
+    def crossed(window: dict) -> list:
+        ev = solve_sequence(seq, d, window_overrides=window).explanation.events
+        occ = {(e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) for e in ev if e["type"] == "occludes"}
+        out = [e for e in ev if e["type"] == "occluded_crossed"]
+        assert all((e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) in occ for e in out)
+        return out
+
+    whole = crossed({"length": 1000})
+    assert whole, "the scene should hold an occlusion across a swap"
+    assert crossed({"length": 100, "overlap": 50}) == whole
