@@ -158,6 +158,8 @@ def main() -> None:
                     help="seconds a window may take to prove optimal; a point that needs more loses "
                          "(so chosen constants keep solving fast; raise it on a slower machine, where "
                          "the current point itself may not make 3 s)")
+    ap.add_argument("--start", action="append", default=[], metavar="KEY=VALUE",
+                    help="start from the domain's point with this parameter changed (repeatable)")
     ap.add_argument("--scan", action="store_true",
                     help="with --params: first try every value of their grids, one at a time")
     args = ap.parse_args()
@@ -243,6 +245,15 @@ def main() -> None:
     effective = {"facts": FactConfig.from_dict(base.facts),
                  "abduction_tracker": tracker_config(base, base.abduction_tracker)}
     fstart = tuple(getattr(effective[k.split(".")[0]], k.split(".")[1]) for k in FACTS)
+    for item in args.start:  # search from another point: KEY=VALUE, a value of KEY's grid
+        k, _, v = item.partition("=")
+        if k in SPACE:
+            start = ordered({**start, k: int(v)})
+        elif k in FACTS and any(str(g) == v for g in FACTS[k]):
+            i = list(FACTS).index(k)
+            fstart = fstart[:i] + (next(g for g in FACTS[k] if str(g) == v),) + fstart[i + 1:]
+        else:
+            ap.error(f"--start {item}: not a parameter of the space, or not a value of its grid")
     best = (run(start, fstart), start, fstart)
     for _ in range(n_random):
         c = ordered({k: rng.randrange(lo, hi + 1, st) for k, (lo, hi, st) in SPACE.items()})
@@ -312,12 +323,14 @@ def main() -> None:
            "time_limit": args.time_limit, "sim_seeds": sorted(sims), "sim_objective": f"{SIM_WEIGHT} x 100 x mean F1 of {', '.join(SIM_TYPES)}",
            "best": {"constants": c, "facts": dict(zip(FACTS, f)), **per_det(raws),
                     "events": events[point_key(c, f)]},
+           "started_from": args.start,
            "start": {**per_det(evaluated[0][2]), "events": events[point_key(evaluated[0][0], evaluated[0][1])]},
            "cross_validation": folds}
     RESULTS.mkdir(exist_ok=True)
     name = "tune_abduction" + ("" if dets == ["det/det.txt"] else
                                "_" + "+".join(d.split("/")[0] for d in dets)) + ("_sim" if sims else "") + \
-        ("_" + "+".join(sorted(only)) if only else "") + ("_scan" if args.scan else "") + ".json"
+        ("_" + "+".join(sorted(only)) if only else "") + ("_scan" if args.scan else "") + \
+        "".join("_from_" + x.replace("=", "-") for x in args.start) + ".json"
     (RESULTS / name).write_text(json.dumps(out, indent=1))
     print(json.dumps({"constants": c, "facts": dict(zip(FACTS, f))}))
     for det in dets:
