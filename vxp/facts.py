@@ -487,13 +487,20 @@ class _Occluders:
                        int(round(100 * float(share.max()))))
 
 
+#: boxes overlapping this much show one object (the convention of non-maximum suppression and
+#: of CLEAR MOT's matching)
+SAME_BOX_IOU = 0.5
+
+
 def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list[tuple[int, int]],
                       index: dict[int, int], occluders: _Occluders, cfg: FactConfig,
                       out: list[str], boxes: set) -> None:
     """occluder_crossed/7 for the links A -> B where the tracker swapped identities in the gap:
     it continued A by X and the occluder's piece P by B, so that its chains cross; the
     occluder is P's chain, then X's. Only where P -> X is a link candidate too, so that the
-    explanation can make the occluder one object (events/occludes_crossed requires it)."""
+    explanation can make the occluder one object (events/occludes_crossed requires it), and
+    where A's last box is not the occluder's (the tracker then made a duplicate of the
+    occluder, and which of the two was swapped is not to be told)."""
     nxt = {a: b for a, b in prior if a in index and b in index}
     prv = {b: a for a, b in nxt.items()}
     linked = {(tracklets[i].id, tracklets[j].id) for i, j, _ in links}
@@ -505,6 +512,8 @@ def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list
         for c, d, c1, c2, cov in occluders.crossed(tracklets, index[p], index[x], a.boxes[-1],
                                                    b.boxes[0], paths[i, j], a.end, b.start,
                                                    cfg.occluder_gaps):
+            if box_iou(a.boxes[-1:], c1[None])[0] >= SAME_BOX_IOU:
+                continue  # A's last box is the occluder's own: a duplicate of it, not hidden by it
             out.append(f"occluder_crossed({a.id},{b.id},{c.id},{d.id},{p},{x},{cov}).")
             boxes.add((c.id, a.end, *_ibox(c1)))
             boxes.add((d.id, b.start, *_ibox(c2)))

@@ -343,8 +343,8 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
     # the walker (1 until 10, 4 from 15) passes behind a person standing at x=150, whom the
     # tracker follows as 2 (1..12) and 3 (13..20); but the tracker continued 1 by 3 and 2 by 4
     # (it swapped them): the occluder of the link 1 -> 4 is 2 up to the swap, then 3
-    walker = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
-    after = _track(4, 15, [[170 + 5 * k, 200, 40, 100] for k in range(6)], [True] * 6)
+    walker = _track(1, 1, [[80 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    after = _track(4, 15, [[150 + 5 * k, 200, 40, 100] for k in range(6)], [True] * 6)
     before_swap = _track(2, 1, [[150, 195, 50, 110]] * 12, [True] * 12)
     after_swap = _track(3, 13, [[150, 195, 50, 110]] * 8, [True] * 8)
     info = SeqInfo("s", 640, 480, 20)
@@ -355,7 +355,7 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
 
     text = facts([(1, 3), (2, 4)])
     [cov] = re.findall(r"occluder_crossed\(1,4,2,3,2,3,(\d+)\)\.", text)
-    assert int(cov) == 100  # the standing person covers the walker's whole box in the gap
+    assert int(cov) == 88  # at frame 14 the walker (x 145-185) is 35 of its 40 px behind 150-200
     assert "link_candidate(2,3)." in text  # the occluder's own link, which it needs
     assert "box(2,10," in text and "box(3,15," in text
     assert not re.search(r"occluder_candidate\(1,4,", text)  # both chains run into the walker
@@ -364,3 +364,6 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
     assert "occluder_crossed" not in plain and re.search(r"occluder_candidate\(1,4,2\)\.", plain)
     # asked for only
     assert "occluder_crossed" not in make_facts(tracks, info, FactConfig(), prior=[(1, 3), (2, 4)]).text
+    # where the walker's last box is the occluder's own (IoU 0.58), it is a duplicate of it
+    walker.boxes[:, 0] += 20
+    assert "occluder_crossed" not in facts([(1, 3), (2, 4)])
