@@ -247,11 +247,12 @@ def main() -> None:
     fstart = tuple(getattr(effective[k.split(".")[0]], k.split(".")[1]) for k in FACTS)
     for item in args.start:  # search from another point: KEY=VALUE, a value of KEY's grid
         k, _, v = item.partition("=")
+        grid = [g for g in FACTS.get(k, []) if str(g) == v]
         if k in SPACE:
             start = ordered({**start, k: int(v)})
-        elif k in FACTS and any(str(g) == v for g in FACTS[k]):
+        elif grid:
             i = list(FACTS).index(k)
-            fstart = fstart[:i] + (next(g for g in FACTS[k] if str(g) == v),) + fstart[i + 1:]
+            fstart = fstart[:i] + (grid[0],) + fstart[i + 1:]
         else:
             ap.error(f"--start {item}: not a parameter of the space, or not a value of its grid")
     best = (run(start, fstart), start, fstart)

@@ -122,8 +122,6 @@ class Explanation:
             elif k == "occluded_in_turn":
                 s = (f"{who(r['trk2'])} comes out from behind {who(r['trk4'])} at frame {r['t2']} "
                      f"(it went behind {who(r['trk3'])} at frame {r['t1']})")
-            elif k in ("occludes_in_turn", "occludes_crossed"):
-                continue  # hypothesis terms (windowed runs list them): their shown atoms tell them
             elif k == "occluded_crossed":
                 s = (f"{who(r['trk2'])} comes out from behind {who(r['trk3'])} (seen as track "
                      f"{r['trk4']}) at frame {r['t2']}, where the tracker had swapped the two")

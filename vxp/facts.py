@@ -413,25 +413,27 @@ class _Occluders:
         swapped with it in the gap: the occluder's chain up to piece ``p`` (which the tracker
         continued by the object's later track), then piece ``x`` (which it continued the
         object's earlier track by) and x's chain on, across at most ``max_gap`` frames
-        between them, both within the gap. As ``find``, if that path meets both ends."""
+        between them, both within the gap. One of ``find``'s tuples if that path meets both
+        ends, else None."""
         kp, kx = self.chain_of.get(p), self.chain_of.get(x)
         if kp is None or kx is None or kp == kx:
-            return
+            return None
         a, b = tracklets[p], tracklets[x]
         n = b.start - a.end - 1
         sp, sx = int(self.start[kp]), int(self.start[kx])
         if not (0 <= n <= max_gap and t1 <= a.end and b.start <= t2 and sp <= t1
                 and self.end[kx] >= t2):
-            return
+            return None
         path = np.concatenate([self.paths[kp][:a.end - sp + 1],
                                interpolate_boxes(a.boxes[-1], b.boxes[0], n),
                                self.paths[kx][b.start - sx:]])
         owner = np.concatenate([self.owner[kp][:a.end - sp + 1], np.full(n, p),
                                 self.owner[kx][b.start - sx:]])
         c1, c2 = path[t1 - sp], path[t2 - sp]
-        if _meet(before, c1) and _meet(after, c2):
-            yield (tracklets[owner[t1 - sp]], tracklets[owner[t2 - sp]], c1, c2,
-                   _cover(hidden, path[t1 - sp + 1:t2 - sp]))
+        if not (_meet(before, c1) and _meet(after, c2)):
+            return None
+        return (tracklets[owner[t1 - sp]], tracklets[owner[t2 - sp]], c1, c2,
+                _cover(hidden, path[t1 - sp + 1:t2 - sp]))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -509,14 +511,16 @@ def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list
         x, p = nxt.get(a.id), prv.get(b.id)
         if x is None or p is None or x == b.id or p == a.id or (p, x) not in linked:
             continue
-        for c, d, c1, c2, cov in occluders.crossed(tracklets, index[p], index[x], a.boxes[-1],
-                                                   b.boxes[0], paths[i, j], a.end, b.start,
-                                                   cfg.occluder_gaps):
-            if box_iou(a.boxes[-1:], c1[None])[0] >= SAME_BOX_IOU:
-                continue  # A's last box is the occluder's own: a duplicate of it, not hidden by it
-            out.append(f"occluder_crossed({a.id},{b.id},{c.id},{d.id},{p},{x},{cov}).")
-            boxes.add((c.id, a.end, *_ibox(c1)))
-            boxes.add((d.id, b.start, *_ibox(c2)))
+        found = occluders.crossed(tracklets, index[p], index[x], a.boxes[-1], b.boxes[0],
+                                  paths[i, j], a.end, b.start, cfg.occluder_gaps)
+        if found is None:
+            continue
+        c, d, c1, c2, cov = found
+        if box_iou(a.boxes[-1:], c1[None])[0] >= SAME_BOX_IOU:
+            continue  # A's last box is the occluder's own: a duplicate of it, not hidden by it
+        out.append(f"occluder_crossed({a.id},{b.id},{c.id},{d.id},{p},{x},{cov}).")
+        boxes.add((c.id, a.end, *_ibox(c1)))
+        boxes.add((d.id, b.start, *_ibox(c2)))
 
 
 def _intersection_box(a: np.ndarray, b: np.ndarray) -> np.ndarray:

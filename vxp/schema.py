@@ -368,20 +368,6 @@ class OccludedInTurn(Predicate):
         name = "occluded_in_turn"
 
 
-class OccludesInTurn(Predicate):
-    """The hypothesis term of an occlusion in turn (events/occludes_in_turn): as
-    ``OccludedInTurn``, which it derives."""
-    trk1 = IntegerField
-    trk2 = IntegerField
-    trk3 = IntegerField
-    trk4 = IntegerField
-    t1 = IntegerField
-    t2 = IntegerField
-
-    class Meta:
-        name = "occludes_in_turn"
-
-
 class OccludedCrossed(Predicate):
     """The object of trk1/trk2, hidden from t1 to t2, by the occluder seen as trk3 at t1 and
     trk4 at t2, which the tracker swapped with it (occludes(trk1,trk2,trk3,t1,t2) holds too;
@@ -395,20 +381,6 @@ class OccludedCrossed(Predicate):
 
     class Meta:
         name = "occluded_crossed"
-
-
-class OccludesCrossed(Predicate):
-    """The hypothesis term of an occlusion across the tracker's swap: as ``OccludedCrossed``,
-    which it derives."""
-    trk1 = IntegerField
-    trk2 = IntegerField
-    trk3 = IntegerField
-    trk4 = IntegerField
-    t1 = IntegerField
-    t2 = IntegerField
-
-    class Meta:
-        name = "occludes_crossed"
 
 
 class MissingDet(Predicate):
@@ -524,6 +496,6 @@ class MissingPerson(Predicate):
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, OccludedInTurn, OccludesInTurn, OccludedCrossed, OccludesCrossed, MissingDet, Appears, Vanishes, SameObject, Continues,
+           (Enters, Exits, Occludes, OccludedInTurn, OccludedCrossed, MissingDet, Appears, Vanishes, SameObject, Continues,
             IdentitySwitch, SeenInGap, SeenAtEnd, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

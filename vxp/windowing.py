@@ -58,6 +58,10 @@ class Hypothesis:
     term: clingo.Symbol
     explains: list[tuple[clingo.Symbol, int]] = field(default_factory=list)  # (side, track)
     links: list[tuple[int, int]] = field(default_factory=list)
+    #: the term is also a shown atom (enters/3 ...): the explanation lists it, as one global
+    #: window would; a hypothesis that only derives what is shown (occludes_in_turn/6 derives
+    #: occludes/5 and occluded_in_turn/6) is not listed
+    shown: bool = False
 
 
 @dataclass
@@ -162,11 +166,13 @@ class Committer:
             else:
                 shown.append(s)
         new = []
+        shown_keys = {str(s) for s in shown}
         for key, h in hyps.items():
             if key in self.done_terms:
                 continue
             times = [_side_time(by_id, side, trk) for side, trk in h.explains if trk in by_id]
             if not times or min(times) < nxt:
+                h.shown = key in shown_keys
                 self.committed.append(h)
                 self.done_terms.add(key)
                 new.append(h)
@@ -189,7 +195,7 @@ class Committer:
         return new
 
     def result(self, total: float) -> WindowedResult:
-        atoms = [h.term for h in self.committed]
+        atoms = [h.term for h in self.committed if h.shown]
         atoms += [clingo.Function("same_object", [clingo.Number(x), clingo.Number(y)])
                   for h in self.committed for x, y in h.links]
         known = {str(x) for x in atoms}
