@@ -119,6 +119,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later: the scale of track_conf/2 (per-sequence ranks; or the detector's upper
     # mode's probability, which does not call the lowest tenth unsure whatever it holds)
     "facts.confidence": ["rank", "mixture"],
+    # added later: links across gaps longer than max_gap where an occluder meets the hidden
+    # path at every frame (values up to max_gap: none)
+    "facts.occluded_max_gap": [0, 60, 90, 120],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

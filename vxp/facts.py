@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
 from vxp import schema
 from vxp.observations import SeqInfo
@@ -80,6 +81,15 @@ class FactConfig(Settings):
     #: piece the tracker continued the hidden object by (occluder_crossed/7, for
     #: events/occludes_crossed)
     crossed_occluders: bool = False
+    #: link candidates across gaps longer than max_gap, up to this many frames, where an
+    #: occluder's box meets the hidden object's path at every frame of the gap (a long
+    #: occlusion: someone standing in front of it); 0: none
+    occluded_max_gap: int = 0
+
+    @property
+    def longest_gap(self) -> int:
+        """The longest gap a link candidate may bridge (windows look this far around)."""
+        return max(self.max_gap, self.occluded_max_gap)
 
 
 @dataclass
@@ -155,12 +165,16 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
                         np.array([t.unsure for t in tracklets], bool), es, ee)
 
 
-def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, float]]:
-    """Pairs (i, j) of track indices where j may continue i, with their gating distance."""
+def link_candidates(s: TrackSummary, cfg: FactConfig,
+                    hidden_throughout=None) -> list[tuple[int, int, float]]:
+    """Pairs (i, j) of track indices where j may continue i, with their gating distance.
+    Gaps longer than ``max_gap`` (up to ``occluded_max_gap``) only where
+    ``hidden_throughout(i, j)`` says an occluder covers the gap."""
     if len(s.ids) < 2:
         return []
     gap = s.start[None, :] - s.end[:, None]  # (i ends) -> (j starts)
-    ok = (gap >= 1) & (gap <= cfg.max_gap) & (s.cls[:, None] == s.cls[None, :])
+    longest = cfg.longest_gap if hidden_throughout else cfg.max_gap
+    ok = (gap >= 1) & (gap <= longest) & (s.cls[:, None] == s.cls[None, :])
     he, hs = s.end_box[:, 3][:, None], s.start_box[:, 3][None, :]
     ratio = np.maximum(he / hs, hs / he)
     ok &= ratio <= cfg.max_height_ratio
@@ -172,6 +186,8 @@ def link_candidates(s: TrackSummary, cfg: FactConfig) -> list[tuple[int, int, fl
     ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
     if not cfg.leftover_links:
         ok &= ~s.unsure[:, None] & ~s.unsure[None, :]
+    for i, j in zip(*np.nonzero(ok & (gap > cfg.max_gap))):
+        ok[i, j] = hidden_throughout(int(i), int(j))
     ii, jj = np.nonzero(ok)
     d = dist[ii, jj]
     # keep the best few per end and per start: bounded branching for the solver; confident
@@ -362,10 +378,50 @@ def _meet(a: np.ndarray, b: np.ndarray) -> bool:
     return (a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3])
 
 
+#: frames of the running mean ``_steady`` takes
+COVER_SMOOTH = 5
+
+
+def _steady(path: np.ndarray) -> np.ndarray:
+    """An occluder's boxes (n,4, one a frame) as the running mean over COVER_SMOOTH frames:
+    what its cover of a gap is measured with. Each detection's box jitters on its own, and the
+    largest share over a gap's frames picks the jitter's peaks: a walker beside one covering
+    40 % of it would be "covered" 55 % at some frame. (scipy's filter: the library's edge
+    handling, ``nearest``, keeps the ends' boxes.)"""
+    return uniform_filter1d(path, COVER_SMOOTH, axis=0, mode="nearest") if len(path) else path
+
+
 def _cover(hidden: np.ndarray, occluder: np.ndarray) -> int:
     """Largest share (per cent) of the hidden boxes (n,4 ltwh) the occluder's (n,4) cover."""
     share = box_intersection(hidden, occluder) / np.maximum(hidden[:, 2] * hidden[:, 3], 1e-9)
     return int(round(100 * float(share.max()))) if len(share) else 0
+
+
+#: boxes overlapping this much show one object (the convention of non-maximum suppression and
+#: of CLEAR MOT's matching)
+SAME_BOX_IOU = 0.5
+#: frames between the detections around a jump (``_without_jumps``)
+JUMP_SPAN = 4
+
+
+def _without_jumps(path: np.ndarray, observed: np.ndarray) -> np.ndarray:
+    """A track's boxes (n,4 ltwh, one a frame; ``observed``: which are detections) with each
+    lone jump taken out: a detection that shows another object than the detections around it
+    (IoU below SAME_BOX_IOU with both, which show one object and lie at most JUMP_SPAN frames
+    apart) is replaced by the line between them. A permissive gate lets a track take its
+    neighbour's detection for a frame where its own is missed; as an occluder it would cover
+    the neighbour with the neighbour's own box there."""
+    obs = np.flatnonzero(observed)
+    if len(obs) < 3:
+        return path
+    out = path.copy()
+    p, f, n = obs[:-2], obs[1:-1], obs[2:]
+    near = n - p <= JUMP_SPAN
+    jump = near & (box_iou(path[p], path[n]) >= SAME_BOX_IOU) \
+        & (box_iou(path[p], path[f]) < SAME_BOX_IOU) & (box_iou(path[f], path[n]) < SAME_BOX_IOU)
+    for a, b in zip(p[jump], n[jump]):
+        out[a + 1:b] = interpolate_boxes(path[a], path[b], b - a - 1)
+    return out
 
 
 @dataclass
@@ -383,6 +439,7 @@ class _Occluders:
     paths: list[np.ndarray]  # per chain, a box per frame from its start to its end
     owner: list[np.ndarray]  # per chain and frame, the piece standing there (the last started)
     chain_of: dict[int, int]  # piece index -> its chain
+    steady: list[np.ndarray]  # per chain, its path as _steady gives it, for covers
 
     @classmethod
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
@@ -395,17 +452,19 @@ class _Occluders:
         paths, owner = [], []
         for c in found:
             parts, who = [tracklets[c[0]].boxes], [np.full(len(tracklets[c[0]]), c[0])]
+            seen = [tracklets[c[0]].observed]
             for a, b in zip(c, c[1:]):
                 n = tracklets[b].start - tracklets[a].end - 1
                 parts += [interpolate_boxes(tracklets[a].boxes[-1], tracklets[b].boxes[0], n),
                           tracklets[b].boxes]
                 who += [np.full(n, a), np.full(len(tracklets[b]), b)]
-            paths.append(np.concatenate(parts))
+                seen += [np.zeros(n, bool), tracklets[b].observed]
+            paths.append(_without_jumps(np.concatenate(parts), np.concatenate(seen)))
             owner.append(np.concatenate(who))
         return cls(found, np.array([tracklets[c[0]].start for c in found], np.int64),
                    np.array([tracklets[c[-1]].end for c in found], np.int64),
                    np.array([tracklets[c[0]].cls for c in found], np.int64), paths, owner,
-                   {i: k for k, c in enumerate(found) for i in c})
+                   {i: k for k, c in enumerate(found) for i in c}, [_steady(p) for p in paths])
 
     def crossed(self, tracklets: list[Tracklet], p: int, x: int, before: np.ndarray,
                 after: np.ndarray, hidden: np.ndarray, t1: int, t2: int, max_gap: int):
@@ -433,7 +492,7 @@ class _Occluders:
         if not (_meet(before, c1) and _meet(after, c2)):
             return None
         return (tracklets[owner[t1 - sp]], tracklets[owner[t2 - sp]], c1, c2,
-                _cover(hidden, path[t1 - sp + 1:t2 - sp]))
+                _cover(hidden, _steady(path)[t1 - sp + 1:t2 - sp]))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
              hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -448,7 +507,21 @@ class _Occluders:
             c1, c2 = path[t1 - s], path[t2 - s]
             if _meet(before, c1) and _meet(after, c2):
                 yield (tracklets[self.owner[k][t1 - s]], tracklets[self.owner[k][t2 - s]], c1, c2,
-                       _cover(hidden, path[t1 - s + 1:t2 - s]))
+                       _cover(hidden, self.steady[k][t1 - s + 1:t2 - s]))
+
+    def throughout(self, before: np.ndarray, after: np.ndarray, hidden: np.ndarray, t1: int,
+                   t2: int, cls: int, skip: set) -> bool:
+        """Whether an occluder (as ``find``: of the class, tracked from t1 to t2, meeting
+        ``before`` at t1 and ``after`` at t2) meets the ``hidden`` boxes at every frame
+        strictly between."""
+        for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls)):
+            if skip.intersection(self.chains[k]):
+                continue
+            path, s = self.paths[k], self.start[k]
+            if _meet(before, path[t1 - s]) and _meet(after, path[t2 - s]) and \
+                    (box_intersection(hidden, path[t1 - s + 1:t2 - s]) > 0).all():
+                return True
+        return False
 
     def pairs(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
               hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
@@ -477,8 +550,8 @@ class _Occluders:
                 if k2 in first and k1 in last and \
                         (box_intersection(before, ends[k1][0]), -k1) < (box_intersection(before, ends[k2][0]), -k2):
                     continue  # together: the other order is given
-                g1 = self.paths[k1][t1 - self.start[k1] + 1:t2 - self.start[k1]]
-                g2 = self.paths[k2][t1 - self.start[k2] + 1:t2 - self.start[k2]]
+                g1 = self.steady[k1][t1 - self.start[k1] + 1:t2 - self.start[k1]]
+                g2 = self.steady[k2][t1 - self.start[k2] + 1:t2 - self.start[k2]]
                 i1, i2 = box_intersection(hidden, g1), box_intersection(hidden, g2)
                 if not ((i1 > 0) | (i2 > 0)).all() or not ((i1 > i2).any() and (i2 > i1).any()):
                     continue  # a stretch behind nobody; or one of them hides less throughout
@@ -487,11 +560,6 @@ class _Occluders:
                 yield (tracklets[self.owner[k1][t1 - self.start[k1]]],
                        tracklets[self.owner[k2][t2 - self.start[k2]]], ends[k1][0], ends[k2][1],
                        int(round(100 * float(share.max()))))
-
-
-#: boxes overlapping this much show one object (the convention of non-maximum suppression and
-#: of CLEAR MOT's matching)
-SAME_BOX_IOU = 0.5
 
 
 def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list[tuple[int, int]],
@@ -602,8 +670,15 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                     out.append(f"velocity_error({tid},{side},{int(round(fps * e))}).")
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
-    links = link_candidates(s, cfg)
     index = {t.id: i for i, t in enumerate(tracklets)}
+    occluders = _Occluders.of(tracklets, prior or [], index, cfg.occluder_gaps)
+
+    def hidden_throughout(i: int, j: int) -> bool:
+        a, b = tracklets[i], tracklets[j]
+        return occluders.throughout(a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end, b.start,
+                                    a.cls, {i, j})
+
+    links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None)
     have = {(i, j) for i, j, _ in links}
     for a, b in prior or []:
         if a in index and b in index:
@@ -631,7 +706,6 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
     n_occ = 0
     seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3: the occluder's piece at a gap's end
-    occluders = _Occluders.of(tracklets, prior or [], index, cfg.occluder_gaps)
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):

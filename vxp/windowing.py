@@ -1,12 +1,13 @@
 """Windowed (incremental) abduction: long videos in overlapping time windows.
 
-Window k explains the track starts and ends inside ``[a_k, b_k + max_gap]`` (``window/2``; the
-lookahead beyond ``b_k`` makes hypotheses near the end pay for all they explain). Its facts are
-the tracklets near that range (``max_gap`` either side, so every link a decided side may take
-is seen) and the hypotheses committed by earlier windows that touch them (``committed/1``,
-``committed_explains/3``, ``committed_links/3``, see ``core/hypotheses.lp``). After solving,
-every happening hypothesis whose earliest explained side lies before the next window's start
-is committed; the rest is decided again by the next window, which sees more of the video.
+Window k explains the track starts and ends inside ``[a_k, b_k + G]``, G the longest gap a
+link may bridge (``FactConfig.longest_gap``; ``window/2``; the lookahead beyond ``b_k`` makes
+hypotheses near the end pay for all they explain). Its facts are the tracklets near that
+range (G either side, so every link a decided side may take is seen) and the hypotheses
+committed by earlier windows that touch them (``committed/1``, ``committed_explains/3``,
+``committed_links/3``, see ``core/hypotheses.lp``). After solving, every happening hypothesis
+whose earliest explained side lies before the next window's start is committed; the rest is
+decided again by the next window, which sees more of the video.
 
 A fresh ``Control`` per window keeps grounding and memory bounded by the window, not the
 video. One window covering the video is exactly the global program (plus the trace ``#show``s).
@@ -136,13 +137,13 @@ class Committer:
 
     def window(self, tracklets: list[Tracklet], a: int, b: int, last: int, nxt: int,
                by_id: dict[int, Tracklet]) -> list[Hypothesis]:
-        """Explain starts and ends in [a, b + max_gap] of a video that ends at ``last``;
+        """Explain starts and ends in [a, b + longest_gap] of a video that ends at ``last``;
         commit what lies before ``nxt``. Returns the newly committed hypotheses."""
         fcfg = self.fcfg
-        # receding horizon: explain up to max_gap beyond the window too (so that a hypothesis
+        # receding horizon: explain up to the longest link beyond the window too (so that a hypothesis
         # near the window's end pays for both the sides it explains), commit only the front
-        horizon = min(b + fcfg.max_gap, last)
-        lo, hi = a - fcfg.max_gap, horizon + fcfg.max_gap
+        horizon = min(b + fcfg.longest_gap, last)
+        lo, hi = a - fcfg.longest_gap, horizon + fcfg.longest_gap
         sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
         ids = {t.id for t in sub}
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
@@ -215,11 +216,11 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
     last = info.length if last is None else last
     by_id = {t.id: t for t in tracklets}
     spans = windows(first, last, wcfg)
-    if len(spans) > 1 and wcfg.overlap < fcfg.max_gap:
+    if len(spans) > 1 and wcfg.overlap < fcfg.longest_gap:
         from vxp.errors import warn
 
-        warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap "
-             f"{fcfg.max_gap}): links across window ends may be missed")
+        warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap, "
+             f"occluded_max_gap: {fcfg.longest_gap}): links across window ends may be missed")
     c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior,
                   first, wcfg.commit)
     t0 = time.perf_counter()

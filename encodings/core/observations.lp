@@ -64,7 +64,8 @@ Box height of Trk at its start or end (Side) in pixels.
 *%
 %*! link_candidate(Trk1,Trk2)
 Trk2 may continue Trk1: same class, Trk1 ends before Trk2 starts, within the maximum gap and
-the motion gate (pre-gated in Python, the ASP modules decide).
+the motion gate (pre-gated in Python, the ASP modules decide). A longer gap (up to
+facts.occluded_max_gap) only where an occluder_candidate meets the hidden path at every frame.
 *%
 %*! tracker_link(Trk1,Trk2)
 The tracker itself continued Trk1 by Trk2 (vxp cut one of its tracks at a gap so that the gap
@@ -76,7 +77,9 @@ the gap's ends.
 *%
 %*! occluder_cover(Trk1,Trk2,Trk3,P)
 At some frame of the gap of link_candidate(Trk1,Trk2), the box of Trk3 covers P per cent of
-the hidden object's box (interpolated between the end of Trk1 and the start of Trk2).
+the hidden object's box (interpolated between the end of Trk1 and the start of Trk2). Trk3's
+boxes are its running mean over a few frames (detections jitter), without lone jumps of its
+track onto another object's detection.
 *%
 %*! inner_gap(Trk,T1,T2)
 The tracker bridged a gap of Trk: detected at T1 and T2, only predicted strictly between.
@@ -90,7 +93,8 @@ other; the occluder is the tracker's track, whoever abduction says continues its
 *%
 %*! gap_occluder(Trk,T1,Trk3,P)
 Trk3 (of Trk's class) spans the inner gap of Trk that starts at T1, its box meets Trk's at
-both ends of the gap, and at some frame of the gap it covers P per cent of Trk's predicted box.
+both ends of the gap, and at some frame of the gap it covers P per cent of Trk's predicted box
+(Trk3's boxes as for occluder_cover/4).
 *%
 %*! occluder_pair(Trk1,Trk2,Trk3,Trk4,P)
 Two occluders of the gap of link_candidate(Trk1,Trk2), another object each, both spanning it:

@@ -367,3 +367,73 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
     # where the walker's last box is the occluder's own (IoU 0.58), it is a duplicate of it
     walker.boxes[:, 0] += 20
     assert "occluder_crossed" not in facts([(1, 3), (2, 4)])
+
+
+def test_an_occluder_track_that_took_the_hidden_walkers_detection_for_a_frame_does_not_cover_it():
+    # the walker (x 100 + 5 (f - 1), 40 wide) is missed at 11..14; a second walker beside it
+    # overlaps 5 px of its width throughout, and at frame 12 its track took a detection on the
+    # walker's path (its own detection missed): a lone jump, which shows the walker rather
+    # than the neighbour over it
+    walker, _ = _scene(150)
+    boxes = [[135 + 5 * k, 195, 50, 110] for k in range(20)]
+    boxes[11] = [100 + 5 * 11, 200, 40, 100]
+    beside = _track(2, 1, boxes, [True] * 20)
+    info = SeqInfo("s", 640, 480, 20)
+    [p] = re.findall(r"gap_occluder\(1,10,2,(\d+)\)\.", make_facts([walker, beside], info, FactConfig()).text)
+    assert int(p) == 12  # 5 of 40 px: its steady box, not the jump's 100
+    from vxp.facts import _without_jumps
+    path = np.array([[150, 195, 50, 110]] * 5, float)
+    path[2] = [400, 195, 50, 110]
+    assert np.allclose(_without_jumps(path, np.ones(5, bool)), [[150, 195, 50, 110]] * 5)
+    # the detections around a jump two frames apart: the frame between (predicted) is the
+    # line too, the rest stays
+    path[3] = [0, 0, 1, 1]
+    fixed = _without_jumps(path, np.array([True, True, True, False, True]))
+    assert np.allclose(fixed[1:4], [[150, 195, 50, 110]] * 3) and np.allclose(fixed[4], path[4])
+    # neighbours that disagree with each other (a fast walker) are left alone
+    fast = np.array([[100 * k, 195, 50, 110] for k in range(5)], float)
+    assert np.allclose(_without_jumps(fast, np.ones(5, bool)), fast)
+
+
+def test_an_occluders_cover_is_measured_on_its_boxes_running_mean_not_their_jitter():
+    # the walker (40 wide, at x 150..165 in its gap 11..14) goes behind a stander whose box
+    # jitters 10 px left and right frame by frame about x 170: at frame 13 a jittered box
+    # (x 160) covers it whole, the steady one (x 170) 88 % at most
+    walker, _ = _scene(150)
+    info = SeqInfo("s", 640, 480, 20)
+
+    def cover(xs):
+        stander = _track(2, 1, [[x, 195, 50, 110] for x in xs], [True] * 20)
+        [p] = re.findall(r"gap_occluder\(1,10,2,(\d+)\)\.",
+                         make_facts([walker, stander], info, FactConfig()).text)
+        return int(p)
+
+    jittery = [170 + (10 if k % 2 else -10) for k in range(20)]
+    assert cover([170] * 20) == 88
+    assert abs(cover(jittery) - 88) <= 8  # not 100
+    from vxp.facts import _steady
+    boxes = np.array([[x, 195, 50, 110] for x in jittery], float)
+    assert np.allclose(_steady(boxes)[2:-2, 0], 170, atol=4)
+
+
+def test_a_gap_longer_than_max_gap_is_linked_only_behind_an_occluder_throughout():
+    # a walker (right, 2 px a frame) unseen for frames 11..69, then seen again
+    def walker(tid, first, n):
+        return _track(tid, first, [[100 + 2 * (first - 1 + k), 200, 40, 100] for k in range(n)],
+                      [True] * n)
+    before, after = walker(1, 1, 10), walker(3, 70, 10)
+    info = SeqInfo("s", 640, 480, 80)
+    behind = _track(2, 1, [[110, 190, 150, 120]] * 80, [True] * 80)  # a wide one in front
+    far = _track(2, 1, [[500, 190, 60, 120]] * 80, [True] * 80)
+    cfg = FactConfig(max_gap=45)
+    long = FactConfig(max_gap=45, occluded_max_gap=90)
+    assert "link_candidate(1,3)." not in make_facts([before, behind, after], info, cfg).text
+    text = make_facts([before, behind, after], info, long).text
+    assert "link_candidate(1,3)." in text and "occluder_candidate(1,3,2)." in text
+    assert "link_candidate(1,3)." not in make_facts([before, far, after], info, long).text
+    # an occluder that leaves the path for a stretch of the gap does not hide it throughout
+    moves = _track(2, 1, [[110, 190, 150, 120]] * 30 + [[500, 190, 60, 120]] * 10
+                   + [[110, 190, 150, 120]] * 40, [True] * 80)
+    assert "link_candidate(1,3)." not in make_facts([before, moves, after], info, long).text
+    assert FactConfig(max_gap=45, occluded_max_gap=90).longest_gap == 90
+    assert FactConfig(max_gap=45, occluded_max_gap=30).longest_gap == 45
