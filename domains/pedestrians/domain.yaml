@@ -102,6 +102,9 @@ facts:
   # are often missed together): tune_abduction.py --sim 101,102,103 --refine
   # --params facts.occluder_gaps
   occluder_gaps: 10
+  # links across longer gaps where an occluder meets the hidden path at every frame
+  # (tune_abduction.py --sim 101,102,103 --refine --params facts.occluded_max_gap --scan)
+  occluded_max_gap: 120
   occluder_pairs: true  # events/occludes_in_turn
   crossed_occluders: true  # events/occludes_crossed
   track_cover: true  # track_cover/2, for costs/noise.lp keep_cover
