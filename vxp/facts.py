@@ -385,9 +385,9 @@ COVER_SMOOTH = 5
 def _steady(path: np.ndarray) -> np.ndarray:
     """An occluder's boxes (n,4, one a frame) as the running mean over COVER_SMOOTH frames:
     what its cover of a gap is measured with. Each detection's box jitters on its own, and the
-    largest share over a gap's frames picks the jitter's peaks: a walker beside one covering
-    40 % of it would be "covered" 55 % at some frame. (scipy's filter: the library's edge
-    handling, ``nearest``, keeps the ends' boxes.)"""
+    largest share over a gap's frames picks the jitter's peaks, so that a neighbour passing
+    close by would count as covering more than half of the object at some frame. (scipy's
+    filter; its edge handling, ``nearest``, keeps the ends' boxes.)"""
     return uniform_filter1d(path, COVER_SMOOTH, axis=0, mode="nearest") if len(path) else path
 
 
