@@ -122,6 +122,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later: links across gaps longer than max_gap where an occluder meets the hidden
     # path at every frame (values up to max_gap: none)
     "facts.occluded_max_gap": [0, 60, 90, 120],
+    # added later: an occluder whose tracker track was continued by the hidden object's own
+    # later track is the occluder up to there, held at its last box this many frames
+    "facts.occluder_handover": [0, 1, 3, 5],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

@@ -85,6 +85,11 @@ class FactConfig(Settings):
     #: occluder's box meets the hidden object's path at every frame of the gap (a long
     #: occlusion: someone standing in front of it); 0: none
     occluded_max_gap: int = 0
+    #: where the tracker continued an occluder's track by the hidden object's track after the
+    #: gap (it took the object coming out from behind the occluder for the occluder), the
+    #: occluder of that link is its track up to there, standing at its last box for at most
+    #: this many frames until the object is seen again; 0: such an occluder is none
+    occluder_handover: int = 0
 
     @property
     def longest_gap(self) -> int:
@@ -495,19 +500,48 @@ class _Occluders:
                 _cover(hidden, _steady(path)[t1 - sp + 1:t2 - sp]))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
-             hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
+             hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set, later: int | None = None,
+             handover: int = 0):
         """Occluders of an object unseen strictly between t1 and t2: of its class (a person's
         own box covers its face), tracked from t1 to t2, meeting its box ``before`` at t1 and
-        ``after`` at t2; never a leftover tracklet. Yields (piece at t1, piece at t2, box at
-        t1, box at t2, per cent of ``hidden`` covered)."""
-        for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls)):
+        ``after`` at t2; never a leftover tracklet, nor a chain holding a piece of ``skip``
+        (the object's own tracks). But where a chain runs into ``later`` (the object's track
+        from t2) and ends its own pieces at most ``handover`` frames before t2, it is the
+        occluder up to there, standing at its last box until t2
+        (``FactConfig.occluder_handover``). Yields (piece at t1, piece at t2, box at t1, box
+        at t2, per cent of ``hidden`` covered)."""
+        for k in np.flatnonzero((self.start <= t1) & (self.cls == cls)):
+            path, s, steady, owner = self.paths[k], self.start[k], self.steady[k], self.owner[k]
             if skip.intersection(self.chains[k]):
+                held = self._handed_over(tracklets, k, skip, later, t1, t2, handover)
+                if held is None:
+                    continue
+                path, steady, owner = held
+            elif self.end[k] < t2:
                 continue
-            path, s = self.paths[k], self.start[k]
             c1, c2 = path[t1 - s], path[t2 - s]
             if _meet(before, c1) and _meet(after, c2):
-                yield (tracklets[self.owner[k][t1 - s]], tracklets[self.owner[k][t2 - s]], c1, c2,
-                       _cover(hidden, self.steady[k][t1 - s + 1:t2 - s]))
+                yield (tracklets[owner[t1 - s]], tracklets[owner[t2 - s]], c1, c2,
+                       _cover(hidden, steady[t1 - s + 1:t2 - s]))
+
+    def _handed_over(self, tracklets: list[Tracklet], k: int, skip: set, later: int | None,
+                     t1: int, t2: int, handover: int):
+        """Chain k's path, steady path and owners up to the piece before ``later``, its last
+        box held until t2; None unless ``later`` is the first of ``skip`` in the chain and
+        the pieces before it end within [max(t1, t2 - handover), t2)."""
+        chain = self.chains[k]
+        first = next(n for n, c in enumerate(chain) if c in skip)
+        if handover <= 0 or later is None or chain[first] != later or first == 0:
+            return None
+        end = tracklets[chain[first - 1]].end
+        if end < max(t1, t2 - handover):
+            return None
+        m, n = end - self.start[k] + 1, t2 - end
+
+        def held(a: np.ndarray) -> np.ndarray:
+            return np.concatenate([a[:m], np.repeat(a[m - 1:m], n, 0)])
+
+        return held(self.paths[k]), held(self.steady[k]), held(self.owner[k])
 
     def throughout(self, before: np.ndarray, after: np.ndarray, hidden: np.ndarray, t1: int,
                    t2: int, cls: int, skip: set) -> bool:
@@ -744,7 +778,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         for u in seen[i, j]:
             out.append(f"gap_detection({a.id},{b.id},{u.id}).")
         for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
-                                              a.cls, {i, j}):
+                                              a.cls, {i, j}, j, cfg.occluder_handover):
             out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
                        f"occluder_cover({a.id},{b.id},{c.id},{p}).")
             seen_at.add((c.id, t2, d.id))

@@ -437,3 +437,29 @@ def test_a_gap_longer_than_max_gap_is_linked_only_behind_an_occluder_throughout(
     assert "link_candidate(1,3)." not in make_facts([before, moves, after], info, long).text
     assert FactConfig(max_gap=45, occluded_max_gap=90).longest_gap == 90
     assert FactConfig(max_gap=45, occluded_max_gap=30).longest_gap == 45
+
+
+def test_an_occluder_whose_track_the_tracker_handed_to_the_hidden_walker_covers_its_gap():
+    # the walker (track 1) is lost at 10 behind a stander; the tracker continued the
+    # stander's track 2 (1..13) by the walker's reappearance, track 3 from 15 (tracker_link
+    # 2 -> 3, across a frame: occluder_gaps): the stander's chain runs into the walker's own
+    # later track, so it was no occluder of the link 1 -> 3; with occluder_handover it is,
+    # held at its last box
+    walker = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    later = _track(3, 15, [[170 + 5 * k, 200, 40, 100] for k in range(6)], [True] * 6)
+    stander = _track(2, 1, [[150, 195, 50, 110]] * 13, [True] * 13)
+    info = SeqInfo("s", 640, 480, 20)
+
+    def facts(handover, prior=((2, 3),)):
+        return make_facts([walker, stander, later], info,
+                          FactConfig(occluder_handover=handover, occluder_gaps=5),
+                          prior=list(prior)).text
+
+    assert "link_candidate(1,3)." in facts(0) and "occluder_candidate(1,3," not in facts(0)
+    text = facts(2)
+    assert "occluder_candidate(1,3,2)." in text
+    assert "occluder_at(2,15,2)." in text and "box(2,15,150,195,200,305)." in text
+    # it ends 2 frames before the walker is back: a handover of 1 frame is not enough
+    assert "occluder_candidate(1,3," not in facts(1)
+    # without the tracker's continuation the stander simply ends before the gap does
+    assert "occluder_candidate(1,3," not in facts(2, prior=())
