@@ -90,6 +90,9 @@ def main() -> None:
                         facts={"sighting_links": True}))
         rows.append(one(tmp, sim, None, f" (seed {seed}, without costs/heading)",
                         without=("costs/heading",)))
+        # an option the tuner left off (README, "Tuning" item 11)
+        rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.occluder_handover 3)",
+                        facts={"occluder_handover": 3}))
         # the explanations apart from the tracker's association errors: abduction over
         # tracklets that give every detection to the object it shows (an upper bound of what
         # the encodings make of these detections)
