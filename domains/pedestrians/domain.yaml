@@ -105,6 +105,8 @@ facts:
   # links across longer gaps where an occluder meets the hidden path at every frame
   # (tune_abduction.py --sim 101,102,103 --refine --params facts.occluded_max_gap --scan)
   occluded_max_gap: 120
+  # occluder_handover is left off (tune_abduction.py ... --params facts.occluder_handover
+  # --scan: every value loses MOT15 and the tuner's scenes; README "Tuning" item 11)
   occluder_pairs: true  # events/occludes_in_turn
   crossed_occluders: true  # events/occludes_crossed
   track_cover: true  # track_cover/2, for costs/noise.lp keep_cover
