@@ -543,14 +543,17 @@ class _Occluders:
 
         return held(self.paths[k]), held(self.steady[k]), held(self.owner[k])
 
+    def _spanning(self, t1: int, t2: int, cls: int, skip: set) -> list[int]:
+        """The chains of class ``cls`` tracked from t1 to t2 that hold no piece of ``skip``."""
+        return [k for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
+                if not skip.intersection(self.chains[k])]
+
     def throughout(self, before: np.ndarray, after: np.ndarray, hidden: np.ndarray, t1: int,
                    t2: int, cls: int, skip: set) -> bool:
         """Whether an occluder (as ``find``: of the class, tracked from t1 to t2, meeting
         ``before`` at t1 and ``after`` at t2) meets the ``hidden`` boxes at every frame
         strictly between."""
-        for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls)):
-            if skip.intersection(self.chains[k]):
-                continue
+        for k in self._spanning(t1, t2, cls, skip):
             path, s = self.paths[k], self.start[k]
             if _meet(before, path[t1 - s]) and _meet(after, path[t2 - s]) and \
                     (box_intersection(hidden, path[t1 - s + 1:t2 - s]) > 0).all():
@@ -570,8 +573,7 @@ class _Occluders:
         t2, largest per cent of ``hidden`` both cover)."""
         if not len(hidden):
             return
-        ks = [k for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
-              if not skip.intersection(self.chains[k])]
+        ks = self._spanning(t1, t2, cls, skip)
         if len(ks) < 2:
             return
         ends = {k: (self.paths[k][t1 - self.start[k]], self.paths[k][t2 - self.start[k]]) for k in ks}
