@@ -90,6 +90,9 @@ def main() -> None:
                         facts={"sighting_links": True}))
         rows.append(one(tmp, sim, None, f" (seed {seed}, without costs/heading)",
                         without=("costs/heading",)))
+        # the cuts where a track's boxes jump to another person (README, "Tuning" item 12)
+        rows.append(one(tmp, sim, None, f" (seed {seed}, without facts.split_jumps)",
+                        facts={"split_jumps": 0.0}))
         # an option the tuner left off (README, "Tuning" item 11)
         rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.occluder_handover 3)",
                         facts={"occluder_handover": 3}))

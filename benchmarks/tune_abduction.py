@@ -125,6 +125,9 @@ FACTS = {  # structure: link gating (facts:) and the tracklets abduction starts 
     # added later: an occluder whose tracker track was continued by the hidden object's own
     # later track is the occluder up to there, held at its last box this many frames
     "facts.occluder_handover": [0, 1, 3, 5],
+    # added later: cut a track where its boxes jump off the path its motion predicts, by
+    # less than this IoU, and stay there (0: never)
+    "facts.split_jumps": [0.0, 0.2, 0.25, 0.3, 0.35, 0.4],
 }
 #: per point lost for each point of MOTA or IDF1 a sequence falls below tracking alone
 #: (issue 6 asks abduction to help on every sequence, not only on the sum)

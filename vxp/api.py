@@ -107,7 +107,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
     if tracklets is None:
         tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
-    tracklets, prior = split_tracklets(tracklets, fcfg.split_gaps, fcfg.split_encounters)
+    tracklets, prior = split_tracklets(tracklets, fcfg.split_gaps, fcfg.split_encounters,
+                                       jump_iou=fcfg.split_jumps)
     ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
@@ -219,7 +220,8 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
-                                       fcfg.split_gaps, fcfg.split_encounters)
+                                       fcfg.split_gaps, fcfg.split_encounters,
+                                       jump_iou=fcfg.split_jumps)
     facts = make_facts(tracklets, seq.info, fcfg, fact_confidence(seq.dets, fcfg),
                        domain.class_ids, prior=prior)
     return tracklets, facts

@@ -43,6 +43,10 @@ class FactConfig(Settings):
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
+    #: cut a track where its observed box meets what its motion predicts by less than this
+    #: IoU and the boxes after stay with the jump: the tracker took another object's
+    #: detections (tracking.jump_cuts; 0: never)
+    split_jumps: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: ground-plane fit (scale_error/2): at least this many observed boxes of a class, from
     #: tracks of at least scale_track_frames observed frames
@@ -451,6 +455,7 @@ class _Occluders:
            index: dict[int, int], max_gap: int = 0) -> "_Occluders":
         """``prior``: the tracker's continuations (track ids); ``index``: track id -> index."""
         joined = [(index[a], index[b]) for a, b in prior if a in index and b in index
+                  and not tracklets[index[b]].jumped  # a jump goes on with someone else
                   and 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
         # leftovers hide nothing
         found = chains([i for i, t in enumerate(tracklets) if not t.unsure], joined)
@@ -607,7 +612,7 @@ def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list
     explanation can make the occluder one object (events/occludes_crossed requires it), and
     where A's last box is not the occluder's (the tracker then made a duplicate of the
     occluder, and which of the two was swapped is not to be told)."""
-    nxt = {a: b for a, b in prior if a in index and b in index}
+    nxt = {a: b for a, b in prior if a in index and b in index and not tracklets[index[b]].jumped}
     prv = {b: a for a, b in nxt.items()}
     linked = {(tracklets[i].id, tracklets[j].id) for i, j, _ in links}
     for i, j, _ in links:
@@ -718,8 +723,11 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     have = {(i, j) for i, j, _ in links}
     for a, b in prior or []:
         if a in index and b in index:
-            out.append(f"tracker_link({a},{b}).")
-            if (index[a], index[b]) not in have:
+            # a jump is a link only where the candidates' gates let it through: made one
+            # anyway, a piece too short for a velocity fact bridges two people at no cost
+            jumped = tracklets[index[b]].jumped
+            out.append(f"tracker_jump({a},{b})." if jumped else f"tracker_link({a},{b}).")
+            if (index[a], index[b]) not in have and not jumped:
                 links.append((index[a], index[b], 0.0))
     # each candidate link's gap path and the leftovers seen on it, once (sighting_links reads
     # them, the link facts below too)

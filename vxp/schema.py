@@ -116,6 +116,14 @@ class TrackerLink(Predicate):
         name = "tracker_link"
 
 
+class TrackerJump(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+
+    class Meta:
+        name = "tracker_jump"
+
+
 class OccluderCandidate(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -318,7 +326,7 @@ class Window(Predicate):
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, TrackCover, GapDetection,
           EndDetection, Box, Velocity, VelocityError, Height,
-          LinkCandidate, TrackerLink, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
+          LinkCandidate, TrackerLink, TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair, OccluderCrossed,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
 

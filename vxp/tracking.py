@@ -88,6 +88,9 @@ class Tracklet:
     cls: int = 1
     confirmed: bool = True
     unsure: bool = False  #: made of leftover detections only (``TrackerConfig.leftovers``)
+    #: a piece ``split_tracklets`` began where its tracker track's boxes jumped to it from
+    #: another object's (``jump_cuts``): the tracker's continuation into it is suspect
+    jumped: bool = False
 
     @property
     def start(self) -> int:
@@ -620,28 +623,101 @@ def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
     return cuts
 
 
+#: jump_cuts: observed boxes further apart than this many frames are not compared (a tracker
+#: bridging a longer gap is cut there by split_gaps, if at all)
+JUMP_SPAN = 4
+#: jump_cuts: a track's velocity is the mean motion over this many observed boxes
+JUMP_HISTORY = 5
+#: jump_cuts: another track's box standing where the jumped track's object should be, by at
+#: least this IoU, is that object, left behind (SAME_BOX_IOU of facts.py)
+LEFT_IOU = 0.5
+
+
+def jump_cuts(tracklets: list[Tracklet], max_iou: float) -> dict[int, list[int]]:
+    """Frames at which a track's detections jump to another object for good, leaving its own
+    behind: its observed box overlaps the box its motion so far predicts (its last observed
+    box moved on by the mean velocity of up to ``JUMP_HISTORY`` observed boxes before) by
+    less than ``max_iou``; the next observed box agrees more with the jumped box than with
+    that prediction; and within ``JUMP_SPAN`` frames another confident track is seen where
+    the prediction stands (IoU >= ``LEFT_IOU``): the object the track followed is still
+    there, in someone else's track. A tracker whose object passed behind another, or
+    crossed it, often goes on with the other's detections without the boxes ever
+    overlapping, where ``encounter_cuts`` sees nothing. A lone stray box, which the next one
+    jumps back from, is no cut (the facts mend those: ``facts._without_jumps``).
+    Returns ``{track index: [frames]}``.
+
+    Only observed boxes are read, so a cut, once the boxes after it are seen, stays where it
+    is as a stream grows."""
+    if max_iou <= 0:
+        return {}
+    seen_at: dict[int, list[tuple[int, np.ndarray]]] = {}  # frame -> (track index, box)
+    for i, t in enumerate(tracklets):
+        if not t.unsure:  # leftovers cut nothing and witness nothing, as in encounter_cuts
+            for f, b in zip(t.frames[t.observed], t.boxes[t.observed]):
+                seen_at.setdefault(int(f), []).append((i, b))
+
+    def left_behind(i: int, box: np.ndarray, v: np.ndarray, frame: int) -> bool:
+        for f in range(frame, frame + JUMP_SPAN + 1):
+            others = [b for k, b in seen_at.get(f, []) if k != i]
+            if others:
+                planned = box + v * (f - frame)
+                if iou_matrix(planned[None], np.array(others)).max() >= LEFT_IOU:
+                    return True
+        return False
+
+    cuts: dict[int, list[int]] = {}
+    for i, t in enumerate(tracklets):
+        if t.unsure:
+            continue
+        obs = np.flatnonzero(t.observed)
+        base = [obs[0]] if len(obs) else []  # the boxes of the object followed since the last
+        for n in range(1, len(obs) - 1):     # cut, stray ones left out
+            j, k, m = base[-1], obs[n], obs[n + 1]
+            if k - j > JUMP_SPAN:
+                base.append(k)
+                continue
+            h = base[max(0, len(base) - 1 - JUMP_HISTORY)]
+            v = np.zeros(4)
+            if j > h:
+                v[:2] = (t.boxes[j, :2] - t.boxes[h, :2]) / (j - h)
+            seen = t.boxes[[k, m]]
+            planned = t.boxes[j] + np.outer([k - j, m - j], v)
+            fit = iou_matrix(seen, planned).diagonal()
+            if fit[0] >= max_iou:
+                base.append(k)
+            elif iou_matrix(seen[1:], seen[:1])[0, 0] > fit[1] and \
+                    left_behind(i, planned[0], v, int(t.frames[k])):
+                cuts.setdefault(i, []).append(int(t.frames[k]))
+                base = [k]
+    return cuts
+
+
 #: stable piece ids (online mode): piece k of track t is t * PIECES + k
 PIECES = 10000
 
 
 def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: float = 0.0,
-                    stable_ids: bool = False, until: int | None = None,
+                    stable_ids: bool = False, until: int | None = None, jump_iou: float = 0.0,
                     ) -> tuple[list[Tracklet], list[tuple[int, int]]]:
-    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, and where
-    two tracks meet (``encounter_iou``, see :func:`encounter_cuts`).
+    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, where
+    two tracks meet (``encounter_iou``, see :func:`encounter_cuts`) and where a track's boxes
+    jump to another object (``jump_iou``, see :func:`jump_cuts`).
 
     Abduction then explains every such cut (an occlusion or missed detection across a gap,
     the object continuing, or another one, where tracks met) instead of the tracker deciding
     it silently; the tracker's own continuations are returned as ``(before, after)`` pairs, a
-    prior for the links. Pieces are renumbered 1..n in order of their original track and
+    prior for the links and the occluders' chains, except into a piece marked ``jumped``
+    (the tracker's boxes jumped there: ``make_facts`` states those as ``tracker_jump/2``,
+    which neither spares the link its cost nor makes one occluder). Pieces are renumbered 1..n in order of their original track and
     start, so ids stay deterministic; with ``stable_ids`` piece k of track t is
     ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed (with
     ``until``, its current frame: see :func:`encounter_cuts`).
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
-    if min_gap <= 0 and not meets and not stable_ids:
+    jumps = jump_cuts(tracklets, jump_iou)
+    if min_gap <= 0 and not meets and not jumps and not stable_ids:
         return tracklets, []
-    pieces: list[tuple[Tracklet, int, int]] = []  # (track, first index, last index)
+    pieces: list[tuple[Tracklet, int, int, bool]] = []  # (track, first, last index, jumped to)
     for i, t in enumerate(tracklets):
         obs = np.flatnonzero(t.observed)
         if len(obs) == 0:
@@ -653,14 +729,15 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
             k = int(np.searchsorted(obs, f - t.start))  # first observed index at or after f
             if 0 < k < len(obs):
                 starts.add(int(obs[k]))
-        firsts = [int(obs[0])] + sorted(starts)
+        jumped = {int(f) - t.start for f in jumps.get(i, [])}  # observed indices, as cut
+        firsts = [int(obs[0])] + sorted(starts | jumped)
         for a, nxt in zip(firsts, firsts[1:] + [None]):
             b = int(obs[obs < nxt][-1]) if nxt is not None else int(obs[-1])
-            pieces.append((t, a, b))
+            pieces.append((t, a, b, a in jumped))
     out, links = [], []
     prev_of: dict[int, int] = {}
     count: dict[int, int] = {}
-    for n, (t, a, b) in enumerate(pieces, 1):
+    for n, (t, a, b, jumped_to) in enumerate(pieces, 1):
         if stable_ids:
             k = count[t.id] = count.get(t.id, -1) + 1
             if k >= PIECES:
@@ -668,7 +745,7 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
             n = t.id * PIECES + k
         sl = slice(a, b + 1)
         out.append(Tracklet(n, t.frames[sl], t.boxes[sl], t.conf[sl], t.observed[sl],
-                            t.det_index[sl], t.cls, t.confirmed, t.unsure))
+                            t.det_index[sl], t.cls, t.confirmed, t.unsure, jumped_to))
         if t.id in prev_of:
             links.append((prev_of[t.id], n))
         prev_of[t.id] = n

@@ -93,6 +93,10 @@ facts:
   link_gate: 1.5
   split_gaps: 3
   split_encounters: 0.3
+  # cut where a track's boxes jump off its path while another track is seen on it
+  # (tune_abduction.py --sim 101,102,103 --refine --params facts.split_jumps --scan
+  # --time-limit 8: 0 186.68, 0.2 192.31, 0.25 194.25, 0.3 192.48, 0.35 189.98, 0.4 191.36)
+  split_jumps: 0.25
   max_links_per_track: 4
   # fewer observed frames: no velocity fact, so a short track's links pay no velocity change
   # fitted to a few jittered boxes (tune_abduction.py --sim 101,102,103 --refine

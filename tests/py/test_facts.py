@@ -104,6 +104,54 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
     assert [(t.start, t.end) for t in pieces] == [(1, 20)] and prior == []
 
 
+def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
+    from vxp.tracking import jump_cuts, split_tracklets
+
+    # a person walks right 5 px a frame (boxes 40 wide); from frame 21 the tracker's track 1
+    # holds another person's detections, 60 px ahead, and the first person goes on in a
+    # track of its own (2)
+    walk = [[100 + 5 * k, 200, 40, 100] for k in range(40)]
+    path = walk[:20] + [[160 + 5 * k, 200, 40, 100] for k in range(20, 40)]
+    switch = _track(1, 1, path, [True] * 40)
+    left = _track(2, 21, walk[20:], [True] * 20)
+    assert jump_cuts([switch, left], 0.25) == {0: [21]}
+    pieces, prior = split_tracklets([switch, left], jump_iou=0.25)
+    assert [(t.start, t.end) for t in pieces] == [(1, 20), (21, 40), (21, 40)] and prior == [(1, 2)]
+    assert [t.jumped for t in pieces] == [False, True, False]
+    # the tracker did not continue its object there: a jump, no prior and no occluder chain
+    text = make_facts(pieces, SeqInfo("s", 640, 480, 40), FactConfig(), prior=prior).text
+    assert "tracker_jump(1,2)." in text and "tracker_link" not in text
+    from vxp.facts import _Occluders
+    assert _Occluders.of(pieces, prior, {t.id: i for i, t in enumerate(pieces)}).chains == [[0], [1], [2]]
+    assert split_tracklets([switch, left], jump_iou=0.0)[0] == [switch, left]  # off
+    # nobody seen where the first person should be: the track may well have followed it
+    assert jump_cuts([switch], 0.25) == {}
+    # nor does a leftover tracklet there count
+    shaky = _track(2, 21, walk[20:], [True] * 20)
+    shaky.unsure = True
+    assert jump_cuts([switch, shaky], 0.25) == {}
+    # the same after two frames only predicted: the prediction moves on at the track's speed
+    bridged = [True] * 18 + [False] * 2 + [True] * 20
+    assert jump_cuts([_track(1, 1, path, bridged), left], 0.25) == {0: [21]}
+    # cut at a gap as well: the prior stays where the gap is, not where the boxes jump
+    pieces, prior = split_tracklets([_track(1, 1, path, [True] * 10 + [False] * 4 + [True] * 26), left],
+                                    min_gap=3, jump_iou=0.25)
+    assert [(t.start, t.end) for t in pieces][:3] == [(1, 10), (15, 20), (21, 40)]
+    assert prior == [(1, 2), (2, 3)] and [t.jumped for t in pieces] == [False, False, True, False]
+    # one stray box the next one jumps back from is no cut (the facts mend it), and neither
+    # is a steady walk beside someone, nor a leftover tracklet's jump
+    stray = [list(b) for b in walk]
+    stray[20] = [160 + 5 * 20, 200, 40, 100]
+    assert jump_cuts([_track(1, 1, stray, [True] * 40), left], 0.25) == {}
+    beside = _track(3, 1, [[160 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    assert jump_cuts([_track(1, 1, walk, [True] * 40), beside], 0.25) == {}
+    gone = _track(1, 1, path, [True] * 40)
+    gone.unsure = True
+    assert jump_cuts([gone, left], 0.25) == {}
+    # a track that jumps at its very last box has no box after to confirm it: not cut
+    assert jump_cuts([_track(1, 1, path[:21], [True] * 21), left], 0.25) == {}
+
+
 def test_fact_confidence_is_ranks_or_mixture_scores():
     from vxp.facts import fact_confidence
     from vxp.observations import Boxes
