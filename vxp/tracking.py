@@ -633,7 +633,8 @@ JUMP_HISTORY = 5
 LEFT_IOU = 0.5
 
 
-def jump_cuts(tracklets: list[Tracklet], max_iou: float) -> dict[int, list[int]]:
+def jump_cuts(tracklets: list[Tracklet], max_iou: float,
+              until: int | None = None) -> dict[int, list[int]]:
     """Frames at which a track's detections jump to another object for good, leaving its own
     behind: its observed box overlaps the box its motion so far predicts (its last observed
     box moved on by the mean velocity of up to ``JUMP_HISTORY`` observed boxes before) by
@@ -646,8 +647,9 @@ def jump_cuts(tracklets: list[Tracklet], max_iou: float) -> dict[int, list[int]]
     jumps back from, is no cut (the facts mend those: ``facts._without_jumps``).
     Returns ``{track index: [frames]}``.
 
-    Only observed boxes are read, so a cut, once the boxes after it are seen, stays where it
-    is as a stream grows."""
+    ``until`` (a stream's current frame): a jump is judged only once the ``JUMP_SPAN`` frames
+    after it are in, so that each judgement is final when made (one cut moves the motion the
+    next ones are measured against) and a cut, once made, stays as the stream grows."""
     if max_iou <= 0:
         return {}
     seen_at: dict[int, list[tuple[int, np.ndarray]]] = {}  # frame -> (track index, box)
@@ -673,6 +675,8 @@ def jump_cuts(tracklets: list[Tracklet], max_iou: float) -> dict[int, list[int]]
         base = [obs[0]] if len(obs) else []  # the boxes of the object followed since the last
         for n in range(1, len(obs) - 1):     # cut, stray ones left out
             j, k, m = base[-1], obs[n], obs[n + 1]
+            if until is not None and t.frames[k] + JUMP_SPAN > until:
+                break  # the witnesses of this jump may be yet to come
             if k - j > JUMP_SPAN:
                 base.append(k)
                 continue
@@ -711,10 +715,10 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     which neither spares the link its cost nor makes one occluder). Pieces are renumbered 1..n in order of their original track and
     start, so ids stay deterministic; with ``stable_ids`` piece k of track t is
     ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed (with
-    ``until``, its current frame: see :func:`encounter_cuts`).
+    ``until``, its current frame: see :func:`encounter_cuts` and :func:`jump_cuts`).
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
-    jumps = jump_cuts(tracklets, jump_iou)
+    jumps = jump_cuts(tracklets, jump_iou, until=until)
     if min_gap <= 0 and not meets and not jumps and not stable_ids:
         return tracklets, []
     pieces: list[tuple[Tracklet, int, int, bool]] = []  # (track, first, last index, jumped to)

@@ -115,6 +115,9 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
     switch = _track(1, 1, path, [True] * 40)
     left = _track(2, 21, walk[20:], [True] * 20)
     assert jump_cuts([switch, left], 0.25) == {0: [21]}
+    # a stream judges a jump once the frames that may show the one left behind are in
+    assert jump_cuts([switch, left], 0.25, until=24) == {}
+    assert jump_cuts([switch, left], 0.25, until=25) == {0: [21]}
     pieces, prior = split_tracklets([switch, left], jump_iou=0.25)
     assert [(t.start, t.end) for t in pieces] == [(1, 20), (21, 40), (21, 40)] and prior == [(1, 2)]
     assert [t.jumped for t in pieces] == [False, True, False]
