@@ -44,8 +44,8 @@ class FactConfig(Settings):
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
     #: cut a track where its observed box meets what its motion predicts by less than this
-    #: IoU and the boxes after stay with the jump: the tracker took another object's
-    #: detections (tracking.jump_cuts; 0: never)
+    #: IoU, the boxes after stay with the jump and another track is seen on the path it
+    #: left: the tracker took another object's detections (tracking.jump_cuts; 0: never)
     split_jumps: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: ground-plane fit (scale_error/2): at least this many observed boxes of a class, from

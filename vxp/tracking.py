@@ -712,10 +712,11 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     it silently; the tracker's own continuations are returned as ``(before, after)`` pairs, a
     prior for the links and the occluders' chains, except into a piece marked ``jumped``
     (the tracker's boxes jumped there: ``make_facts`` states those as ``tracker_jump/2``,
-    which neither spares the link its cost nor makes one occluder). Pieces are renumbered 1..n in order of their original track and
-    start, so ids stay deterministic; with ``stable_ids`` piece k of track t is
-    ``t * PIECES + k`` instead, so that a growing stream keeps the ids it has committed (with
-    ``until``, its current frame: see :func:`encounter_cuts` and :func:`jump_cuts`).
+    which neither spares the link its cost nor makes one occluder). Pieces are renumbered
+    1..n in order of their original track and start, so ids stay deterministic; with
+    ``stable_ids`` piece k of track t is ``t * PIECES + k`` instead, so that a growing stream
+    keeps the ids it has committed (with ``until``, its current frame: see
+    :func:`encounter_cuts` and :func:`jump_cuts`).
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
     jumps = jump_cuts(tracklets, jump_iou, until=until)

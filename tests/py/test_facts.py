@@ -105,7 +105,7 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
 
 
 def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
-    from vxp.tracking import jump_cuts, split_tracklets
+    from vxp.tracking import PIECES, jump_cuts, split_tracklets
 
     # a person walks right 5 px a frame (boxes 40 wide); from frame 21 the tracker's track 1
     # holds another person's detections, 60 px ahead, and the first person goes on in a
@@ -115,9 +115,23 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
     switch = _track(1, 1, path, [True] * 40)
     left = _track(2, 21, walk[20:], [True] * 20)
     assert jump_cuts([switch, left], 0.25) == {0: [21]}
-    # a stream judges a jump once the frames that may show the one left behind are in
+    # a stream judges a jump once the frames that may show the one left behind are in, and
+    # the pieces it then cuts keep their ids and starts as it grows
     assert jump_cuts([switch, left], 0.25, until=24) == {}
     assert jump_cuts([switch, left], 0.25, until=25) == {0: [21]}
+
+    def upto(t, u):
+        k = u - t.start + 1
+        return _track(t.id, t.start, t.boxes[:k], t.observed[:k])
+
+    seen = {}
+    for u in range(22, 41):
+        pieces, _ = split_tracklets([upto(switch, u), upto(left, u)], stable_ids=True, until=u,
+                                    jump_iou=0.25)
+        got = {t.id: t.start for t in pieces}
+        assert all(got.get(k) == v for k, v in seen.items())
+        seen = got
+    assert seen == {PIECES: 1, PIECES + 1: 21, 2 * PIECES: 21}
     pieces, prior = split_tracklets([switch, left], jump_iou=0.25)
     assert [(t.start, t.end) for t in pieces] == [(1, 20), (21, 40), (21, 40)] and prior == [(1, 2)]
     assert [t.jumped for t in pieces] == [False, True, False]
