@@ -97,7 +97,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     ``tracklets``: Σ_trk's output made elsewhere (another tracker, or the truth of a simulated
     scene: :func:`with_tracks`) to abduce over instead of the domain's
     abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
-    tracker's are (``facts.split_gaps``, ``facts.split_encounters``)."""
+    tracker's are (``FactConfig.cuts``: ``facts.split_gaps``, ``split_encounters``,
+    ``split_jumps``)."""
     from vxp.windowing import WindowConfig, solve_windowed, windows
 
     timing = {}
@@ -107,8 +108,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
     if tracklets is None:
         tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
-    tracklets, prior = split_tracklets(tracklets, fcfg.split_gaps, fcfg.split_encounters,
-                                       jump_iou=fcfg.split_jumps)
+    tracklets, prior = split_tracklets(tracklets, **fcfg.cuts)
     ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
@@ -220,8 +220,7 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
     fcfg = FactConfig.from_dict(domain.facts)
     tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
-                                       fcfg.split_gaps, fcfg.split_encounters,
-                                       jump_iou=fcfg.split_jumps)
+                                       **fcfg.cuts)
     facts = make_facts(tracklets, seq.info, fcfg, fact_confidence(seq.dets, fcfg),
                        domain.class_ids, prior=prior)
     return tracklets, facts

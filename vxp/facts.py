@@ -96,6 +96,12 @@ class FactConfig(Settings):
     occluder_handover: int = 0
 
     @property
+    def cuts(self) -> dict:
+        """``split_tracklets``'s keyword arguments: where to cut the tracker's tracks."""
+        return {"min_gap": self.split_gaps, "encounter_iou": self.split_encounters,
+                "jump_iou": self.split_jumps}
+
+    @property
     def longest_gap(self) -> int:
         """The longest gap a link candidate may bridge (windows look this far around)."""
         return max(self.max_gap, self.occluded_max_gap)
@@ -453,10 +459,10 @@ class _Occluders:
     @classmethod
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
            index: dict[int, int], max_gap: int = 0) -> "_Occluders":
-        """``prior``: the tracker's continuations (track ids); ``index``: track id -> index."""
-        joined = [(index[a], index[b]) for a, b in prior if a in index and b in index
-                  and not tracklets[index[b]].jumped  # a jump goes on with someone else
-                  and 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
+        """``prior``: the tracker's continuations among ``tracklets`` (track ids, as
+        ``tracker_continuations`` gives them); ``index``: track id -> index."""
+        joined = [(index[a], index[b]) for a, b in prior
+                  if 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
         # leftovers hide nothing
         found = chains([i for i, t in enumerate(tracklets) if not t.unsure], joined)
         paths, owner = [], []
@@ -603,6 +609,18 @@ class _Occluders:
                        int(round(100 * float(share.max()))))
 
 
+def tracker_continuations(tracklets: list[Tracklet], prior: list[tuple[int, int]],
+                          index: dict[int, int]):
+    """``prior`` (the tracker's continuations, track ids) split, among the tracks in ``index``
+    (id -> position), into the tracker's own continuations, a prior for the links
+    (``tracker_link/2``) which also joins the occluders' chains, and those into a piece that
+    began where its boxes jumped (``Tracklet.jumped``: ``tracker_jump/2``), neither: there the
+    tracker went on with someone else."""
+    pairs = [(a, b) for a, b in prior if a in index and b in index]
+    return ([(a, b) for a, b in pairs if not tracklets[index[b]].jumped],
+            [(a, b) for a, b in pairs if tracklets[index[b]].jumped])
+
+
 def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list[tuple[int, int]],
                       index: dict[int, int], occluders: _Occluders, cfg: FactConfig,
                       out: list[str], boxes: set) -> None:
@@ -612,7 +630,7 @@ def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list
     explanation can make the occluder one object (events/occludes_crossed requires it), and
     where A's last box is not the occluder's (the tracker then made a duplicate of the
     occluder, and which of the two was swapped is not to be told)."""
-    nxt = {a: b for a, b in prior if a in index and b in index and not tracklets[index[b]].jumped}
+    nxt = dict(prior)  # the tracker's continuations (tracker_continuations)
     prv = {b: a for a, b in nxt.items()}
     linked = {(tracklets[i].id, tracklets[j].id) for i, j, _ in links}
     for i, j, _ in links:
@@ -667,7 +685,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
 
     ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
     appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
-    continuations of split tracklets (``tracker_link/2``, always link candidates);
+    continuations of split tracklets (``tracker_link/2``, always link candidates; into a
+    piece that began at a jump, ``tracker_jump/2``, see ``tracker_continuations``);
     ``decided_gaps`` are inner gaps (track, first frame) outside ``window`` that committed
     hypotheses explain: they are described too, so that what rests on those hypotheses (a
     complex event over a committed occlusion) is derived again."""
@@ -712,7 +731,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
     index = {t.id: i for i, t in enumerate(tracklets)}
-    occluders = _Occluders.of(tracklets, prior or [], index, cfg.occluder_gaps)
+    continued, jumps = tracker_continuations(tracklets, prior or [], index)
+    occluders = _Occluders.of(tracklets, continued, index, cfg.occluder_gaps)
 
     def hidden_throughout(i: int, j: int) -> bool:
         a, b = tracklets[i], tracklets[j]
@@ -721,14 +741,13 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
 
     links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None)
     have = {(i, j) for i, j, _ in links}
-    for a, b in prior or []:
-        if a in index and b in index:
-            # a jump is a link only where the candidates' gates let it through: made one
-            # anyway, a piece too short for a velocity fact bridges two people at no cost
-            jumped = tracklets[index[b]].jumped
-            out.append(f"tracker_jump({a},{b})." if jumped else f"tracker_link({a},{b}).")
-            if (index[a], index[b]) not in have and not jumped:
-                links.append((index[a], index[b], 0.0))
+    for a, b in continued:
+        out.append(f"tracker_link({a},{b}).")
+        if (index[a], index[b]) not in have:
+            links.append((index[a], index[b], 0.0))
+    # a jump is a link only where the candidates' gates let it through: made one anyway, a
+    # piece too short for a velocity fact would bridge two people at no velocity cost
+    out.extend(f"tracker_jump({a},{b})." for a, b in jumps)
     # each candidate link's gap path and the leftovers seen on it, once (sighting_links reads
     # them, the link facts below too)
     paths, seen = {}, {}
@@ -803,7 +822,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                 boxes.add((c.id, t1, *_ibox(c1)))
                 boxes.add((d.id, t2, *_ibox(c2)))
     if cfg.crossed_occluders:
-        crossed_occluders(tracklets, links, paths, prior or [], index, occluders, cfg, out, boxes)
+        crossed_occluders(tracklets, links, paths, continued, index, occluders, cfg, out, boxes)
     n_pairs = 0
     if cfg.co_visibility:
         k = max(cfg.sample_every, 1)

@@ -653,12 +653,13 @@ def jump_cuts(tracklets: list[Tracklet], max_iou: float,
     if max_iou <= 0:
         return {}
     seen_at: dict[int, list[tuple[int, np.ndarray]]] = {}  # frame -> (track index, box)
-    for i, t in enumerate(tracklets):
-        if not t.unsure:  # leftovers cut nothing and witness nothing, as in encounter_cuts
-            for f, b in zip(t.frames[t.observed], t.boxes[t.observed]):
-                seen_at.setdefault(int(f), []).append((i, b))
 
     def left_behind(i: int, box: np.ndarray, v: np.ndarray, frame: int) -> bool:
+        if not seen_at:  # built at the first jump: most calls find none
+            for u, t in enumerate(tracklets):
+                if not t.unsure:  # leftovers cut nothing and witness nothing (encounter_cuts)
+                    for f, b in zip(t.frames[t.observed], t.boxes[t.observed]):
+                        seen_at.setdefault(int(f), []).append((u, b))
         for f in range(frame, frame + JUMP_SPAN + 1):
             others = [b for k, b in seen_at.get(f, []) if k != i]
             if others:
@@ -669,30 +670,52 @@ def jump_cuts(tracklets: list[Tracklet], max_iou: float,
 
     cuts: dict[int, list[int]] = {}
     for i, t in enumerate(tracklets):
-        if t.unsure:
-            continue
         obs = np.flatnonzero(t.observed)
-        base = [obs[0]] if len(obs) else []  # the boxes of the object followed since the last
-        for n in range(1, len(obs) - 1):     # cut, stray ones left out
+        if t.unsure or len(obs) < 3:
+            continue
+        # While every box so far is on the path (no stray left out, no cut), the prediction
+        # of each is its predecessor moved on at the mean velocity of the JUMP_HISTORY before:
+        # one numpy pass gives those predictions' misses, and the loop below, which leaves
+        # strays out and starts the path afresh at a cut, runs only from a miss until its
+        # path is again the last JUMP_HISTORY + 1 boxes (most tracks have no miss at all).
+        ks = obs[1:-1]  # each box but the first and the last, after its predecessor js
+        js, hs = obs[:-2], obs[np.maximum(0, np.arange(len(ks)) - JUMP_HISTORY)]
+        vs = np.zeros((len(ks), 4))
+        vs[:, :2] = (t.boxes[js, :2] - t.boxes[hs, :2]) / np.maximum(js - hs, 1)[:, None]
+        fits = box_iou(t.boxes[ks], t.boxes[js] + vs * (ks - js)[:, None])
+        misses = np.flatnonzero((fits < max_iou) & (ks - js <= JUMP_SPAN)) + 1  # obs positions
+        if not len(misses):
+            continue
+        n = int(misses[0])
+        base = list(obs[:n])  # the boxes of the object followed since the last cut, strays out
+        run = len(base)  # boxes appended in a row (no stray, no cut) since
+        while n < len(obs) - 1:
             j, k, m = base[-1], obs[n], obs[n + 1]
             if until is not None and t.frames[k] + JUMP_SPAN > until:
                 break  # the witnesses of this jump may be yet to come
-            if k - j > JUMP_SPAN:
-                base.append(k)
-                continue
             h = base[max(0, len(base) - 1 - JUMP_HISTORY)]
             v = np.zeros(4)
             if j > h:
                 v[:2] = (t.boxes[j, :2] - t.boxes[h, :2]) / (j - h)
             seen = t.boxes[[k, m]]
             planned = t.boxes[j] + np.outer([k - j, m - j], v)
-            fit = iou_matrix(seen, planned).diagonal()
-            if fit[0] >= max_iou:
+            fit = box_iou(seen, planned)
+            if k - j > JUMP_SPAN or fit[0] >= max_iou:
                 base.append(k)
-            elif iou_matrix(seen[1:], seen[:1])[0, 0] > fit[1] and \
+                run += 1
+            elif box_iou(seen[1], seen[0]) > fit[1] and \
                     left_behind(i, planned[0], v, int(t.frames[k])):
                 cuts.setdefault(i, []).append(int(t.frames[k]))
-                base = [k]
+                base, run = [k], 1
+            else:
+                run = 0  # a stray, or a jump nobody is seen left behind by: not on the path
+            n += 1
+            if run > JUMP_HISTORY:  # the path is the last boxes again: on to the next miss
+                later = misses[misses >= n]
+                if not len(later):
+                    break
+                n = int(later[0])
+                base = list(obs[n - JUMP_HISTORY - 1:n])
     return cuts
 
 

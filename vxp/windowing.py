@@ -331,10 +331,8 @@ class OnlineExplainer:
         from vxp.tracking import split_tracklets
 
         tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
-        tl, self.committer.prior = split_tracklets(tl, self.fcfg.split_gaps,
-                                                   self.fcfg.split_encounters, stable_ids=True,
-                                                   until=None if self.done else self.frame,
-                                                   jump_iou=self.fcfg.split_jumps)
+        tl, self.committer.prior = split_tracklets(tl, **self.fcfg.cuts, stable_ids=True,
+                                                   until=None if self.done else self.frame)
         return tl
 
     def _explain(self, final: bool) -> list[Hypothesis]:

@@ -138,8 +138,8 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
     # the tracker did not continue its object there: a jump, no prior and no occluder chain
     text = make_facts(pieces, SeqInfo("s", 640, 480, 40), FactConfig(), prior=prior).text
     assert "tracker_jump(1,2)." in text and "tracker_link" not in text
-    from vxp.facts import _Occluders
-    assert _Occluders.of(pieces, prior, {t.id: i for i, t in enumerate(pieces)}).chains == [[0], [1], [2]]
+    from vxp.facts import tracker_continuations
+    assert tracker_continuations(pieces, prior, {t.id: i for i, t in enumerate(pieces)}) == ([], [(1, 2)])
     assert split_tracklets([switch, left], jump_iou=0.0)[0] == [switch, left]  # off
     # nobody seen where the first person should be: the track may well have followed it
     assert jump_cuts([switch], 0.25) == {}
@@ -160,6 +160,12 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
     stray = [list(b) for b in walk]
     stray[20] = [160 + 5 * 20, 200, 40, 100]
     assert jump_cuts([_track(1, 1, stray, [True] * 40), left], 0.25) == {}
+    early = [list(b) for b in path]
+    early[5] = [160 + 5 * 5, 200, 40, 100]  # a stray before the jump: the path goes on
+    assert jump_cuts([_track(1, 1, early, [True] * 40), left], 0.25) == {0: [21]}
+    twice = path[:30] + [[100 + 5 * k, 200, 40, 100] for k in range(30, 40)]  # and back
+    back = _track(4, 31, [[160 + 5 * k, 200, 40, 100] for k in range(30, 40)], [True] * 10)
+    assert jump_cuts([_track(1, 1, twice, [True] * 40), left, back], 0.25) == {0: [21, 31]}
     beside = _track(3, 1, [[160 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
     assert jump_cuts([_track(1, 1, walk, [True] * 40), beside], 0.25) == {}
     gone = _track(1, 1, path, [True] * 40)
