@@ -99,7 +99,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
     tracker's are (``FactConfig.cuts``: ``facts.split_gaps``, ``split_encounters``,
     ``split_jumps``)."""
-    from vxp.windowing import WindowConfig, solve_windowed, windows
+    from vxp.windowing import WindowConfig, plan, solve_windowed
 
     timing = {}
     t0 = time.perf_counter()
@@ -116,12 +116,13 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     timing["track"] = time.perf_counter() - t0
     info: dict = {}
     facts = None
-    if len(windows(1, seq.info.length, wcfg)) > 1:
+    if len(plan(tracklets, 1, seq.info.length, wcfg, fcfg.longest_gap)) > 1:
         w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
                            domain.class_ids, clingo_args, progress=progress, prior=prior)
         symbols, others, cost = w.atoms, [], w.cost
         info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
-                "models_capped": w.capped, "windows": w.windows}
+                "models_capped": w.capped, "windows": w.windows,
+                "stopped_by": [x["stopped_by"] for x in w.windows]}
         st = w.timing
         timing["solve"] = st["total"]
     else:
@@ -130,10 +131,10 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing["facts"] = time.perf_counter() - t1
         result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
         timing["solve"] = result.timing["total"]
-        best = require_model(result, scfg.time_limit)
+        best = require_model(result)
         symbols, others, cost = best.symbols, [m.atoms for m in result.models[1:]], best.cost
         info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
-                "models_capped": result.capped}
+                "models_capped": result.capped, "stopped_by": [result.stopped_by]}
         st = result.timing
     timing["total"] = time.perf_counter() - t0
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
@@ -179,8 +180,19 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
         tracks=tracks, accounting=_accounting(seq, tracklets, noise, *thresholds, domain.class_ids,
                                               hidden)
         if thresholds else {},
-        windows=info.get("windows", []), sequence=seq.name, domain=domain.name)
+        windows=info.get("windows", []), search=_search_summary(info["stopped_by"]),
+        sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
+
+
+#: how a search may end, from the best to the worst (Explanation.search reports the worst)
+STOPS = ("exhausted", "models", "conflicts", "time")
+
+
+def _search_summary(stops: list[str]) -> dict:
+    worst = max(stops, key=STOPS.index) if stops else "exhausted"
+    return {"stopped_by": worst, "time_guard": "time" in stops,
+            "windows_unproven": sum(s in ("conflicts", "time") for s in stops)}
 
 
 def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: int = 10,
@@ -200,7 +212,8 @@ def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: 
             on_final(f, new)
     tracklets, w = ox.finish()
     info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
-            "models_capped": w.capped, "windows": w.windows}
+            "models_capped": w.capped, "windows": w.windows,
+            "stopped_by": [x["stopped_by"] for x in w.windows]}
     timing = {"solve": w.timing["total"], "total": time.perf_counter() - t0}
     # ranks as the stream had them when each detection arrived; no accounting of the stream
     return _finish(seq, domain, tracklets, None, w.atoms, [], w.cost, info, w.timing, timing,

@@ -15,11 +15,15 @@ import hashlib
 import json
 import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor
+import os
+import signal
+import threading
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from vxp import __version__
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
+from vxp.files import atomic_write, write_together
 
 
 def sequences(root: str | Path, det: str) -> list[Path]:
@@ -45,7 +49,7 @@ def explain_one(seq_dir: str, domain_name: str, domain_paths: list[str], det: st
     """Solve one sequence and write its outputs (runs in a worker process or on a Dask worker)."""
     from vxp.api import solve_sequence
     from vxp.domains import get_domain
-    from vxp.observations import read_sequence, write_results
+    from vxp.observations import format_results, read_sequence
 
     seq_dir, out = Path(seq_dir), Path(out)
     name = seq_dir.name
@@ -63,9 +67,8 @@ def explain_one(seq_dir: str, domain_name: str, domain_paths: list[str], det: st
                 return {**prev, "status": "skipped"}
         seq = read_sequence(seq_dir, det, with_gt=False)
         run = solve_sequence(seq, domain)
-        write_results(out / f"{name}.txt", run.corrected)
-        with atomic_write(out / f"{name}.json") as fh:
-            fh.write(run.explanation.to_json())
+        write_together({out / f"{name}.txt": format_results(run.corrected),
+                        out / f"{name}.json": run.explanation.to_json()})
         rec = {"sequence": name, "status": "done", "fingerprint": fp, "frames": seq.info.length,
                "tracklets": len(run.tracklets), "objects": len(run.explanation.objects),
                "events": run.explanation.counts(), "seconds": time.perf_counter() - t0}
@@ -78,6 +81,30 @@ def explain_one(seq_dir: str, domain_name: str, domain_paths: list[str], det: st
     except Exception as e:  # a bug in one sequence must not lose the others' results
         return {"sequence": name, "status": "failed", "error": f"{type(e).__name__}: {e}",
                 "traceback": traceback.format_exc(), "seconds": time.perf_counter() - t0}
+
+
+def die_with_parent(parent: int) -> None:
+    """A worker's initializer: end the worker when the batch that started it ends, even by
+    SIGKILL (which runs no clean-up of the parent's): Linux's parent-death signal where there
+    is one, else a thread that watches the parent's pid."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(1, signal.SIGKILL, 0, 0, 0) == 0:  # PR_SET_PDEATHSIG
+            if os.getppid() != parent:  # the parent died before the signal was set
+                os._exit(1)
+            return
+    except (OSError, AttributeError):
+        pass
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1,
@@ -119,11 +146,15 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
                 if progress:
                     progress(len(results), len(args))
         else:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                for r in pool.map(explain_one, *zip(*args), chunksize=1):
-                    results.append(r)
+            with ProcessPoolExecutor(max_workers=jobs, initializer=die_with_parent,
+                                     initargs=(os.getpid(),)) as pool:
+                futures = {pool.submit(explain_one, *a): k for k, a in enumerate(args)}
+                got = {}
+                for f in as_completed(futures):  # shown as each finishes, kept in order
+                    got[futures[f]] = f.result()
                     if progress:
-                        progress(len(results), len(args))
+                        progress(len(got), len(args))
+                results = [got[k] for k in range(len(args))]
     else:
         raise VxpError(f"unknown executor {executor!r} (process or dask)")
     summary = {"root": str(root), "domain": domain_name, "det": det, "jobs": jobs,

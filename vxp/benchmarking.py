@@ -18,7 +18,8 @@ from scipy.optimize import linear_sum_assignment
 
 from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import Domain
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
+from vxp.files import atomic_write
 from vxp.observations import Boxes, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
 from vxp.tracking import Tracklet, iou_matrix

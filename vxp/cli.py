@@ -12,9 +12,36 @@ import sys
 from pathlib import Path
 
 from vxp import __version__
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
 
 log = logging.getLogger("vxp")
+
+def _finite_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return v
+
+
+def _positive_float(text: str) -> float:
+    v = _finite_float(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not > 0")
+    return v
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not > 0")
+    return v
+
 
 TRACKER_FLAGS = {  # CLI overrides of the domain's tracker parameters
     "min_conf": (float, "minimum confidence that starts and continues tracks"),
@@ -30,7 +57,8 @@ TRACKER_FLAGS = {  # CLI overrides of the domain's tracker parameters
 def _add_tracker_flags(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("tracker (override the domain's tracker: section)")
     for name, (typ, help_) in TRACKER_FLAGS.items():
-        g.add_argument("--" + name.replace("_", "-"), dest=name, type=typ, help=help_)
+        g.add_argument("--" + name.replace("_", "-"), dest=name,
+                       type=_finite_float if typ is float else typ, help=help_)
 
 
 def _tracker_overrides(args) -> dict:
@@ -86,7 +114,8 @@ def cmd_eval(args) -> int:
 def cmd_solve(args) -> int:
     from vxp.api import default_example, solve_sequence
     from vxp.domains import get_domain
-    from vxp.observations import read_sequence, write_results
+    from vxp.files import write_together
+    from vxp.observations import format_results, read_sequence
 
     domain = get_domain(args.domain, args.domain_path)
     if args.video:
@@ -102,6 +131,8 @@ def cmd_solve(args) -> int:
     solver = {}
     if args.time_limit is not None:
         solver["time_limit"] = args.time_limit
+    if args.conflicts is not None:
+        solver["conflicts"] = args.conflicts
     if args.max_models is not None:
         solver["max_models"] = args.max_models
     consts = dict(_const(c) for c in args.const)
@@ -127,13 +158,15 @@ def cmd_solve(args) -> int:
                              window, progress=_progress(args, seq.info.length), tracklets=given)
     expl = run.explanation
     if not expl.proven_optimal:
-        log.warning("solver stopped at its time limit: the explanation is the best found, "
-                    "not proven optimal")
+        why = ("the wall-clock guard (--time-limit) fired: on another machine the result may "
+               "differ" if expl.search.get("time_guard") else "at its conflict budget (--conflicts)")
+        log.warning("solver stopped %s; the explanation is the best found, not proven optimal", why)
+    parts = {}
     if args.out:
-        write_results(args.out, run.corrected)
+        parts[args.out] = format_results(run.corrected)
     if args.explanation:
-        with atomic_write(args.explanation) as fh:
-            fh.write(expl.to_json())
+        parts[args.explanation] = expl.to_json()
+    write_together(parts)  # results and explanation replaced together or not at all
     if args.format == "json":
         print(expl.to_json())
     else:
@@ -175,11 +208,15 @@ def _progress(args, frames: int):
 
 
 def _const(text: str) -> tuple[str, int]:
+    from vxp.domains import check_constant
+
     name, _, value = text.partition("=")
     try:
-        return name.strip(), int(value)
+        out = name.strip(), int(value)
     except ValueError:
         raise VxpError(f"--const {text!r}: expected NAME=INTEGER") from None
+    check_constant(*out)
+    return out
 
 
 def cmd_domains(args) -> int:
@@ -421,7 +458,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--explanation", metavar="EXPL.json", help="the explanation as JSON")
     s.add_argument("--format", choices=("text", "json"), default="text",
                    help="what to print on stdout (default: readable text)")
-    s.add_argument("--time-limit", type=float, help="solver time limit in seconds")
+    s.add_argument("--conflicts", type=_positive_int, metavar="N",
+                   help="the solver's deterministic budget (clasp conflicts per solve); then "
+                   "the best model so far, marked not proven optimal")
+    s.add_argument("--time-limit", type=_positive_float, metavar="SECONDS",
+                   help="wall-clock guard on each solve (results then depend on the machine: "
+                   "the explanation says so)")
     s.add_argument("--max-models", type=int, help="cap on enumerated optimal models (0: all)")
     s.add_argument("--const", action="append", default=[], metavar="NAME=INT",
                    help="override an encoding constant (repeatable)")
@@ -433,7 +475,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--delay", type=int, metavar="FRAMES",
                    help="online: frames after which a decision is final (default: window overlap, "
                    "at least the tracker's max_lost + 1)")
-    s.add_argument("--step", type=int, default=10, metavar="FRAMES", help="online: frames between solves")
+    s.add_argument("--step", type=_positive_int, default=10, metavar="FRAMES", help="online: frames between solves")
     _add_domain_flags(s)
     _add_tracker_flags(s)
     s.set_defaults(func=cmd_solve)
@@ -484,7 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
     de = sub.add_parser("detect", help="detect people (HOG) and faces (Haar) in a video")
     de.add_argument("video", metavar="VIDEO")
     de.add_argument("--classes", default="person", help="person, face or person,face")
-    de.add_argument("--upscale", type=float, default=2.0, help="enlarge frames for HOG (default 2)")
+    de.add_argument("--upscale", type=_positive_float, default=2.0, help="enlarge frames for HOG (default 2)")
     de.add_argument("--out", required=True, metavar="det.txt")
     de.set_defaults(func=cmd_detect)
 
@@ -518,11 +560,11 @@ def build_parser() -> argparse.ArgumentParser:
     si = sub.add_parser("simulate", help="a simulated scene with ground-truth events")
     si.add_argument("--domain", choices=("pedestrians", "movies", "faces"), default="pedestrians")
     si.add_argument("--seed", type=int, default=0)
-    si.add_argument("--frames", type=int, default=600)
-    si.add_argument("--objects", type=int, default=20)
-    si.add_argument("--miss-rate", type=float, default=0.10)
-    si.add_argument("--fp-rate", type=float, default=0.05)
-    si.add_argument("--jitter", type=float, default=0.03)
+    si.add_argument("--frames", type=_positive_int, default=600)
+    si.add_argument("--objects", type=_positive_int, default=20)
+    si.add_argument("--miss-rate", type=_finite_float, default=0.10)
+    si.add_argument("--fp-rate", type=_finite_float, default=0.05)
+    si.add_argument("--jitter", type=_finite_float, default=0.03)
     si.add_argument("--out", required=True, metavar="SEQ_DIR")
     si.set_defaults(func=cmd_simulate)
 
@@ -530,7 +572,7 @@ def build_parser() -> argparse.ArgumentParser:
     ba.add_argument("data_root", metavar="DATA_ROOT")
     ba.add_argument("--out", required=True, metavar="OUT_DIR")
     ba.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
-    ba.add_argument("--jobs", type=int, default=1, help="parallel processes (default 1)")
+    ba.add_argument("--jobs", type=_positive_int, default=1, help="parallel processes (default 1)")
     ba.add_argument("--executor", choices=("process", "dask"), default="process")
     ba.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (with --executor dask)")
     _add_domain_flags(ba)
@@ -541,7 +583,22 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--show", metavar="NAME", help="one domain's modules, the constants it solves "
                    "with (its own and its encodings' defaults) and its settings")
     d.set_defaults(func=cmd_domains)
+    _global_flags_everywhere(p)
     return p
+
+
+def _global_flags_everywhere(p: argparse.ArgumentParser) -> None:
+    """-q and -v after the command too (``vxp solve -q``), as before it."""
+    todo = [p]
+    while todo:
+        for action in todo.pop()._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sp in action.choices.values():
+                    sp.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                                    help="only errors on stderr")
+                    sp.add_argument("-v", "--verbose", action="store_true",
+                                    default=argparse.SUPPRESS, help="more detail on stderr")
+                    todo.append(sp)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -553,7 +610,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     args.clingo_args = clingo_args
-    logging.basicConfig(format="vxp: %(levelname)s: %(message)s", stream=sys.stderr,
+    logging.basicConfig(format="vxp: %(levelname)s: %(message)s", stream=sys.stderr, force=True,
                         level=logging.ERROR if args.quiet else
                         logging.DEBUG if args.verbose else logging.WARNING)
     for noisy in ("matplotlib", "PIL"):
@@ -569,5 +626,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("vxp: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        print("vxp: error: out of memory (see solver.memory_mb for grounding's budget)",
+              file=sys.stderr)
+        return 2
+    except OSError as e:  # a write or read the stages did not name themselves
+        where = f"{e.filename}: " if getattr(e, "filename", None) else ""
+        print(f"vxp: error: {where}{e.strerror or e}", file=sys.stderr)
+        return 2
     except BrokenPipeError:
         return 0

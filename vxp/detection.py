@@ -18,7 +18,8 @@ from typing import Iterator, Protocol
 
 import numpy as np
 
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
+from vxp.files import atomic_write
 from vxp.observations import CLASS_IDS
 
 Detection = tuple[float, float, float, float, float, int]
@@ -72,9 +73,17 @@ class HogPeople:
         self._hog = cv2.HOGDescriptor()
         self._hog.setSVMDetector(cv2.HOGDescriptor_getDefaultPeopleDetector())
 
+    #: HOG's detection window (width, height): a smaller image crashes OpenCV's detector
+    WINDOW = (64, 128)
+
     def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
         import cv2
 
+        h, w = frame.shape[:2]
+        if w * self.upscale < self.WINDOW[0] or h * self.upscale < self.WINDOW[1]:
+            raise VxpError(f"frame {index} is {w}x{h} pixels: at upscale {self.upscale:g} it is "
+                           f"smaller than HOG's {self.WINDOW[0]}x{self.WINDOW[1]} window "
+                           "(raise --upscale)")
         img = frame if self.upscale == 1 else cv2.resize(frame, None, fx=self.upscale, fy=self.upscale)
         rects, weights = self._hog.detectMultiScale(img, winStride=(self.win_stride,) * 2,
                                                     padding=(8, 8), scale=self.scale)
@@ -109,6 +118,10 @@ class HaarFaces:
     def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
         import cv2
 
+        h, w = frame.shape[:2]
+        if min(w, h) < self.min_size:
+            raise VxpError(f"frame {index} is {w}x{h} pixels: smaller than the face cascade's "
+                           f"{self.min_size}x{self.min_size} window")
         gray = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
         rects, _, weights = self._cascade.detectMultiScale3(
             gray, scaleFactor=self.scale, minNeighbors=self.min_neighbors,

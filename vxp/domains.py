@@ -22,6 +22,8 @@ folder holds domain folders, or a ``module:attribute`` that gives such a folder)
 from __future__ import annotations
 
 import os
+import math
+import re
 import typing
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -106,8 +108,8 @@ def _conforms(v, hint) -> bool:
     if args and type(None) in args:
         return v is None or any(_conforms(v, a) for a in args if a is not type(None))
     hint = typing.get_origin(hint) or hint
-    if hint is float:
-        return isinstance(v, (int, float)) and not isinstance(v, bool)
+    if hint is float:  # finite: YAML's .nan and .inf are no setting
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
     if hint is int:
         return isinstance(v, int) and not isinstance(v, bool)
     return isinstance(v, hint)
@@ -120,11 +122,27 @@ def _check_fields(path: Path, section: str, value: dict, cls) -> None:
             raise VxpError(f"unknown key '{section}.{k}' (known: {', '.join(sorted(hints))})", path)
         if not _conforms(v, hints[k]):
             want = getattr(hints[k], "__name__", str(hints[k]))
+            if isinstance(v, float) and not math.isfinite(v):
+                raise VxpError(f"key '{section}.{k}': {v!r} is not a finite number", path)
             raise VxpError(f"key '{section}.{k}': {v!r} is a {type(v).__name__}, expected {want}", path)
     try:
         cls(**value)
     except ValueError as e:
         raise VxpError(f"key '{section}.{e}'", path) from None
+
+
+_IDENT = re.compile(r"[a-z_][A-Za-z0-9_']*")
+#: clingo's integers are 32-bit and wrap silently beyond
+INT_LIMIT = 2**31 - 1
+
+
+def check_constant(name: str, value: int, where=None) -> None:
+    """A constant a domain or the user sets: a clingo identifier with a 32-bit value."""
+    if not _IDENT.fullmatch(name):
+        raise VxpError(f"constant {name!r} is not a clingo identifier (a lower-case letter or _ "
+                       "first, then letters, digits, _)", where)
+    if not -INT_LIMIT <= value <= INT_LIMIT:
+        raise VxpError(f"constant {name}={value} is beyond clingo's 32-bit integers", where)
 
 
 def load_domain(folder: str | Path, origin: str = "path") -> Domain:
@@ -172,6 +190,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
     for k, v in constants.items():
         if not isinstance(v, int) or isinstance(v, bool):
             raise VxpError(f"key 'constants.{k}': {v!r} is not an integer", path)
+        check_constant(str(k), v, path)
     _check_fields(path, "tracker", data.get("tracker", {}), TrackerConfig)
     _check_fields(path, "abduction_tracker", data.get("abduction_tracker", {}), TrackerConfig)
     _check_fields(path, "facts", data.get("facts", {}), FactConfig)

@@ -63,6 +63,10 @@ class Explanation:
     tracks: list[dict] = field(default_factory=list)
     accounting: dict = field(default_factory=dict)
     windows: list[dict] = field(default_factory=list)
+    #: how the search ended: ``stopped_by`` (the worst over the windows: "exhausted",
+    #: "models", "conflicts" or "time") and ``time_guard`` (the wall-clock guard fired: the
+    #: result may differ on a faster or slower machine)
+    search: dict = field(default_factory=dict)
     sequence: str = ""
     domain: str = ""
 

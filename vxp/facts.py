@@ -15,8 +15,8 @@ from scipy.ndimage import uniform_filter1d
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.tracking import (Tracklet, box_intersection, box_iou, chains, confidence_scale,
-                          interpolate_boxes)
+from vxp.confidence import detections_scale
+from vxp.tracking import Tracklet, box_intersection, box_iou, chains, interpolate_boxes
 
 
 @dataclass
@@ -150,7 +150,7 @@ def _velocity_error(frames: np.ndarray, centres: np.ndarray, v: np.ndarray) -> f
 
 def fact_confidence(dets, cfg: FactConfig) -> np.ndarray:
     """Each detection's confidence as the facts carry it (``FactConfig.confidence``)."""
-    return confidence_scale(dets.conf, dets.cls, cfg.confidence)
+    return detections_scale(dets, cfg.confidence)
 
 
 def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:

@@ -24,10 +24,19 @@ from pathlib import Path
 
 import numpy as np
 
-from vxp.errors import VxpError, atomic_write, warn
+from vxp.errors import VxpError, warn
+from vxp.files import atomic_write
 
 #: Class ids used in the class column; domains name the classes they use.
 CLASS_IDS = {"person": 1, "face": 2}
+
+#: The largest values vxp accepts. The encodings' integers are clingo's 32-bit ones, which
+#: wrap silently beyond 2^31 - 1, and they compute with frames and pixels (sums, differences,
+#: per-cent products); these bounds keep every such term well inside.
+MAX_FRAME = 10**9  #: frame numbers and seqLength
+MAX_PIXELS = 10**6  #: image sizes, box sizes, and how far a box may lie outside the image
+MAX_CONF = 10**6  #: |confidence|: no detector's score comes near; beyond is corrupt data
+MAX_FPS = 1000.0
 
 SEQINFO_REQUIRED = ("imWidth", "imHeight", "seqLength")
 SEQINFO_INT = ("imWidth", "imHeight", "seqLength")
@@ -94,8 +103,9 @@ class Sequence:
 
 # --------------------------------------------------------------------------- parsing
 
-def _read_lines(path: Path):
-    """Yield (line number, text) for non-blank lines; undecodable bytes are an error."""
+def _read_lines(path: Path, comments: bool = False):
+    """Yield (line number, text) for non-blank lines; undecodable bytes are an error. With
+    ``comments``, lines starting with ``#`` are skipped (with one warning naming the first)."""
     try:
         fh = open(path, "rb")
     except FileNotFoundError:
@@ -104,6 +114,7 @@ def _read_lines(path: Path):
         raise VxpError("is a directory, expected a text file", path) from None
     except OSError as e:
         raise VxpError(f"cannot read: {e.strerror}", path) from None
+    skipped, first = 0, 0
     with fh:
         for n, raw in enumerate(fh, 1):
             try:
@@ -112,8 +123,15 @@ def _read_lines(path: Path):
                 raise VxpError(f"undecodable bytes (not UTF-8 text) at byte {e.start} "
                                "of the line", path, n) from None
             text = text.strip().lstrip("\ufeff")
+            if comments and text.startswith("#"):
+                if not skipped:
+                    first = n
+                skipped += 1
+                continue
             if text:
                 yield n, text
+    if skipped:
+        warn(f"{skipped} comment line(s) starting with '#' skipped", path, first)
 
 
 _SPLIT = re.compile(r"\s*,\s*|\s+")
@@ -153,7 +171,7 @@ def _parse_chunk(path: Path, texts: list[str], numbers: list[int], allowed, what
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            a = np.loadtxt(texts, delimiter=",", dtype=np.float64, ndmin=2)
+            a = np.loadtxt(texts, delimiter=",", dtype=np.float64, ndmin=2, comments=None)
         if (a.shape[1] in allowed and (ncols is None or a.shape[1] == ncols)
                 and np.isfinite(a).all()):
             return a, a.shape[1]
@@ -171,7 +189,7 @@ def _parse_table(path: Path, allowed: tuple[int, ...], what: str):
     ncols = None
     texts: list[str] = []
     numbers: list[int] = []
-    for n, text in _read_lines(path):
+    for n, text in _read_lines(path, comments=True):
         texts.append(text)
         numbers.append(n)
         if len(texts) >= CHUNK:
@@ -194,6 +212,22 @@ def _check_rows(path: Path, a: np.ndarray, lines: np.ndarray) -> None:
     if bad.any():
         i = int(np.argmax(bad))
         raise VxpError(f"column 1: frame {a[i, 0]:g} is not a positive integer", path, int(lines[i]))
+    bad = frames > MAX_FRAME
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise VxpError(f"column 1: frame {a[i, 0]:g} is beyond the largest frame vxp takes "
+                       f"({MAX_FRAME:g}: clingo's integers are 32-bit)", path, int(lines[i]))
+    for col, what in ((2, "left"), (3, "top"), (4, "width"), (5, "height")):
+        bad = np.abs(a[:, col]) > MAX_PIXELS
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise VxpError(f"column {col + 1}: box {what} {a[i, col]:g} is beyond "
+                           f"{MAX_PIXELS:g} pixels", path, int(lines[i]))
+    bad = np.abs(a[:, 6]) > MAX_CONF
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise VxpError(f"column 7: confidence {a[i, 6]:g} is beyond +-{MAX_CONF:g}, no "
+                       "detector's score", path, int(lines[i]))
     bad = (a[:, 4] <= 0) | (a[:, 5] <= 0)
     if bad.any():
         i = int(np.argmax(bad))
@@ -328,6 +362,9 @@ def read_seqinfo(path: str | Path) -> SeqInfo:
         if not math.isfinite(v) or v <= 0 or (key in SEQINFO_INT and v != int(v)):
             kind = "positive integer" if key in SEQINFO_INT else "positive number"
             raise VxpError(f"{key}={value!r} is not a {kind}", path, n)
+        top = {"seqLength": MAX_FRAME, "frameRate": MAX_FPS}.get(key, MAX_PIXELS)
+        if v > top:
+            raise VxpError(f"{key}={value} is beyond the largest vxp takes ({top:g})", path, n)
         vals[key] = v
     name = fields.get("name", (path.parent.name, 0))[0] or path.parent.name
     return SeqInfo(name=name, width=int(vals["imWidth"]), height=int(vals["imHeight"]),
@@ -370,11 +407,15 @@ def read_sequence(seq_dir: str | Path, det: str = "det/det.txt", with_gt: bool =
     return Sequence(path=seq_dir, info=info, dets=dets, gt=gt, det_path=det_path)
 
 
+def format_results(boxes: Boxes) -> str:
+    """Tracks in the MOTChallenge result format (rows by frame, then id)."""
+    order = np.lexsort((boxes.ids, boxes.frame))
+    return "".join(f"{boxes.frame[i]},{boxes.ids[i]},{boxes.box[i, 0]:.2f},{boxes.box[i, 1]:.2f},"
+                   f"{boxes.box[i, 2]:.2f},{boxes.box[i, 3]:.2f},{boxes.conf[i]:.4g},-1,-1,-1\n"
+                   for i in order)
+
+
 def write_results(path: str | Path, boxes: Boxes) -> None:
     """Write tracks in the MOTChallenge result format, atomically."""
-    order = np.lexsort((boxes.ids, boxes.frame))
     with atomic_write(path) as fh:
-        for i in order:
-            x, y, w, h = boxes.box[i]
-            fh.write(f"{boxes.frame[i]},{boxes.ids[i]},{x:.2f},{y:.2f},{w:.2f},{h:.2f},"
-                     f"{boxes.conf[i]:.4g},-1,-1,-1\n")
+        fh.write(format_results(boxes))

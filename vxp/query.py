@@ -1,10 +1,15 @@
 """Questions over the explanation: commonsense question answering (the paper's QA).
 
-A question is an atom pattern (``passing_behind(O1,O2,T1,T2)``), a conjunction with
-comparisons (``occludes(A,B,C,T1,T2), T2-T1 > 10``) or a rule whose head is the answer
-(``late(T) :- exits(_,T,F), F > 500.``). It is added to the solved program as a rule for a
-fresh answer predicate, and the answers are collected over every enumerated optimal model:
-each answer says in how many of them it holds.
+A question is an atom pattern (``passing_behind(O1,O2,T1,T2)``), a ground atom
+(``noise(3)``: a yes/no question), a conjunction with comparisons and aggregates
+(``occludes(A,B,C,T1,T2), T2-T1 > 10``) or a rule whose head is the answer
+(``late(T) :- exits(_,T,F), F > 500.``, or ``busy :- 5 < #count{T: noise(T)}.``). It is
+added to the solved program as a rule for a fresh answer predicate, and the answers are
+collected over every enumerated optimal model: each answer says in how many of them it holds.
+
+A question is a query, not a program: directives (``#include``, ``#script``, ``#external``,
+``#show``, ``#minimize`` ...) and several statements are refused with a clear error, so a
+question can neither read files nor run code nor change what is optimal.
 """
 
 from __future__ import annotations
@@ -14,10 +19,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from vxp.abduction import SolverConfig, solve
-from vxp.errors import VxpError
+from vxp.errors import VxpError, warn
 
 _VAR = re.compile(r"(?<![\w\"])([A-Z][A-Za-z0-9_']*)")
 _STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_COMMENT = re.compile(r"%[^\n]*")
+_DIRECTIVE = re.compile(r"#\s*([a-z]+)")
+#: what may appear in a question: aggregates and the arithmetic functions
+_ALLOWED = {"count", "sum", "sum+", "min", "max", "inf", "sup", "true", "false"}
+_HEAD = re.compile(r"\s*([a-z_][A-Za-z0-9_']*)\s*(\((.*)\))?\s*$", re.S)
 
 
 @dataclass
@@ -26,7 +36,14 @@ class Answers:
     rows: list[tuple[list[str], int]]  # values, number of optimal models it holds in
     models: int
 
+    @property
+    def yes_no(self) -> bool:
+        return self.columns == ["holds"]
+
     def table(self) -> str:
+        if self.yes_no:  # a ground atom, or a rule without variables in its head
+            n = self.rows[0][1] if self.rows else 0
+            return f"yes, in {n}/{self.models} optimal explanations" if n else "no"
         head = self.columns + ["holds in"]
         body = [vals + [f"{n}/{self.models}"] for vals, n in self.rows]
         if not body:
@@ -35,18 +52,58 @@ class Answers:
         return "\n".join("  ".join(str(c).ljust(w[i]) for i, c in enumerate(r)) for r in [head] + body)
 
 
-def to_rule(question: str) -> tuple[str, str, list[str]]:
-    """The question as (rule text, answer predicate, column names)."""
-    q = question.strip().rstrip(".")
+def _split_args(text: str) -> list[str]:
+    """Top-level comma-separated arguments (nested terms kept whole)."""
+    out, depth, cur = [], 0, ""
+    for ch in text:
+        if ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            depth -= 1
+        if ch == "," and depth == 0:
+            out.append(cur.strip())
+            cur = ""
+        else:
+            cur += ch
+    if cur.strip():
+        out.append(cur.strip())
+    return out
+
+
+def check_question(question: str) -> str:
+    """The question without its final full stop, or a VxpError saying why it is no question."""
+    q = question.strip()
+    if q.endswith("."):
+        q = q[:-1].rstrip()
     if not q:
         raise VxpError("empty question")
+    bare = _COMMENT.sub("", _STRING.sub('""', q))
+    for name in _DIRECTIVE.findall(bare):
+        if name not in _ALLOWED:
+            raise VxpError(f"a question cannot hold #{name}: ask with an atom, a conjunction or "
+                           "a rule (directives such as #include, #script, #show, #minimize are "
+                           "not questions)")
+    if re.search(r"\.\s*\S", bare.replace("..", "")):
+        raise VxpError("a question is one atom, conjunction or rule, not several statements")
+    if re.search(r":~|\{[^}]*\}\s*:-|^\s*:-", bare):
+        raise VxpError("a question cannot be a weak constraint, a choice or an integrity "
+                       "constraint: ask with an atom, a conjunction or a rule")
+    return q
+
+
+def to_rule(question: str) -> tuple[str, str, list[str]]:
+    """The question as (rule text, answer predicate, column names; ["holds"] for yes/no)."""
+    q = check_question(question)
     if ":-" in q:
-        head, _, _body = q.partition(":-")
-        m = re.match(r"\s*([a-z_][A-Za-z0-9_]*)\s*(\((.*)\))?\s*$", head)
+        head, _, body = q.partition(":-")
+        m = _HEAD.match(head)
         if not m:
             raise VxpError(f"question rule head {head.strip()!r} is not an atom")
-        args = [a.strip() for a in m.group(3).split(",")] if m.group(3) else []
-        return q + ".", m.group(1), args or ["holds"]
+        args = _split_args(m.group(3)) if m.group(3) else []
+        # a fresh name, so that the answer never clashes with the encodings' predicates
+        pred = f"vxp_answer_{m.group(1)}"
+        return f"{pred}{'(' + ','.join(args) + ')' if args else ''} :- {body}.", pred, \
+            args or ["holds"]
     variables = []
     for v in _VAR.findall(_STRING.sub("", q)):
         if v not in variables and not v.startswith("_"):
@@ -58,11 +115,19 @@ def to_rule(question: str) -> tuple[str, str, list[str]]:
 def ask(modules: list[Path], facts: str, question: str, constants: dict[str, int] | None = None,
         config: SolverConfig | None = None) -> Answers:
     rule, pred, cols = to_rule(question)
-    program = f"{facts}\n{rule}\n#show {pred}/{len(cols) if cols != ['holds'] else 0}.\n"
+    arity = 0 if cols == ["holds"] else len(cols)
+    marker = "% vxp: the question\n"
+    program = f"{facts}\n{marker}{rule}\n#show {pred}/{arity}.\n"
     try:
         res = solve(modules, program, constants, config or SolverConfig(max_models=20))
     except VxpError as e:
         raise VxpError(f"cannot use the question {question!r}: {e.message}") from None
+    # clingo's notes on the question itself: predicates no encoding defines
+    qline = program[:program.index(marker)].count("\n") + 2
+    for msg in res.messages:
+        if f":{qline}:" in msg and "atom does not occur" in msg:
+            atom = msg.rsplit(":", 1)[-1].strip()
+            warn(f"the question uses {atom}, which no encoding or fact defines (misspelt?)")
     counts: dict[tuple, int] = {}
     for m in res.models:
         for s in m.symbols:

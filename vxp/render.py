@@ -12,12 +12,15 @@ from __future__ import annotations
 import base64
 import colorsys
 import html
+import io
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
+from vxp.files import atomic_write, write_bytes
 from vxp.observations import Boxes
 
 
@@ -127,43 +130,131 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
     order = np.argsort(tracks.frame, kind="stable")
     fr = tracks.frame[order]
     b_order = np.argsort(before.frame, kind="stable") if before is not None else None
-    writer = None
-    as_video = out.suffix.lower() == ".mp4"
-    tmp = out.with_name(f".{out.name}.tmp.mp4") if as_video else None
-    if not as_video:
-        out.mkdir(parents=True, exist_ok=True)
+    suffix = out.suffix.lower()
+    if suffix and suffix not in VIDEO_CODECS:
+        raise VxpError(f"cannot render to {suffix} (a video: {', '.join(VIDEO_CODECS)}; no suffix: "
+                       "a folder of PNGs)", out)
+    as_video = bool(suffix)
     wanted = set(frames_only) if frames_only else None
-    try:
+
+    def drawn():
         for i, img in _frame_source(video, size, n_frames):
             if i > n_frames and video is None:
                 break
             if wanted is not None and i not in wanted:
                 continue
             a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
-            right = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise, i,
-                         f"frame {i}" + (" - explained" if before is not None else ""))
-            pic = right
+            pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise, i,
+                       f"frame {i}" + (" - explained" if before is not None else ""))
             if before is not None:
                 bf = before.frame[b_order]
                 a2, z2 = np.searchsorted(bf, i), np.searchsorted(bf, i, side="right")
                 left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker")
-                pic = np.hstack([left, right])
-            if as_video:
-                if writer is None:
-                    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps,
-                                             (pic.shape[1], pic.shape[0]))
-                    if not writer.isOpened():
-                        raise VxpError("cannot write an MP4 video here (OpenCV has no encoder)", out)
-                writer.write(pic)
-            else:
-                cv2.imwrite(str(out / f"{i:06d}.png"), pic)
-    finally:
-        if writer is not None:
-            writer.release()
+                pic = np.hstack([left, pic])
+            yield i, pic
+
     if as_video:
+        write_video(out, drawn(), fps, VIDEO_CODECS[suffix])
+    else:
+        write_pictures(out, drawn())
+    return out
+
+
+#: video suffixes vxp renders to, and OpenCV's codec for each
+VIDEO_CODECS = {".mp4": "mp4v", ".avi": "MJPG"}
+
+
+def write_video(out: Path, pictures, fps: float, codec: str = "mp4v") -> Path:
+    """Encode ``(frame, picture)`` pairs as an MP4 through a temporary beside ``out``, check
+    that the file holds every frame (a full disk truncates it without an error from OpenCV),
+    then rename it into place."""
+    import cv2
+
+    from vxp.files import _prepare, _replace, _unlink, cannot_write, temp_path
+
+    _prepare(out)
+    tmp = temp_path(out, out.suffix)
+    writer, n = None, 0
+    try:
+        for _, pic in pictures:
+            if writer is None:
+                writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*codec), fps,
+                                         (pic.shape[1], pic.shape[0]))
+                if not writer.isOpened():
+                    raise cannot_write(out, f"OpenCV cannot encode {out.suffix} video here")
+            writer.write(pic)
+            n += 1
         if writer is None:
             raise VxpError("no frames to render", out)
-        tmp.replace(out)
+        writer.release()
+        writer = None
+        got = _count_frames(tmp)
+        if got != n:
+            raise cannot_write(out, f"the video holds {got} of its {n} frames (is the disk full?)")
+    except BaseException:
+        if writer is not None:
+            writer.release()
+        _unlink(tmp)
+        raise
+    _replace(tmp, out)
+    return out
+
+
+def _count_frames(path: Path) -> int:
+    import cv2
+
+    cap = cv2.VideoCapture(str(path))
+    n = 0
+    try:
+        while cap.isOpened():
+            ok, _ = cap.read()
+            if not ok:
+                break
+            n += 1
+    finally:
+        cap.release()
+    return n
+
+
+def write_pictures(out: Path, pictures) -> Path:
+    """``(frame, picture)`` pairs as PNGs ``NNNNNN.png`` in the folder ``out``: written into
+    a temporary folder beside it, each PNG encoded in memory and written whole (so a full
+    disk is an error, not a broken file), then swapped for the old folder."""
+    import shutil
+
+    import cv2
+
+    from vxp.files import _prepare, cannot_write, temp_path
+
+    if out.exists() and not out.is_dir():
+        raise cannot_write(out, "a file is in the way (a folder of PNGs is written there)")
+    _prepare(out / "x.png")  # the parent and stale temporaries
+    tmp = temp_path(out)
+    tmp.unlink()
+    try:
+        tmp.mkdir()
+        for i, pic in pictures:
+            ok, buf = cv2.imencode(".png", pic)
+            if not ok:
+                raise cannot_write(out / f"{i:06d}.png", "OpenCV cannot encode the PNG")
+            with open(tmp / f"{i:06d}.png", "wb") as fh:
+                fh.write(buf.tobytes())
+                fh.flush()
+                os.fsync(fh.fileno())
+        old = None
+        if out.exists():
+            old = temp_path(out)
+            old.unlink()
+            os.replace(out, old)
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except OSError as e:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise cannot_write(out, e) from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
     return out
 
 
@@ -215,9 +306,14 @@ def timeline(expl: dict, out: str | Path) -> Path:
     ax.invert_yaxis()
     fig.tight_layout()
     out = Path(out)
-    with atomic_write(out, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=110)
+    fmt = out.suffix.lower().lstrip(".") or "png"
+    if fmt not in ("png", "svg", "pdf"):
+        plt.close(fig)
+        raise VxpError(f"cannot write a timeline as .{fmt} (use .png, .svg or .pdf)", out)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=110)  # in memory first: a failed write leaves no file
     plt.close(fig)
+    write_bytes(out, buf.getvalue())
     return out
 
 

@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vxp.errors import VxpError, atomic_write
+from vxp.errors import VxpError
+from vxp.files import atomic_write
 from vxp.observations import CLASS_IDS
 
 FP_ID0 = 100001

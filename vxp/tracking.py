@@ -26,6 +26,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from scipy.optimize import linear_sum_assignment
 
+from vxp.confidence import detections_scale
 from vxp.errors import VxpError
 from vxp.observations import Boxes
 from vxp.settings import Settings
@@ -149,108 +150,6 @@ def interpolate_boxes(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
     return (1 - w) * a + w * b
 
 
-def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
-    """Each confidence's rank in its sequence (within its class, if ``cls`` is given), in
-    (0, 1]: a scale-free confidence.
-
-    ACF scores are unbounded, Faster R-CNN's lie in 0..1; thresholds on ranks mean the same
-    for both. Classes are ranked apart because their detectors' scales differ too (the faces
-    domain's HOG people and Haar faces).
-    """
-    if cls is not None and len(conf):
-        out = np.empty(len(conf))
-        for c in np.unique(cls):
-            m = cls == c
-            out[m] = rank_confidence(conf[m])
-        return out
-    if len(conf) == 0:
-        return conf.astype(np.float64)
-    order = np.argsort(conf, kind="stable")
-    ranks = np.empty(len(conf))
-    ranks[order] = np.arange(1, len(conf) + 1) / len(conf)
-    # ties share their highest rank, so equal scores are treated equally
-    uniq, inv = np.unique(conf, return_inverse=True)
-    best = np.zeros(len(uniq))
-    np.maximum.at(best, inv, ranks)
-    return best[inv]
-
-
-class ConfidenceMixture:
-    """A detector's scores in one sequence as two modes, false and true responses: a
-    two-component Gaussian mixture on the raw scores, fitted by EM. ``score(c)`` is the
-    probability that a detection of score ``c`` belongs to the upper mode, made non-decreasing
-    in ``c`` (it is read off between the two means, with a running maximum).
-
-    A threshold on it adapts to the sequence: ranks keep a fixed share of the detections,
-    which is right for a detector with about that share of false responses and wrong for
-    others (a detector with 5 % false positives loses half its true detections at rank 0.5).
-    The mixture is invariant to the score's scale and offset, like ranks.
-
-    Written out (20 lines of numpy) rather than taken from OpenCV's ``cv2.ml.EM``: that one
-    starts from k-means drawn with OpenCV's global random state and took 0.4 s on 4,000
-    scores; here the start is fixed by quantiles, so fits are deterministic and fast.
-    """
-
-    GRID = 256
-    MIN_SCORES = 20  #: fewer scores: no fit (``fit`` returns None)
-
-    def __init__(self, means: np.ndarray, sds: np.ndarray, weights: np.ndarray):
-        self.means, self.sds, self.weights = means, sds, weights
-        lo, hi = float(means.min()), float(means.max())
-        self.grid = np.linspace(lo, hi, self.GRID)
-        self.table = np.maximum.accumulate(self._posterior(self.grid))
-
-    @classmethod
-    def fit(cls, conf: np.ndarray, iterations: int = 100) -> "ConfidenceMixture | None":
-        x = np.asarray(conf, float)
-        if len(x) < cls.MIN_SCORES or np.ptp(x) <= 0:
-            return None
-        mu = np.quantile(x, [0.1, 0.7])
-        sd = np.full(2, x.std() / 2)
-        w = np.array([0.3, 0.7])
-        floor = 1e-3 * np.ptp(x)  # no component collapses onto one repeated score
-        for _ in range(iterations):
-            r = w * np.exp(-0.5 * ((x[:, None] - mu) / sd) ** 2) / sd
-            r /= np.maximum(r.sum(1, keepdims=True), 1e-300)
-            n = np.maximum(r.sum(0), 1e-9)
-            w, mu = n / len(x), (r * x[:, None]).sum(0) / n
-            sd = np.maximum(np.sqrt((r * (x[:, None] - mu) ** 2).sum(0) / n), floor)
-        if abs(mu[1] - mu[0]) <= floor:
-            return None
-        order = np.argsort(mu)  # component 1 is the upper mode
-        return cls(mu[order], sd[order], w[order])
-
-    def _posterior(self, x: np.ndarray) -> np.ndarray:
-        d = self.weights * np.exp(-0.5 * ((x[:, None] - self.means) / self.sds) ** 2) / self.sds
-        return d[:, 1] / np.maximum(d.sum(1), 1e-300)
-
-    def score(self, conf: np.ndarray) -> np.ndarray:
-        return np.interp(np.asarray(conf, float), self.grid, self.table)
-
-
-def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
-    """Each detection's :class:`ConfidenceMixture` score, fitted per class in its sequence;
-    a class too small for a fit gets its ranks instead."""
-    if cls is None:
-        cls = np.zeros(len(conf), np.int64)
-    out = np.empty(len(conf))
-    for c in np.unique(cls):
-        m = cls == c
-        model = ConfidenceMixture.fit(conf[m])
-        out[m] = model.score(conf[m]) if model is not None else rank_confidence(conf[m])
-    return out
-
-
-def confidence_scale(conf: np.ndarray, cls: np.ndarray | None, mode: str) -> np.ndarray:
-    """Confidences on one of the per-sequence scales (``TrackerConfig.confidence``): raw,
-    ranks, or mixture scores; the tracker's thresholds and the facts both read them so."""
-    if mode == "rank":
-        return rank_confidence(conf, cls)
-    if mode == "mixture":
-        return mixture_confidence(conf, cls)
-    return conf
-
-
 def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Intersection areas of boxes ``a`` and ``b`` (ltwh in the last axis), broadcast."""
     iw = np.minimum(a[..., 0] + a[..., 2], b[..., 0] + b[..., 2]) - np.maximum(a[..., 0], b[..., 0])
@@ -369,7 +268,7 @@ class Tracker:
 
     def scores(self, dets: Boxes) -> np.ndarray:
         """The confidences the thresholds apply to (raw, ranks, or mixture scores)."""
-        return confidence_scale(dets.conf, dets.cls, self.cfg.confidence)
+        return detections_scale(dets, self.cfg.confidence)
 
     def run(self, dets: Boxes, classes: list[int] | None = None,
             scores: np.ndarray | None = None) -> list[Tracklet]:

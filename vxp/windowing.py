@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import clingo
 import numpy as np
 
-from vxp.abduction import MultiShotSolver, SolverConfig, SolveResult, require_model, solve
+from vxp.abduction import SolverConfig, SolveResult, require_model, solve
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
@@ -46,11 +46,6 @@ class WindowConfig(Settings):
 
     length: int = 300
     overlap: int = 100
-    #: how decisions reach the next window: "facts" in a fresh Control per window, or
-    #: "multishot", one Control for all windows (measured slower: benchmarks/bench_commit.py)
-    commit: str = "facts"
-
-    CHOICES = {"commit": ("facts", "multishot")}
 
 
 
@@ -89,6 +84,29 @@ def windows(first: int, last: int, cfg: WindowConfig) -> list[tuple[int, int]]:
         a += step
 
 
+def plan(tracklets: list[Tracklet], first: int, last: int, cfg: WindowConfig,
+         reach: int) -> list[tuple[int, int]]:
+    """The windows over the frames that hold tracklets: the video's stretches with tracks
+    (merged where they lie at most ``reach`` frames apart, the longest link), each cut into
+    ``cfg``'s windows. Empty stretches get none, so the work follows the detections, not the
+    frame numbers (one detection at frame 10^9 is one window, not millions)."""
+    if cfg.length <= 0:
+        return [(first, last)]
+    spans: list[list[int]] = []
+    for a, b in sorted((max(t.start, first), min(t.end, last)) for t in tracklets):
+        if spans and a <= spans[-1][1] + reach:
+            spans[-1][1] = max(spans[-1][1], b)
+        else:
+            spans.append([a, b])
+    if not spans:
+        return [(first, last)]
+    out = [w for a, b in spans for w in windows(a, b, cfg)]
+    # the video's ends belong to its first and last window, as one window spans them all
+    out[0] = (first, out[0][1])
+    out[-1] = (out[-1][0], last)
+    return out
+
+
 def _side_time(tr: dict[int, Tracklet], side: clingo.Symbol, trk: int) -> int:
     """The frame of a start, an end, or an inner gap (``gap(T1)``) of a track."""
     if side.name == "gap":
@@ -122,11 +140,8 @@ class Committer:
 
     def __init__(self, info: SeqInfo, modules, constants: dict, fcfg: FactConfig,
                  scfg: SolverConfig, conf_rank=None, class_names=None, clingo_args=None,
-                 prior: list[tuple[int, int]] | None = None, first: int = 1,
-                 commit: str = "facts"):
+                 prior: list[tuple[int, int]] | None = None, first: int = 1):
         self.info, self.modules, self.constants = info, modules, constants
-        self.shots = (MultiShotSolver(modules, constants, scfg, clingo_args, extra=TRACE)
-                      if commit == "multishot" else None)
         self.fcfg, self.scfg, self.conf_rank, self.class_names = fcfg, scfg, conf_rank, class_names
         self.clingo_args, self.prior, self.first = clingo_args, prior, first
         self.committed: list[Hypothesis] = []
@@ -149,10 +164,9 @@ class Committer:
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
                            window=(a, horizon), extra=_committed_facts(self.committed, ids),
                            prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids))
-        res: SolveResult = (self.shots.solve(facts.text) if self.shots else
-                             solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
-                                   self.clingo_args))
-        best = require_model(res, self.scfg.time_limit, f" for frames {a}-{b}")
+        res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
+                                 self.clingo_args)
+        best = require_model(res, f" for frames {a}-{b}")
         hyps: dict[str, Hypothesis] = {}
         shown = []
         for s in best.symbols:
@@ -192,7 +206,8 @@ class Committer:
         self.cost += best.cost[0] if best.cost else 0
         self.infos.append({"window": [a, b], "tracks": len(sub), "committed": len(new),
                            "ground": res.timing["ground"], "solve": res.timing["total"],
-                           "rules": res.stats.get("rules"), "proven_optimal": res.proven_optimal})
+                           "rules": res.stats.get("rules"), "conflicts": res.stats.get("conflicts"),
+                           "proven_optimal": res.proven_optimal, "stopped_by": res.stopped_by})
         return new
 
     def result(self, total: float) -> WindowedResult:
@@ -215,14 +230,14 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
     """Explain the tracklets window by window; see the module docstring."""
     last = info.length if last is None else last
     by_id = {t.id: t for t in tracklets}
-    spans = windows(first, last, wcfg)
+    spans = plan(tracklets, first, last, wcfg, fcfg.longest_gap)
     if len(spans) > 1 and wcfg.overlap < fcfg.longest_gap:
         from vxp.errors import warn
 
         warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap, "
              f"occluded_max_gap: {fcfg.longest_gap}): links across window ends may be missed")
     c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior,
-                  first, wcfg.commit)
+                  first)
     t0 = time.perf_counter()
     for k, (a, b) in enumerate(spans):
         nxt = spans[k + 1][0] if k + 1 < len(spans) else last + 1
@@ -279,7 +294,7 @@ class OnlineExplainer:
         if mode == "raw":
             return conf
         if mode == "mixture":
-            from vxp.tracking import ConfidenceMixture
+            from vxp.confidence import ConfidenceMixture
 
             seen = self.seen[cls]
             n, model = self.mixture.get(cls, (0, None))

@@ -60,4 +60,3 @@ solver:
 window:
   length: 300
   overlap: 150
-  commit: facts   # or multishot: one clingo Control for all windows (slower, see README)

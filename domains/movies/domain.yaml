@@ -69,4 +69,3 @@ solver:
 window:
   length: 300
   overlap: 150
-  commit: facts   # or multishot: one clingo Control for all windows (slower, see README)

@@ -178,7 +178,7 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
 def test_fact_confidence_is_ranks_or_mixture_scores():
     from vxp.facts import fact_confidence
     from vxp.observations import Boxes
-    from vxp.tracking import mixture_confidence, rank_confidence
+    from vxp.confidence import mixture_confidence, rank_confidence
 
     rng = np.random.default_rng(1)
     conf = np.r_[rng.normal(10, 3, 60), rng.normal(60, 10, 400)]

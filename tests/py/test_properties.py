@@ -39,13 +39,21 @@ def det_rows(draw):
         rows.append(f"{draw(st.integers(1, FRAMES))},-1,{draw(st.floats(0, W)):.1f},"
                     f"{draw(st.floats(0, H)):.1f},{draw(st.floats(1, 100)):.1f},"
                     f"{draw(st.floats(1, 200)):.1f},{draw(st.floats(-1, 1)):.3f},-1,-1,-1")
+    if rows and draw(st.booleans()):  # an outlying confidence, far beyond the others
+        k = draw(st.integers(0, len(rows) - 1))
+        parts = rows[k].split(",")
+        parts[6] = str(draw(st.sampled_from([300.0, 1e5, -1e5, 999999.0])))
+        rows[k] = ",".join(parts)
+    if draw(st.booleans()):  # a comment line somewhere
+        rows.insert(draw(st.integers(0, len(rows))), "# written by some detector")
     return rows
 
 
 def write(tmp_path, rows, name="s"):
     d = tmp_path / name
     (d / "det").mkdir(parents=True, exist_ok=True)
-    (d / "det" / "det.txt").write_text("".join(r + "\n" for r in rows))
+    (d / "det" / "det.txt").write_bytes("".join(r + "\n" for r in rows).encode("utf-8",
+                                                                             "surrogateescape"))
     (d / "seqinfo.ini").write_text(f"[Sequence]\nname=s\nframeRate=10\nseqLength={FRAMES}\n"
                                    f"imWidth={W}\nimHeight={H}\n")
     return d
@@ -98,17 +106,19 @@ def check_invariants(run, seq):
 def test_valid_files_track_and_solve_and_invariants_hold(tmp_path_factory, rows):
     d = write(tmp_path_factory.mktemp("p"), rows)
     seq = read_sequence(d)
-    assert len(seq.dets) == len(rows)
+    assert len(seq.dets) == sum(not r.startswith("#") for r in rows)
     track_only(seq, tracker_config(DOMAIN))
-    run = solve_sequence(seq, DOMAIN, solver_overrides={"time_limit": 10})
+    run = solve_sequence(seq, DOMAIN)
     acc = run.explanation.accounting  # nothing lost
     assert acc["in_tracks"] + acc["noise"] + acc["seen_in_covered_gap"] + \
-        acc["filtered_below_threshold"] + acc["filtered_other_class"] == acc["detections"] == len(rows)
+        acc["filtered_below_threshold"] + acc["filtered_other_class"] == acc["detections"] == len(seq.dets)
     assert acc["unassociated"] == 0
     check_invariants(run, seq)
 
 
-CORRUPTIONS = st.sampled_from(["abc", "", "nan", "inf", "-0", "1e400", "0", "-5", "\xff", "1,2"])
+#: "\udcff" is written as the raw byte 0xff (not UTF-8); "3e9" a frame beyond clingo's integers
+CORRUPTIONS = st.sampled_from(["abc", "", "nan", "inf", "-0", "1e400", "0", "-5", "\udcff", "1,2",
+                               "1e308", "3e9", "#"])
 
 
 @SETTINGS
@@ -125,5 +135,5 @@ def test_corrupted_files_give_a_clear_error_or_a_result(tmp_path_factory, rows, 
     except VxpError as e:
         assert e.path and e.path.endswith("det.txt") and e.line is not None, str(e)
         return
-    run = solve_sequence(seq, DOMAIN, solver_overrides={"time_limit": 10})
+    run = solve_sequence(seq, DOMAIN)
     check_invariants(run, seq)

@@ -1,7 +1,8 @@
 """Reliability: nothing lost, solver limits, atomic outputs, large values."""
 
 import json
-
+import subprocess
+import sys
 
 from helpers import EXAMPLE, make_seq, vxp
 from vxp.api import solve_sequence
@@ -10,8 +11,11 @@ from vxp.observations import read_sequence
 from vxp.simulation import SimConfig, simulate, write_scene
 
 
-def accounted(run, seq):
+def accounted(run, seq, kept: float):
+    """Every detection accounted for, and (so that "everything is noise" cannot pass) at least
+    the share ``kept`` of them in the corrected tracks."""
     acc = run.explanation.accounting
+    assert acc["in_tracks"] >= kept * acc["detections"], acc
     parts = ("in_tracks", "noise", "seen_in_covered_gap", "filtered_below_threshold",
              "filtered_other_class", "unassociated")
     assert sum(acc[k] for k in parts) == acc["detections"] == len(seq.dets)
@@ -26,29 +30,66 @@ def accounted(run, seq):
 
 def test_nothing_lost_on_real_data():
     seq = read_sequence(EXAMPLE)
-    accounted(solve_sequence(seq, get_domain("pedestrians")), seq)
+    accounted(solve_sequence(seq, get_domain("pedestrians")), seq, 0.4)
 
 
 def test_nothing_lost_on_simulated_data(tmp_path):
     cfg = SimConfig(seed=4, frames=200, objects=10)
     write_scene(simulate(cfg), cfg, tmp_path / "s")
     seq = read_sequence(tmp_path / "s")
-    accounted(solve_sequence(seq, get_domain("pedestrians")), seq)
+    accounted(solve_sequence(seq, get_domain("pedestrians")), seq, 0.8)
     cfg = SimConfig(domain="faces", seed=4, frames=100, objects=4)
     write_scene(simulate(cfg), cfg, tmp_path / "f")
     seq = read_sequence(tmp_path / "f")
-    accounted(solve_sequence(seq, get_domain("faces")), seq)
+    accounted(solve_sequence(seq, get_domain("faces")), seq, 0.6)
 
 
-def test_time_limit_gives_best_model_marked_unproven(tmp_path):
+def test_conflict_budget_gives_best_model_marked_unproven(tmp_path):
+    # a deterministic budget (not the clock) stops the search: the same on any machine
     cfg = SimConfig(seed=1, frames=300, objects=60)
     write_scene(simulate(cfg), cfg, tmp_path / "s")
-    r = vxp("solve", tmp_path / "s", "--window", "0", "--time-limit", "0.1",
-            "--explanation", tmp_path / "e.json", "--", "--opt-strategy=bb")
+    r = vxp("solve", tmp_path / "s", "--window", "0", "--conflicts", "1",
+            "--explanation", tmp_path / "e.json")
     assert r.returncode == 0, r.stderr
     e = json.loads((tmp_path / "e.json").read_text())
     assert e["proven_optimal"] is False and e["optimal_models"] == 0
-    assert "not proven optimal" in r.stderr
+    assert e["search"] == {"stopped_by": "conflicts", "time_guard": False, "windows_unproven": 1}
+    assert "conflict budget" in r.stderr and "not proven optimal" in r.stderr
+
+
+def _busy(n=2, seconds=120):
+    """n processes that keep the cores busy (a loaded CI machine)."""
+    code = f"import time\nt=time.time()\nwhile time.time()-t<{seconds}: pass"
+    return [subprocess.Popen([sys.executable, "-c", code]) for _ in range(n)]
+
+
+def _without_timing(e: dict) -> dict:
+    e = dict(e)
+    e.pop("timing")
+    e["windows"] = [{k: v for k, v in w.items() if k not in ("ground", "solve")}
+                    for w in e["windows"]]
+    return e
+
+
+def test_results_are_identical_on_a_busy_machine(tmp_path):
+    # the crowded scene whose windows need the second search stage: the stages are decided
+    # by conflict counts, so the cores' load cannot change what is found
+    cfg = SimConfig(seed=2, frames=400, objects=40)
+    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    outs = []
+    for busy in (False, True):
+        procs = _busy() if busy else []
+        try:
+            r = vxp("solve", tmp_path / "s", "--out", tmp_path / f"r{busy}.txt",
+                    "--explanation", tmp_path / f"e{busy}.json")
+        finally:
+            for p in procs:
+                p.kill()
+        assert r.returncode == 0, r.stderr
+        outs.append(((tmp_path / f"r{busy}.txt").read_bytes(),
+                     _without_timing(json.loads((tmp_path / f"e{busy}.json").read_text()))))
+    assert outs[0][0] == outs[1][0]
+    assert outs[0][1] == outs[1][1]
 
 
 def test_interrupted_write_keeps_the_previous_result(tmp_path):
@@ -62,13 +103,37 @@ def test_interrupted_write_keeps_the_previous_result(tmp_path):
 
 
 def test_large_coordinates_and_frame_numbers(tmp_path):
-    rows = [f"{f},-1,{200000 + 3 * f:.1f},{100000:.1f},4000,9000,50,-1,-1,-1"
-            for f in range(100_000_000, 100_000_030)]
-    d = make_seq(tmp_path, rows, width=1_000_000, height=1_000_000, length=100_000_100)
-    r = vxp("solve", d, "--out", tmp_path / "r.txt", "--window", "0")
+    from vxp.observations import MAX_FRAME, MAX_PIXELS
+
+    top = MAX_FRAME - 40
+    rows = [f"{f},-1,{MAX_PIXELS - 9000 + 3 * (f - top):.1f},{MAX_PIXELS - 10000:.1f},4000,9000,50"
+            for f in range(top, top + 30)]
+    d = make_seq(tmp_path, rows, width=MAX_PIXELS, height=MAX_PIXELS, length=MAX_FRAME)
+    r = vxp("solve", d, "--out", tmp_path / "r.txt", "--explanation", tmp_path / "e.json")
     assert r.returncode == 0, r.stderr
     lines = (tmp_path / "r.txt").read_text().splitlines()
-    assert len(lines) == 30 and lines[0].startswith("100000000,")
+    assert len(lines) == 30 and lines[0].startswith(f"{top},")
+    e = json.loads((tmp_path / "e.json").read_text())
+    # one stretch of frames with detections: one window, not MAX_FRAME / 150 of them
+    assert len(e["windows"]) <= 1
+    # a track entering from the right border at its first frame, every frame kept
+    assert [r["type"] for r in e["events"] if r["type"] in ("enters", "appears")]
+
+
+def test_values_beyond_clingos_integers_are_rejected(tmp_path):
+    from vxp.observations import MAX_FRAME
+
+    for row, want in ((f"{MAX_FRAME + 1},-1,10,20,30,60,0.9", "beyond the largest frame"),
+                      ("3000000000,-1,10,20,30,60,0.9", "beyond the largest frame"),
+                      ("1,-1,10,20,1e308,60,0.9", "box width 1e+308 is beyond"),
+                      ("1,-1,10,20,30,60,1e308", "confidence 1e+308 is beyond")):
+        d = make_seq(tmp_path / str(abs(hash(row))), [row], length=10)
+        r = vxp("solve", d, "--out", tmp_path / "r.txt")
+        assert r.returncode == 2 and want in r.stderr and "det.txt:1:" in r.stderr, r.stderr
+        assert "Traceback" not in r.stderr and not (tmp_path / "r.txt").exists()
+    d = make_seq(tmp_path / "w", ["1,-1,10,20,30,60,0.9"], width=10**10)
+    r = vxp("solve", d)
+    assert r.returncode == 2 and "seqinfo.ini:6: imWidth=10000000000 is beyond" in r.stderr, r.stderr
 
 
 def test_video_that_cannot_be_opened(tmp_path):
@@ -84,9 +149,9 @@ def test_video_that_cannot_be_opened(tmp_path):
 
 
 def test_staged_core_search_reaches_the_same_optimum(tmp_path):
-    # plain cores, shrunk cores from the start, and the staged default must agree on the
-    # optimum; the user's --opt-usc-shrink replaces the staging
-    from vxp.abduction import SolverConfig, _args, solve
+    # plain cores only, shrunk cores from the start, and the staged default must agree on
+    # the optimum; the user's --opt-usc-shrink replaces the staging
+    from vxp.abduction import SolverConfig, solve
     from vxp.api import prepare_facts
 
     cfg = SimConfig(seed=3, frames=150, objects=25)
@@ -94,10 +159,9 @@ def test_staged_core_search_reaches_the_same_optimum(tmp_path):
     d = get_domain("pedestrians")
     _, facts = prepare_facts(read_sequence(tmp_path / "s"), d)
     costs = set()
-    for shrink, after in (("", 0.5), ("min", 0.0), ("min", 0.001), ("bin", 0.0)):
-        res = solve(d.modules, facts.text, d.constants, SolverConfig(shrink=shrink, shrink_after=after))
-        assert res.proven_optimal
+    for plain, user in ((5000, []), (10**9, []), (0, []), (0, ["--opt-usc-shrink=bin"])):
+        res = solve(d.modules, facts.text, d.constants,
+                    SolverConfig(plain_conflicts=plain, conflicts=10**6), user)
+        assert res.proven_optimal and res.stopped_by in ("exhausted", "models")
         costs.add(tuple(res.best.cost))
     assert len(costs) == 1
-    c, args = _args(SolverConfig(), {}, ["--opt-usc-shrink=inv"])
-    assert (c.shrink, c.shrink_after) == ("inv", 0) and "--opt-usc-shrink=inv" in args

@@ -3,7 +3,8 @@
 import numpy as np
 
 from vxp.observations import Boxes, read_sequence
-from vxp.tracking import Tracker, TrackerConfig, rank_confidence
+from vxp.confidence import rank_confidence
+from vxp.tracking import Tracker, TrackerConfig
 
 from helpers import EXAMPLE
 
@@ -123,7 +124,7 @@ def test_confidence_ranks_are_taken_within_each_class():
 
 
 def test_confidence_mixture_finds_the_false_mode_whatever_the_scale():
-    from vxp.tracking import ConfidenceMixture, mixture_confidence
+    from vxp.confidence import ConfidenceMixture, mixture_confidence
 
     rng = np.random.default_rng(3)
     false = rng.normal(0.3, 0.1, 100)  # 5 % false responses, low scores

@@ -11,7 +11,7 @@ from vxp.domains import get_domain
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
-from vxp.tracking import rank_confidence
+from vxp.confidence import rank_confidence
 from vxp.windowing import WindowConfig, solve_windowed, windows
 
 
@@ -83,39 +83,6 @@ def test_online_mode_commits_within_the_delay_and_stays_close():
     per, _ = evaluate([("g", seq.gt, g.corrected, seq.info.length),
                        ("o", seq.gt, run.corrected, seq.info.length)])
     assert abs(per[0]["MOTA"] - per[1]["MOTA"]) <= 5 and abs(per[0]["IDF1"] - per[1]["IDF1"]) <= 8
-
-
-def test_multishot_windows_reach_the_same_optima_as_fresh_controls(monkeypatch):
-    """One Control for all windows (commit: multishot) decides every window at the cost a fresh
-    Control finds; the windows' atoms never leak into the next window's model."""
-    import vxp.windowing as W
-    from vxp.abduction import MultiShotSolver
-
-    d = get_domain("pedestrians")
-    d.facts["max_gap"] = 20
-    seq = read_sequence(EXAMPLE)
-    texts = []
-    real = W.solve
-
-    def spy(modules, facts, *a, **k):
-        texts.append(facts)
-        return real(modules, facts, *a, **k)
-
-    monkeypatch.setattr(W, "solve", spy)
-    solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20})
-    assert len(texts) > 2
-    shots = MultiShotSolver(d.modules, d.constants, SolverConfig(max_models=1), extra=W.TRACE)
-    for t in texts:
-        fresh = solve(d.modules, t, d.constants, SolverConfig(max_models=1))
-        multi = shots.solve(t[: -len(W.TRACE)])
-        assert multi.best.cost == fresh.best.cost
-        # every explained track is one of this window's (its own or its committed decisions')
-        tracks = {s.arguments[2].number for s in multi.best.symbols if s.name == "explains"}
-        known = {int(x) for x in re.findall(r"(?:^|\s)track\((\d+)\)\.", t)}
-        known |= {int(x) for x in re.findall(r"committed_explains\(.*?,(\d+)\)\.", t)}
-        assert tracks <= known
-    m = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20, "commit": "multishot"})
-    assert len(m.explanation.windows) == len(texts)
 
 
 def test_online_facts_confidence_stays_on_the_facts_scale_whatever_the_tracker_scale():

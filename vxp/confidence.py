@@ -1,0 +1,161 @@
+"""Detector confidences on a per-sequence scale: ranks, or the probability of a true detection.
+
+Detectors score on scales of their own (ACF unbounded and partly negative, Faster R-CNN in
+0..1, MOT17's mostly exactly 1), so vxp never thresholds raw scores. It reads them either as
+ranks in the sequence, or (``mixture``) as the posterior probability that a detection belongs
+to the upper of two modes of the detector's scores in that sequence: P(true | score), which
+the tracker thresholds and from which abduction's costs take P(false | score).
+
+The mixture is fitted robustly: scores far outside the bulk (beyond Tukey-style fences on the
+5-95 % range) are clipped to the fence for the fit and reported, each mode holds at least
+``MIN_WEIGHT`` of the detections, and no mode is narrower than ``1 / SD_FLOOR`` of the 1-99 %
+range,
+so that one extreme score can never become the "true" mode on its own, and a detector whose
+scores heap at one value (MOT17's 1.0) still gives its near-1 scores to the upper mode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vxp.errors import warn
+
+
+def rank_confidence(conf: np.ndarray, cls: np.ndarray | None = None) -> np.ndarray:
+    """Each confidence's rank in its sequence (within its class, if ``cls`` is given), in
+    (0, 1]: a scale-free confidence. Ties share their highest rank, so equal scores are
+    treated equally; classes are ranked apart because their detectors' scales differ."""
+    if cls is not None and len(conf):
+        out = np.empty(len(conf))
+        for c in np.unique(cls):
+            m = cls == c
+            out[m] = rank_confidence(conf[m])
+        return out
+    if len(conf) == 0:
+        return conf.astype(np.float64)
+    order = np.argsort(conf, kind="stable")
+    ranks = np.empty(len(conf))
+    ranks[order] = np.arange(1, len(conf) + 1) / len(conf)
+    uniq, inv = np.unique(conf, return_inverse=True)
+    best = np.zeros(len(uniq))
+    np.maximum.at(best, inv, ranks)
+    return best[inv]
+
+
+def fences(x: np.ndarray, k: float = 1.5) -> tuple[float, float]:
+    """Scores outside these bounds are outliers: ``k`` times the 5-95 % range beyond it (the
+    5-95 % range, not the quartiles, because scores heap: most of MOT17's are exactly 1)."""
+    lo, hi = np.quantile(x, [0.05, 0.95])
+    r = hi - lo
+    return float(lo - k * r), float(hi + k * r)
+
+
+class ConfidenceMixture:
+    """A detector's scores in one sequence as two modes, false and true responses: a
+    two-component Gaussian mixture on the (clipped) scores, fitted by EM. ``score(c)`` is the
+    probability that a detection of score ``c`` belongs to the upper mode, made
+    non-decreasing in ``c`` (read off between the two means, with a running maximum).
+
+    Written out (30 lines of numpy) rather than taken from OpenCV's ``cv2.ml.EM`` or
+    scikit-learn: those start from k-means draws and know no weight or width floor; here the
+    start is fixed by quantiles, so fits are deterministic and fast."""
+
+    GRID = 256
+    MIN_SCORES = 20  #: fewer scores: no fit (``fit`` returns None)
+    MIN_WEIGHT = 0.05  #: each mode holds at least this share of the detections
+    SD_FLOOR = 50  #: no mode is narrower than the scores' 1-99 % range / SD_FLOOR
+
+    def __init__(self, means: np.ndarray, sds: np.ndarray, weights: np.ndarray,
+                 bounds: tuple[float, float]):
+        self.means, self.sds, self.weights, self.bounds = means, sds, weights, bounds
+        lo, hi = float(means.min()), float(means.max())
+        self.grid = np.linspace(lo, hi, self.GRID)
+        self.table = np.maximum.accumulate(self._posterior(self.grid))
+
+    @classmethod
+    def fit(cls, conf: np.ndarray, iterations: int = 100) -> "ConfidenceMixture | None":
+        x = np.asarray(conf, float)
+        if len(x) < cls.MIN_SCORES or np.ptp(x) <= 0:
+            return None
+        bounds = fences(x)
+        x = np.clip(x, *bounds)
+        q1, q99 = np.quantile(x, [0.01, 0.99])  # robust: no outlier moves it
+        floor = float(q99 - q1) / cls.SD_FLOOR
+        if floor <= 0:
+            return None
+        mu = np.quantile(x, [0.1, 0.7])
+        sd = np.maximum(np.full(2, x.std() / 2), floor)
+        w = np.array([0.3, 0.7])
+        for _ in range(iterations):
+            r = w * np.exp(-0.5 * ((x[:, None] - mu) / sd) ** 2) / sd
+            r /= np.maximum(r.sum(1, keepdims=True), 1e-300)
+            n = np.maximum(r.sum(0), 1e-9)
+            w = np.clip(n / len(x), cls.MIN_WEIGHT, 1 - cls.MIN_WEIGHT)
+            mu = (r * x[:, None]).sum(0) / n
+            sd = np.maximum(np.sqrt((r * (x[:, None] - mu) ** 2).sum(0) / n), floor)
+        if abs(mu[1] - mu[0]) <= floor:
+            return None
+        order = np.argsort(mu)  # component 1 is the upper mode
+        return cls(mu[order], sd[order], w[order], bounds)
+
+    def _posterior(self, x: np.ndarray) -> np.ndarray:
+        d = self.weights * np.exp(-0.5 * ((x[:, None] - self.means) / self.sds) ** 2) / self.sds
+        return d[:, 1] / np.maximum(d.sum(1), 1e-300)
+
+    def score(self, conf: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(conf, float), self.grid, self.table)
+
+
+#: (file, first outlier line) pairs already reported, so that the tracker and the facts,
+#: which both read one sequence's scores, report its outliers once
+_REPORTED: set = set()
+
+
+def _report_outliers(conf: np.ndarray, model: ConfidenceMixture, lines, path) -> None:
+    lo, hi = model.bounds
+    out = np.flatnonzero((conf < lo) | (conf > hi))
+    if not len(out):
+        return
+    first = int(lines[out[0]]) if lines is not None else None
+    key = (path, first, len(out))
+    if key in _REPORTED:
+        return
+    _REPORTED.add(key)
+    warn(f"{len(out)} detection(s) with an outlying confidence (this one {conf[out[0]]:g}; the "
+         f"bulk lies in {lo:.4g}..{hi:.4g}): counted at the nearest bound for the confidence "
+         "model", path, first)
+
+
+def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None, lines=None,
+                       path=None) -> np.ndarray:
+    """Each detection's :class:`ConfidenceMixture` score, fitted per class in its sequence;
+    a class too small for a fit gets its ranks instead. ``lines`` and ``path`` name the
+    detections in the warning about outliers."""
+    if cls is None:
+        cls = np.zeros(len(conf), np.int64)
+    out = np.empty(len(conf))
+    for c in np.unique(cls):
+        m = cls == c
+        model = ConfidenceMixture.fit(conf[m])
+        if model is None:
+            out[m] = rank_confidence(conf[m])
+            continue
+        _report_outliers(conf[m], model, None if lines is None else np.asarray(lines)[m], path)
+        out[m] = model.score(conf[m])
+    return out
+
+
+def confidence_scale(conf: np.ndarray, cls: np.ndarray | None, mode: str, lines=None,
+                     path=None) -> np.ndarray:
+    """Confidences on one of the per-sequence scales (``TrackerConfig.confidence``): raw,
+    ranks, or mixture scores; the tracker's thresholds and the facts both read them so."""
+    if mode == "rank":
+        return rank_confidence(conf, cls)
+    if mode == "mixture":
+        return mixture_confidence(conf, cls, lines, path)
+    return conf
+
+
+def detections_scale(dets, mode: str) -> np.ndarray:
+    """:func:`confidence_scale` of a detection table (its lines name the outliers)."""
+    return confidence_scale(dets.conf, dets.cls, mode, dets.line, dets.path)
