@@ -20,7 +20,9 @@ from vxp.correction import correct, weave_ends, weave_sightings
 from vxp.domains import Domain
 from vxp.errors import VxpError, warn
 from vxp.explanation import Explanation
-from vxp.facts import FactConfig, Facts, fact_confidence, make_facts
+from vxp.confidence import p_true
+from vxp.evidence import EvidenceConfig, SequenceModel, estimate
+from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
 from vxp.tracking import (
     Tracker,
@@ -108,8 +110,9 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
     if tracklets is None:
         tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
+    ranks = p_true(seq.dets)
+    model = sequence_model(seq, domain, tracklets, fcfg)
     tracklets, prior = split_tracklets(tracklets, **fcfg.cuts)
-    ranks = fact_confidence(seq.dets, fcfg)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
     consts = {**domain.constants, **(constants or {})}
     wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
@@ -118,7 +121,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     facts = None
     if len(plan(tracklets, 1, seq.info.length, wcfg, fcfg.longest_gap)) > 1:
         w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
-                           domain.class_ids, clingo_args, progress=progress, prior=prior)
+                           domain.class_ids, clingo_args, progress=progress, prior=prior,
+                           model=model)
         symbols, others, cost = w.atoms, [], w.cost
         info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
                 "models_capped": w.capped, "windows": w.windows,
@@ -127,7 +131,8 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
         timing["solve"] = st["total"]
     else:
         t1 = time.perf_counter()
-        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids, prior=prior)
+        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids, prior=prior,
+                           model=model)
         timing["facts"] = time.perf_counter() - t1
         result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
         timing["solve"] = result.timing["total"]
@@ -137,6 +142,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
                 "models_capped": result.capped, "stopped_by": [result.stopped_by]}
         st = result.timing
     timing["total"] = time.perf_counter() - t0
+    info["estimates"] = model.report()
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
                    (tcfg, thresholds))
 
@@ -181,6 +187,7 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
                                               hidden)
         if thresholds else {},
         windows=info.get("windows", []), search=_search_summary(info["stopped_by"]),
+        estimates=info.get("estimates", {}),
         sequence=seq.name, domain=domain.name)
     return Run(seq, domain, tracklets, facts, expl, corrected, list(symbols), timing)
 
@@ -220,6 +227,17 @@ def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: 
                    np.asarray(ox.ranks), None)
 
 
+def sequence_model(seq: Sequence, domain: Domain, tracklets: list[Tracklet],
+                   fcfg: FactConfig | None = None) -> SequenceModel:
+    """The sequence's estimates the costs are made of (``vxp.evidence``), from the tracker's
+    tracklets before any cut."""
+    fcfg = fcfg or FactConfig.from_dict(domain.facts)
+    n = seq.info.length
+    return estimate(tracklets, seq.dets, 1, n, seq.info.width, seq.info.height,
+                    EvidenceConfig.from_dict(domain.evidence),
+                    links=lambda ts, m: fresh_shares(ts, fcfg, 1, n, m))
+
+
 def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
                         scores: np.ndarray | None = None):
     """Σ_trk as abduction wants it: the domain's ``abduction_tracker`` settings, tentative
@@ -232,10 +250,11 @@ def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict |
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
     """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
     fcfg = FactConfig.from_dict(domain.facts)
-    tracklets, prior = split_tracklets(track_for_abduction(seq, domain, tracker_overrides),
-                                       **fcfg.cuts)
-    facts = make_facts(tracklets, seq.info, fcfg, fact_confidence(seq.dets, fcfg),
-                       domain.class_ids, prior=prior)
+    tracked = track_for_abduction(seq, domain, tracker_overrides)
+    model = sequence_model(seq, domain, tracked, fcfg)
+    tracklets, prior = split_tracklets(tracked, **fcfg.cuts)
+    facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets), domain.class_ids,
+                       prior=prior, model=model)
     return tracklets, facts
 
 

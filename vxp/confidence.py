@@ -159,3 +159,17 @@ def confidence_scale(conf: np.ndarray, cls: np.ndarray | None, mode: str, lines=
 def detections_scale(dets, mode: str) -> np.ndarray:
     """:func:`confidence_scale` of a detection table (its lines name the outliers)."""
     return confidence_scale(dets.conf, dets.cls, mode, dets.line, dets.path)
+
+
+def p_true(dets) -> np.ndarray:
+    """P(true | score) of every detection: its upper-mode probability under its class's
+    mixture in the sequence; 0.5 (no evidence either way) where a class has too few or only
+    equal scores for a fit."""
+    out = np.full(len(dets), 0.5)
+    for c in np.unique(dets.cls) if len(dets) else []:
+        m = dets.cls == c
+        model = ConfidenceMixture.fit(dets.conf[m])
+        if model is not None:
+            _report_outliers(dets.conf[m], model, dets.line[m], dets.path)
+            out[m] = model.score(dets.conf[m])
+    return out

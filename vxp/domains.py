@@ -10,6 +10,7 @@ A domain is a folder holding ``domain.yaml``::
     constants: {cost_enters: 10} # integer constants handed to clingo (-c name=value)
     tracker: {...}               # vxp.tracking.TrackerConfig fields
     abduction_tracker: {...}     # overrides of tracker: for the tracklets abduction judges
+    evidence: {...}              # vxp.evidence.EvidenceConfig fields (abduction's parameters)
     facts: {...}                 # vxp.facts.FactConfig fields
     solver: {...}                # vxp.abduction.SolverConfig fields
 
@@ -47,8 +48,8 @@ BUILTIN_DOMAINS = _resource("domains")
 EXAMPLES = _resource("examples")
 
 KEYS = {"description": str, "classes": list, "modules": list, "constants": dict,
-        "tracker": dict, "abduction_tracker": dict, "facts": dict, "solver": dict, "window": dict,
-        "example": str}
+        "tracker": dict, "abduction_tracker": dict, "evidence": dict, "facts": dict, "solver": dict,
+        "window": dict, "example": str}
 REQUIRED = ("description", "classes", "modules")
 
 
@@ -67,6 +68,7 @@ class Domain:
     #: overrides of ``tracker`` for the tracklets abduction starts from (it judges short and
     #: unsure tracklets itself, so it may want more of them than Σ_trk alone should output)
     abduction_tracker: dict = field(default_factory=dict)
+    evidence: dict = field(default_factory=dict)  #: vxp.evidence.EvidenceConfig fields
     facts: dict = field(default_factory=dict)
     solver: dict = field(default_factory=dict)
     window: dict = field(default_factory=dict)
@@ -148,6 +150,7 @@ def check_constant(name: str, value: int, where=None) -> None:
 def load_domain(folder: str | Path, origin: str = "path") -> Domain:
     """Load and validate ``folder/domain.yaml``."""
     from vxp.abduction import SolverConfig
+    from vxp.evidence import EvidenceConfig
     from vxp.facts import FactConfig
     from vxp.tracking import TrackerConfig
     from vxp.windowing import WindowConfig
@@ -193,6 +196,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
         check_constant(str(k), v, path)
     _check_fields(path, "tracker", data.get("tracker", {}), TrackerConfig)
     _check_fields(path, "abduction_tracker", data.get("abduction_tracker", {}), TrackerConfig)
+    _check_fields(path, "evidence", data.get("evidence", {}), EvidenceConfig)
     _check_fields(path, "facts", data.get("facts", {}), FactConfig)
     _check_fields(path, "solver", data.get("solver", {}), SolverConfig)
     _check_fields(path, "window", data.get("window", {}), WindowConfig)
@@ -205,7 +209,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
                   description=data["description"].strip(), classes=list(data["classes"]),
                   modules=modules, constants=dict(constants), tracker=dict(data.get("tracker", {})),
                   abduction_tracker=dict(data.get("abduction_tracker", {})),
-                  facts=dict(data.get("facts", {})), solver=dict(data.get("solver", {})),
+                  evidence=dict(data.get("evidence", {})), facts=dict(data.get("facts", {})), solver=dict(data.get("solver", {})),
                   window=dict(data.get("window", {})), example=example)
 
 

@@ -67,6 +67,8 @@ class Explanation:
     #: "models", "conflicts" or "time") and ``time_guard`` (the wall-clock guard fired: the
     #: result may differ on a faster or slower machine)
     search: dict = field(default_factory=dict)
+    #: what the costs were made of, estimated from this sequence (vxp.evidence), per class
+    estimates: dict = field(default_factory=dict)
     sequence: str = ""
     domain: str = ""
 

@@ -7,7 +7,7 @@ its start and end, and each candidate occluder's box at the two ends of the gap 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
@@ -15,7 +15,8 @@ from scipy.ndimage import uniform_filter1d
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.confidence import detections_scale
+from vxp.evidence import (PSEUDO, Motion, _at_border, Rates, SequenceModel, gap_rates, link_motion, nats,
+                          prior_costs, track_evidence)
 from vxp.tracking import Tracklet, box_intersection, box_iou, chains, interpolate_boxes
 
 
@@ -23,16 +24,12 @@ from vxp.tracking import Tracklet, box_intersection, box_iou, chains, interpolat
 class FactConfig(Settings):
     """How candidate hypotheses are pre-gated (domain YAML ``facts:``)."""
 
-    CHOICES = {"confidence": ("rank", "mixture")}
-
-    #: the scale of track_conf/2 (0..1000): per-sequence ranks, or the probability of the
-    #: detector's upper mode (tracking.ConfidenceMixture), which puts a detector's false mode
-    #: near 0 whatever share of the detections it holds
-    confidence: str = "rank"
     max_gap: int = 60  #: longest gap (frames) a link may bridge
-    link_gate: float = 1.5  #: max distance of the extrapolated end to the start, in box heights
-    link_gate_growth: float = 0.05  #: the gate widens by this many heights per gap frame
-    max_height_ratio: float = 1.6  #: heights of linked tracks differ at most by this factor
+    #: a link's start may lie at most this many spreads of the sequence's own prediction
+    #: errors (vxp.evidence.Motion) from where the earlier track's motion puts it, on each
+    #: axis (and its log height as far from the earlier one's): a 99.9 % gate of the t
+    #: those errors follow
+    link_gate: float = 10.0
     velocity_frames: int = 10  #: observed frames used to fit start and end velocities
     min_velocity_frames: int = 3  #: fewer observed frames: no velocity estimate
     #: keep only the best candidates per track end and start: on KITTI-13 (216 tracklets in a
@@ -48,13 +45,6 @@ class FactConfig(Settings):
     #: left: the tracker took another object's detections (tracking.jump_cuts; 0: never)
     split_jumps: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
-    #: ground-plane fit (scale_error/2): at least this many observed boxes of a class, from
-    #: tracks of at least scale_track_frames observed frames
-    scale_min_boxes: int = 50
-    scale_track_frames: int = 5
-    #: the spread never counts as less than this (log height): a scene whose people all stand
-    #: at one depth (TUD-Campus) fits almost exactly and would make every box an outlier
-    scale_sigma_floor: float = 0.05
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
@@ -66,8 +56,6 @@ class FactConfig(Settings):
     #: so that each part of the gap gets its own cause (hidden by one person, then by another);
     #: beliefs/seen_in_gap lets such a leftover be linked only between two of an object's tracks
     sighting_links: bool = False
-    #: emit track_cover/2 (each track's mean cover by others, for costs/noise.lp's keep_cover)
-    track_cover: bool = False
     #: link candidates to and from leftover tracklets (track_unsure/1): needed by
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
@@ -120,9 +108,6 @@ class TrackSummary:
     v_end: np.ndarray
     cls: np.ndarray
     unsure: np.ndarray  # made of leftover detections
-    #: (n,) px/frame: the standard errors of v_start, v_end (both axes summed), nan if unknown
-    e_start: np.ndarray | None = None
-    e_end: np.ndarray | None = None
 
 
 
@@ -135,24 +120,6 @@ def _fit_velocity(frames: np.ndarray, centres: np.ndarray) -> np.ndarray:
     return (f[:, None] * (centres - centres.mean(axis=0))).sum(axis=0) / denom
 
 
-def _velocity_error(frames: np.ndarray, centres: np.ndarray, v: np.ndarray) -> float:
-    """Standard error (px/frame, x and y summed) of the least-squares velocity ``v`` of
-    ``centres`` over ``frames``, from the fit's residuals; nan with fewer than 3 points."""
-    n = len(frames)
-    f = frames - frames.mean()
-    denom = float((f * f).sum())
-    if n < 3 or denom == 0 or not np.isfinite(v).all():
-        return float("nan")
-    res = centres - centres.mean(axis=0) - f[:, None] * v[None, :]
-    sd = np.sqrt((res * res).sum(axis=0) / (n - 2))
-    return float((sd / np.sqrt(denom)).sum())
-
-
-def fact_confidence(dets, cfg: FactConfig) -> np.ndarray:
-    """Each detection's confidence as the facts carry it (``FactConfig.confidence``)."""
-    return detections_scale(dets, cfg.confidence)
-
-
 def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
     n = len(tracklets)
     start = np.array([t.start for t in tracklets], np.int64)
@@ -161,8 +128,6 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
     eb = np.array([t.boxes[-1] for t in tracklets]).reshape(n, 4)
     vs = np.full((n, 2), np.nan)
     ve = np.full((n, 2), np.nan)
-    es = np.full(n, np.nan)
-    ee = np.full(n, np.nan)
     k = cfg.velocity_frames
     for i, t in enumerate(tracklets):
         obs = np.flatnonzero(t.observed)
@@ -172,33 +137,43 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
         first, last = obs[:k], obs[-k:]
         vs[i] = _fit_velocity(t.frames[first].astype(float), c[first])
         ve[i] = _fit_velocity(t.frames[last].astype(float), c[last])
-        es[i] = _velocity_error(t.frames[first].astype(float), c[first], vs[i])
-        ee[i] = _velocity_error(t.frames[last].astype(float), c[last], ve[i])
     ids = np.array([t.id for t in tracklets], np.int64)
     cls = np.array([t.cls for t in tracklets], np.int64)
     return TrackSummary(ids, start, end, sb, eb, vs, ve, cls,
-                        np.array([t.unsure for t in tracklets], bool), es, ee)
+                        np.array([t.unsure for t in tracklets], bool))
 
 
-def link_candidates(s: TrackSummary, cfg: FactConfig,
-                    hidden_throughout=None) -> list[tuple[int, int, float]]:
-    """Pairs (i, j) of track indices where j may continue i, with their gating distance.
-    Gaps longer than ``max_gap`` (up to ``occluded_max_gap``) only where
-    ``hidden_throughout(i, j)`` says an occluder covers the gap."""
+def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
+                    model: SequenceModel | None = None) -> list[tuple[int, int, float]]:
+    """Pairs (i, j) of track indices where j may continue i, with their gating distance (in
+    standard deviations of the sequence's prediction spread, ``model.motion``). Gaps longer
+    than ``max_gap`` (up to ``occluded_max_gap``) only where ``hidden_throughout(i, j)`` says
+    an occluder covers the gap."""
     if len(s.ids) < 2:
         return []
     gap = s.start[None, :] - s.end[:, None]  # (i ends) -> (j starts)
     longest = cfg.longest_gap if hidden_throughout else cfg.max_gap
     ok = (gap >= 1) & (gap <= longest) & (s.cls[:, None] == s.cls[None, :])
     he, hs = s.end_box[:, 3][:, None], s.start_box[:, 3][None, :]
-    ratio = np.maximum(he / hs, hs / he)
-    ok &= ratio <= cfg.max_height_ratio
     ce = s.end_box[:, :2] + s.end_box[:, 2:] / 2
     cs = s.start_box[:, :2] + s.start_box[:, 2:] / 2
+    known = np.isfinite(s.v_end).all(axis=1)[:, None]
     v = np.nan_to_num(s.v_end)
     pred = ce[:, None, :] + v[:, None, :] * gap[:, :, None]
-    dist = np.linalg.norm(pred - cs[None, :, :], axis=2) / ((he + hs) / 2)
-    ok &= dist <= cfg.link_gate + cfg.link_gate_growth * gap
+    h = (he + hs) / 2
+    g = np.maximum(gap, 1).astype(float)
+    dist = np.full(gap.shape, np.inf)
+    for c in np.unique(s.cls):
+        m = (model.motion.get(int(c)) if model else None) or Motion()
+        rows = s.cls == c
+        sx, sy, sh = m.sigma(g[rows], "x"), m.sigma(g[rows], "y"), m.sigma(g[rows], "h")
+        extra = np.where(known[rows], 0.0, m.speed * g[rows])  # no velocity: any heading
+        sx, sy = np.hypot(sx, extra), np.hypot(sy, extra)
+        d = pred[rows] - cs[None, :, :]
+        dx, dy = np.abs(d[..., 0] / (h[rows] * sx)), np.abs(d[..., 1] / (h[rows] * sy))
+        dh = np.abs(np.log(hs / he[rows])) / sh
+        dist[rows] = np.maximum(np.maximum(dx, dy), dh)
+    ok &= dist <= cfg.link_gate
     if not cfg.leftover_links:
         ok &= ~s.unsure[:, None] & ~s.unsure[None, :]
     for i, j in zip(*np.nonzero(ok & (gap > cfg.max_gap))):
@@ -219,78 +194,6 @@ def link_candidates(s: TrackSummary, cfg: FactConfig,
         rank[order] = np.arange(len(order)) - np.repeat(firsts, counts)
         keep &= rank < k
     return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
-
-
-def ground_plane(tracklets: list[Tracklet], cfg: FactConfig) -> dict[int, tuple[float, float, float]]:
-    """Per class, the scene's height model: box height linear in the box's foot row
-    (``h = a * y_bottom + b``, what a camera over a ground plane sees), fitted by least squares
-    with outliers trimmed, and the robust spread sigma of log(h / fitted h).
-
-    Returns ``{cls: (a, b, sigma)}`` for the classes with enough boxes. A few lines of numpy:
-    a robust linear fit of two parameters needs no library."""
-    out = {}
-    for c in {t.cls for t in tracklets}:
-        ts = [t for t in tracklets if t.cls == c and not t.unsure
-              and int(t.observed.sum()) >= cfg.scale_track_frames]
-        if not ts:
-            continue
-        b = np.concatenate([t.boxes[t.observed] for t in ts])
-        if len(b) < cfg.scale_min_boxes:
-            continue
-        y, h = b[:, 1] + b[:, 3], b[:, 3]
-        a_mat = np.c_[y, np.ones(len(y))]
-        keep = np.ones(len(y), bool)
-        sigma = None
-        for _ in range(4):  # trimmed least squares: refit without the boxes beyond 2.5 sigma
-            coef = np.linalg.lstsq(a_mat[keep], h[keep], rcond=None)[0]
-            res = np.log(h / np.maximum(a_mat @ coef, 1.0))
-            sigma = max(1.4826 * float(np.median(np.abs(res[keep]))), cfg.scale_sigma_floor)
-            keep = np.abs(res) <= 2.5 * sigma
-            if keep.sum() < cfg.scale_min_boxes // 2:
-                break
-        out[int(c)] = (float(coef[0]), float(coef[1]), sigma)
-    return out
-
-
-def scale_error(t: Tracklet, model: tuple[float, float, float]) -> int:
-    """Median |log(h / fitted h)| of t's observed boxes in hundredths of the model's sigma."""
-    a, b0, sigma = model
-    bx = t.boxes[t.observed]
-    fit = np.maximum(a * (bx[:, 1] + bx[:, 3]) + b0, 1.0)
-    return int(round(100 * float(np.median(np.abs(np.log(bx[:, 3] / fit)))) / sigma))
-
-
-def track_covers(tracklets: list[Tracklet]) -> dict[int, int]:
-    """Each track's mean cover (per cent) by others of its class: over its observed boxes, the
-    largest share of the box that another track's box (observed or carried by the tracker;
-    never a leftover's) covers in that frame. A person behind others is detected with less
-    confidence (a detector sees less of it), which ``track_cover/2`` lets the keep cost
-    forgive."""
-    if not tracklets:
-        return {}
-    # every box once, sorted by frame; per frame one intersection matrix (a loop over boxes
-    # took 0.18 s on Venice-2)
-    idx = np.concatenate([np.full(len(t), i) for i, t in enumerate(tracklets)])
-    frames = np.concatenate([t.frames for t in tracklets]).astype(np.int64)
-    boxes = np.concatenate([t.boxes for t in tracklets]).reshape(-1, 4)
-    observed = np.concatenate([t.observed for t in tracklets]).astype(bool)
-    cls = np.array([t.cls for t in tracklets])[idx]
-    covers = ~np.array([t.unsure for t in tracklets], bool)[idx]  # leftovers hide nothing
-    order = np.argsort(frames, kind="stable")
-    cut = np.flatnonzero(np.diff(frames[order])) + 1
-    share = np.zeros(len(idx))
-    for rows in np.split(order, cut):
-        if len(rows) < 2:
-            continue
-        inter = box_intersection(boxes[rows][:, None, :], boxes[rows][None, :, :])
-        other = (idx[rows][:, None] != idx[rows][None, :]) & (cls[rows][:, None] == cls[rows][None, :]) \
-            & covers[rows][None, :]
-        inter = np.where(other, inter, 0.0)
-        area = np.maximum(boxes[rows, 2] * boxes[rows, 3], 1e-9)
-        share[rows] = inter.max(axis=1) / area
-    n = np.bincount(idx[observed], minlength=len(tracklets))
-    total = np.bincount(idx[observed], share[observed], minlength=len(tracklets))
-    return {t.id: int(round(100 * total[i] / n[i])) for i, t in enumerate(tracklets) if n[i]}
 
 
 def _lies_on(u: Tracklet, hidden: np.ndarray, t1: int, min_iou: float) -> bool:
@@ -609,6 +512,35 @@ class _Occluders:
                        int(round(100 * float(share.max()))))
 
 
+#: the gate (in spreads) within which fresh_shares looks for a track another could continue
+FRESH_GATE = 3.0
+
+
+def fresh_shares(tracks: list[Tracklet], cfg: FactConfig, first: int, last: int,
+                 model: SequenceModel) -> tuple[float, float]:
+    """The share of the tracks' starts (and ends) mid-image, not at the video's ends, that no other track
+    could continue (no link candidate ends before it, within the gates): those are new
+    objects for sure, a lower bound of the share of new objects among the starts that are no
+    entries (``Priors.fresh``), shrunk towards its default on few tracks."""
+    s = summarise(tracks, cfg)
+    # a tight gate: a start with no end within it is a new object whatever the spreads
+    links = link_candidates(s, replace(cfg, link_gate=FRESH_GATE), None, model)
+    has_before = {j for _, j, _ in links}
+    has_after = {i for i, _, _ in links}
+    band, w, h = model.band(), model.width, model.height
+    starts = [k for k, t in enumerate(tracks)
+              if t.start > first and not _at_border(t.boxes[0], w, h, band)]
+    ends = [k for k, t in enumerate(tracks)
+            if t.end < last and not _at_border(t.boxes[-1], w, h, band)]
+    d = 0.3  # a guess, for sequences with few tracks
+
+    def share(ks, have):
+        return (sum(k not in have for k in ks) + PSEUDO * d) / (len(ks) + PSEUDO)
+
+    return (float(np.clip(share(starts, has_before), 0.02, 0.98)),
+            float(np.clip(share(ends, has_after), 0.02, 0.98)))
+
+
 def tracker_continuations(tracklets: list[Tracklet], prior: list[tuple[int, int]],
                           index: dict[int, int]):
     """``prior`` (the tracker's continuations, track ids) split, among the tracks in ``index``
@@ -676,12 +608,15 @@ class Facts:
 
 
 def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
-               conf_rank: np.ndarray | None = None, class_names: dict[int, str] | None = None,
+               p_true: np.ndarray | None = None, class_names: dict[int, str] | None = None,
                first_frame: int = 1, last_frame: int | None = None,
                window: tuple[int, int] | None = None, extra: str = "",
                prior: list[tuple[int, int]] | None = None,
-               decided_gaps: set[tuple[int, int]] = frozenset()) -> Facts:
-    """Observation facts for the encodings; ``conf_rank`` maps detection rows to 0..1 ranks.
+               decided_gaps: set[tuple[int, int]] = frozenset(),
+               model: SequenceModel | None = None) -> Facts:
+    """Observation facts for the encodings; ``p_true`` maps detection rows to P(true | score)
+    (``vxp.confidence.p_true``), ``model`` is the sequence's estimates (``vxp.evidence``) the
+    costs are made of (None: the defaults, no evidence from scores without ``p_true``).
 
     ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
     appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
@@ -694,40 +629,42 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     last_frame = info.length if last_frame is None else last_frame
     window = window or (first_frame, last_frame)
     fps = max(int(round(info.fps)), 1)
+    model = model or SequenceModel(info.width, info.height)
+    if p_true is None:
+        p_true = np.full(max([int(t.det_index.max()) + 1 for t in tracklets if len(t)] + [0]), 0.5)
+    band = model.band()
     out: list[str] = [f"{schema.FrameSize.meta.name}({info.width},{info.height}).",
                       f"{schema.Video.meta.name}({first_frame},{last_frame}).",
                       f"{schema.Window.meta.name}({window[0]},{window[1]}).",
-                      f"{schema.FrameRate.meta.name}({fps})."]
+                      f"{schema.FrameRate.meta.name}({fps}).",
+                      f"border_band({band[0]},{band[1]})."]
+    for c in sorted({t.cls for t in tracklets}):
+        name = class_names.get(c, "c" + str(c))
+        for cause, (onset, per) in gap_rates(model.rates.get(c, Rates())).items():
+            out.append(f"gap_rate({name},{cause},{onset},{per}).")
     s = summarise(tracklets, cfg)
-    plane = ground_plane(tracklets, cfg)
-    covers = track_covers(tracklets) if cfg.track_cover else {}
     boxes: set[tuple] = set()
     for i, t in enumerate(tracklets):
         obs = t.observed
         n_obs = int(obs.sum())
-        if conf_rank is not None and n_obs:
-            c = int(round(1000 * float(conf_rank[t.det_index[obs]].mean())))
-        else:
-            c = 500
+        c = int(round(1000 * float(p_true[t.det_index[obs]].mean()))) if n_obs else 500
         tid = t.id
         out.append(f"track({tid}). track_class({tid},{class_names.get(t.cls, 'c' + str(t.cls))}). "
                    f"track_start({tid},{t.start}). track_end({tid},{t.end}). "
-                   f"track_len({tid},{n_obs}). track_conf({tid},{c}).")
+                   f"track_len({tid},{n_obs}). track_conf({tid},{c}). "
+                   f"evidence({tid},{nats(track_evidence(t, p_true, model))}).")
+        for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
+            for cause, w in prior_costs(t, side, model, v).items():
+                out.append(f"{side}_prior({tid},{cause},{w}).")
         if t.unsure:
             out.append(f"track_unsure({tid}).")
         elif t.confirmed:
             out.append(f"track_confirmed({tid}).")
-        if covers.get(tid):
-            out.append(f"track_cover({tid},{covers[tid]}).")
-        if n_obs and t.cls in plane:
-            out.append(f"scale_error({tid},{scale_error(t, plane[t.cls])}).")
         out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
                    f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
-        for side, v, e in (("start", s.v_start[i], s.e_start[i]), ("end", s.v_end[i], s.e_end[i])):
+        for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
             if np.isfinite(v).all():
                 out.append(f"velocity({tid},{side},{int(round(fps * v[0]))},{int(round(fps * v[1]))}).")
-                if np.isfinite(e):
-                    out.append(f"velocity_error({tid},{side},{int(round(fps * e))}).")
         boxes.add((tid, t.start, *_ibox(t.boxes[0])))
         boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
     index = {t.id: i for i, t in enumerate(tracklets)}
@@ -739,8 +676,10 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         return occluders.throughout(a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end, b.start,
                                     a.cls, {i, j})
 
-    links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None)
+    links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None,
+                            model)
     have = {(i, j) for i, j, _ in links}
+    tracked = set(continued)
     for a, b in continued:
         out.append(f"tracker_link({a},{b}).")
         if (index[a], index[b]) not in have:
@@ -801,7 +740,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
-        out.append(f"link_candidate({a.id},{b.id}).")
+        w = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked)
+        out.append(f"link_candidate({a.id},{b.id}). link_motion({a.id},{b.id},{w}).")
         t1, t2 = a.end, b.start
         hidden = paths[i, j]
         for u in seen[i, j]:

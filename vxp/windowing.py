@@ -140,8 +140,8 @@ class Committer:
 
     def __init__(self, info: SeqInfo, modules, constants: dict, fcfg: FactConfig,
                  scfg: SolverConfig, conf_rank=None, class_names=None, clingo_args=None,
-                 prior: list[tuple[int, int]] | None = None, first: int = 1):
-        self.info, self.modules, self.constants = info, modules, constants
+                 prior: list[tuple[int, int]] | None = None, first: int = 1, model=None):
+        self.info, self.modules, self.constants, self.model = info, modules, constants, model
         self.fcfg, self.scfg, self.conf_rank, self.class_names = fcfg, scfg, conf_rank, class_names
         self.clingo_args, self.prior, self.first = clingo_args, prior, first
         self.committed: list[Hypothesis] = []
@@ -163,7 +163,8 @@ class Committer:
         ids = {t.id for t in sub}
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
                            window=(a, horizon), extra=_committed_facts(self.committed, ids),
-                           prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids))
+                           prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids),
+                           model=self.model)
         res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
                                  self.clingo_args)
         best = require_model(res, f" for frames {a}-{b}")
@@ -226,7 +227,7 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
                    fcfg: FactConfig, scfg: SolverConfig, wcfg: WindowConfig,
                    conf_rank=None, class_names=None, clingo_args=None,
                    first: int = 1, last: int | None = None, progress=None,
-                   prior: list[tuple[int, int]] | None = None) -> WindowedResult:
+                   prior: list[tuple[int, int]] | None = None, model=None) -> WindowedResult:
     """Explain the tracklets window by window; see the module docstring."""
     last = info.length if last is None else last
     by_id = {t.id: t for t in tracklets}
@@ -237,7 +238,7 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
         warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap, "
              f"occluded_max_gap: {fcfg.longest_gap}): links across window ends may be missed")
     c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior,
-                  first)
+                  first, model)
     t0 = time.perf_counter()
     for k, (a, b) in enumerate(spans):
         nxt = spans[k + 1][0] if k + 1 < len(spans) else last + 1

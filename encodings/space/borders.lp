@@ -1,17 +1,21 @@
-% Border regions of the frame: a strip of border_margin per mille of the image width (left,
-% right) or height (top, bottom) along each edge, reaching far outside the image so that boxes
-% cut by the edge overlap it.
+% Border regions of the frame: a strip along each edge, border_band(MX,MY) pixels wide (left,
+% right) and high (top, bottom), reaching far outside the image so that boxes cut by the edge
+% overlap it. vxp.evidence sets the band (BORDER_PER_MILLE of the image) and reads starts and
+% ends at it the same way for the priors of entering and exiting.
 
-#const border_margin = 20.
-
+%*! border_band(MX,MY)
+The border strips are MX pixels wide at the left and right edge and MY high at the top and
+bottom edge (from vxp.evidence).
+*%
+#defined border_band/2.
 %*! border(B)
 B in {left,right,top,bottom} is a border of the frame; border(B) is also the region term.
 *%
 border(left;right;top;bottom).
-region(border(left),  -1000000,-1000000, MX,      1000000) :- frame_size(W,H), MX = W*border_margin/1000 + 1.
-region(border(right), W-MX,    -1000000, 1000000, 1000000) :- frame_size(W,H), MX = W*border_margin/1000 + 1.
-region(border(top),   -1000000,-1000000, 1000000, MY)      :- frame_size(W,H), MY = H*border_margin/1000 + 1.
-region(border(bottom),-1000000, H-MY,    1000000, 1000000) :- frame_size(W,H), MY = H*border_margin/1000 + 1.
+region(border(left),  -10000000,-10000000, MX,       10000000) :- border_band(MX,_).
+region(border(right), W-MX,     -10000000, 10000000, 10000000) :- frame_size(W,_), border_band(MX,_).
+region(border(top),   -10000000,-10000000, 10000000, MY)       :- border_band(_,MY).
+region(border(bottom),-10000000, H-MY,     10000000, 10000000) :- frame_size(_,H), border_band(_,MY).
 
 %*! at_border(Trk,T,B)
 The box of Trk at frame T overlaps border B.

@@ -1,0 +1,518 @@
+"""Stage 3a: the probabilities abduction's costs are made of, estimated per sequence.
+
+Every weak-constraint weight of the encodings is a scaled negative log-probability (or log
+likelihood ratio) of the hypothesis it charges, as in the min-cost-flow tracker of Zhang, Li
+and Nevatia (CVPR 2008) and in multiple-hypothesis tracking. Nothing here is read from ground
+truth: each sequence's own detections and the tracker's own tracks tell
+
+* P(true | score) of every detection (the detector's confidence mixture, ``vxp.confidence``),
+  whose log-odds, summed over a track and weighted by ``detection_weight``, are the evidence
+  against calling it noise; the scene's ground plane adds its own evidence, weighted by how
+  well that sequence's fit holds;
+* how far an object strays from constant velocity over k frames (the spread of the tracker's
+  own prediction errors at each lag: the innovation covariance, measured), which makes a
+  link's motion likelihood;
+* how often and for how long the detector misses a tracked object, alone or behind another
+  (the gaps the tracker bridged), which makes a gap's cost by cause;
+* where tracks start and end, and which way they head there, against where detections are
+  (an excess of starts at the border, heading in, is the entries), which makes the priors of
+  enters, exits, appears, vanishes and of a start or end being a continuation.
+
+All costs are integers in units of 1/``SCALE`` nat. The estimates are reported in the
+explanation (``Explanation.estimates``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from vxp.settings import Settings
+from vxp.tracking import Tracklet, box_intersection
+
+#: cost units per nat
+SCALE = 10
+#: lags (frames) at which the tracker's prediction errors are measured
+LAGS = (1, 2, 4, 8, 16, 32, 64)
+#: observed frames a velocity is fitted over (before the anchor of a prediction)
+FIT_FRAMES = 10
+#: a box within this share (per mille) of the image width or height of an edge is at the
+#: border (space/borders.lp reads it as border_band/2)
+BORDER_PER_MILLE = 20
+#: Beta pseudo-counts that pull a rate measured on few events towards its default
+PSEUDO = 4.0
+
+
+@dataclass
+class EvidenceConfig(Settings):
+    """Abduction's free parameters (domain YAML ``evidence:``); everything else is estimated.
+
+    ``detection_weight``: how much one detection's log-odds count (0..1): a track's
+    detections are not independent (a false response that persists), so its evidence is
+    less than their sum. ``confidence_clip``: no detection's P(true | score) is taken nearer
+    0 or 1 than this. ``untracked``: nats a link costs that the tracker did not make itself
+    (the prior odds against the tracker having missed a continuation it could see)."""
+
+    detection_weight: float = 0.5
+    confidence_clip: float = 0.02
+    untracked: float = 2.0
+
+
+@dataclass
+class Rates:
+    """Per-frame detection process of a tracked object, as the tracker's tracks show it."""
+
+    miss_onset: float = 0.05  #: P(a detected frame is followed by a run of misses)
+    miss_length: float = 2.0  #: mean length (frames) of a run of misses with no one in front
+    occlusion_onset: float = 0.1  #: P(miss run | detected frame with someone in front)
+    occlusion_length: float = 10.0  #: mean length of a run of misses with someone in front
+
+
+@dataclass
+class Priors:
+    """How often a real object's track starts (or ends) at one of its detections, per cause:
+    hazards per detection, as the gap rates are (``Rates``), so that every cause of a start,
+    end or gap is weighed on one scale (Zhang, Li and Nevatia's P_entr and P_exit). ``border``
+    is per detection in the border band, by the cell of the start (``in``: heading as an
+    entry (exit) would, ``out`` the other way, ``unknown``); ``fresh`` per detection
+    mid-image (an object appearing or vanishing where no border explains it)."""
+
+    border: dict = field(default_factory=lambda: {"in": 0.05, "out": 0.002, "unknown": 0.02})
+    fresh: float = 0.003
+
+
+def _default_spread(k: np.ndarray, a: float, b: float) -> np.ndarray:
+    return np.sqrt(a + b * np.asarray(k, float) ** 2)
+
+
+@dataclass
+class Motion:
+    """The spread of an object's box centre (in box heights, per axis) and log height around a
+    constant-velocity prediction k frames ahead, measured at the lags ``LAGS``: read between
+    them in log-log, before the first at its value, beyond the last growing with k (the
+    velocity's error, carried on)."""
+
+    lags: tuple = LAGS
+    x: tuple = tuple(_default_spread(np.array(LAGS), 0.05 ** 2, 0.02 ** 2))
+    y: tuple = tuple(_default_spread(np.array(LAGS), 0.03 ** 2, 0.01 ** 2))
+    h: tuple = tuple(_default_spread(np.array(LAGS), 0.05 ** 2, 0.005 ** 2))
+    speed: float = 0.05  #: spread of velocities (heights per frame), for tracks with none
+    log_height: tuple[float, float] = (4.5, 0.5)  #: median and spread of log box heights
+
+    def sigma(self, k, what: str) -> np.ndarray:
+        lags = np.log(np.asarray(self.lags, float))
+        vals = np.log(np.asarray(getattr(self, what), float))
+        lk = np.log(np.maximum(np.asarray(k, float), 1.0))
+        out = np.exp(np.interp(lk, lags, vals))
+        beyond = lk > lags[-1]
+        return np.where(beyond, np.exp(vals[-1] + (lk - lags[-1])), out)
+
+
+@dataclass
+class SequenceModel:
+    """What one sequence's observations say, for the costs (per class of object)."""
+
+    width: int
+    height: int
+    rates: dict[int, Rates] = field(default_factory=dict)
+    starts: dict[int, Priors] = field(default_factory=dict)
+    ends: dict[int, Priors] = field(default_factory=dict)
+    motion: dict[int, Motion] = field(default_factory=dict)
+    #: per class: (a, b, sigma, weight) of the ground plane, log h = log(a y + b) +- sigma;
+    #: weight in 0..1 is how well that sequence's fit holds (its R^2)
+    plane: dict[int, tuple[float, float, float, float]] = field(default_factory=dict)
+    config: EvidenceConfig = field(default_factory=EvidenceConfig)
+
+    def report(self) -> dict:
+        """The estimates, for the explanation JSON (probabilities and spreads)."""
+        def r(x):
+            return round(float(x), 4)
+        return {str(c): {"rates": {k: r(v) for k, v in asdict(self.rates.get(c, Rates())).items()},
+                         "starts": {"border": {k: r(v) for k, v in self.starts.get(c, Priors()).border.items()},
+                                    "fresh": r(self.starts.get(c, Priors()).fresh)},
+                         "ends": {"border": {k: r(v) for k, v in self.ends.get(c, Priors()).border.items()},
+                                  "fresh": r(self.ends.get(c, Priors()).fresh)},
+                         "motion_spread": {"lags": list(m.lags), "x": [r(v) for v in m.x],
+                                           "y": [r(v) for v in m.y], "log_height": [r(v) for v in m.h]}
+                         if (m := self.motion.get(c)) else None,
+                         "ground_plane_weight": r(self.plane[c][3]) if c in self.plane else 0.0}
+                for c in sorted(set(self.rates) | set(self.motion) | set(self.starts))}
+
+    def band(self) -> tuple[int, int]:
+        """The border band in pixels (x, y)."""
+        return (self.width * BORDER_PER_MILLE // 1000 + 1, self.height * BORDER_PER_MILLE // 1000 + 1)
+
+
+def nats(x: float) -> int:
+    """A cost in nats as the integer the encodings add up."""
+    return int(round(SCALE * x))
+
+
+def _centres(t: Tracklet) -> np.ndarray:
+    return t.boxes[:, :2] + t.boxes[:, 2:] / 2
+
+
+def _fit_v(frames: np.ndarray, c: np.ndarray) -> np.ndarray:
+    f = frames - frames.mean()
+    d = float((f * f).sum())
+    return (f[:, None] * (c - c.mean(0))).sum(0) / d if d > 0 else np.zeros(2)
+
+
+def _spread(x: list[float]) -> float:
+    """The scale of the errors' core: their median absolute value over the normal's (0.6745
+    sigma), robust to the heavy tails that ``T_DOF`` models; but at least half of what their
+    mean absolute value says, for detectors whose boxes come in steps (most errors exactly
+    0: ACF's heights), where the median says nothing."""
+    a = np.abs(np.asarray(x, float))
+    return max(float(np.median(a)) / 0.6745, 0.5 * float(a.mean()) * math.sqrt(math.pi / 2))
+
+
+#: degrees of freedom of the Student t that prediction errors follow on each axis: people
+#: turn, stop and start, so their errors have heavy tails (a Gaussian would make a link 10
+#: spreads off cost 50 nats; the t 7)
+T_DOF = 3.0
+#: log of the t's density at 0 (scale 1)
+_T_PEAK = math.lgamma((T_DOF + 1) / 2) - math.lgamma(T_DOF / 2) - 0.5 * math.log(T_DOF * math.pi)
+
+
+def t_log_density(z: float) -> float:
+    """log of the Student t density (``T_DOF``, scale 1) at z."""
+    return _T_PEAK - (T_DOF + 1) / 2 * math.log1p(z * z / T_DOF)
+
+
+def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
+    """The tracker's own prediction errors at each lag of ``LAGS``: a velocity fitted on
+    ``FIT_FRAMES`` observed frames, carried k frames on, against the box seen there."""
+    errs: dict[int, list[tuple[float, float, float]]] = {k: [] for k in LAGS}
+    speeds = []
+    for t in tracks:
+        obs = np.flatnonzero(t.observed)
+        if len(obs) < FIT_FRAMES + 2:
+            continue
+        c, h, fr = _centres(t), t.boxes[:, 3], t.frames
+        for n in range(FIT_FRAMES - 1, len(obs) - 1, 5):  # anchors every 5 observed frames
+            past = obs[n - FIT_FRAMES + 1:n + 1]
+            if fr[past[-1]] - fr[past[0]] > 2 * FIT_FRAMES:
+                continue
+            i = past[-1]
+            v = _fit_v(fr[past].astype(float), c[past])
+            speeds.append(float(np.hypot(*(v / h[i]))))
+            for k in LAGS:
+                j = i + k
+                if j < len(t) and t.observed[j]:
+                    e = (c[i] + v * k - c[j]) / h[i]
+                    errs[k].append((e[0], e[1], math.log(h[j] / h[i])))
+    m = Motion()
+    got = [k for k in LAGS if len(errs[k]) >= 20]
+    if got:
+        lags = tuple(got)
+        # no spread below a box's resolution: 1 % of its height
+        table = {w: [max(_spread([e[col] for e in errs[k]]), 0.01) for k in got]
+                 for w, col in (("x", 0), ("y", 1), ("h", 2))}
+        # a spread never shrinks with the lag (few long-lag samples must not say otherwise)
+        table = {w: tuple(np.maximum.accumulate(v)) for w, v in table.items()}
+        m = Motion(lags=lags, **table)
+    if len(speeds) >= 20:
+        m.speed = max(_spread(speeds), 0.005)
+    if len(heights) >= 20:
+        lh = np.log(heights)
+        m.log_height = (float(np.median(lh)), max(_spread(list(lh - np.median(lh))), 0.05))
+    return m
+
+
+def _covered(box: np.ndarray, others: np.ndarray) -> float:
+    """The largest share of ``box`` one of ``others`` (n,4) covers."""
+    if not len(others):
+        return 0.0
+    inter = box_intersection(box[None], others)
+    return float(inter.max() / max(box[2] * box[3], 1e-9))
+
+
+def estimate_rates(tracks: list[Tracklet]) -> Rates:
+    """Runs of misses inside the tracker's confirmed tracks: how often one begins after a
+    detected frame and how long it lasts, apart for runs with another track in front (at
+    least half the hidden box covered at the run's middle frame)."""
+    by_frame: dict[int, list[tuple[int, np.ndarray]]] = {}
+    for k, t in enumerate(tracks):
+        for f, b in zip(t.frames, t.boxes):
+            by_frame.setdefault(int(f), []).append((k, b))
+
+    def others(k: int, f: int) -> np.ndarray:
+        return np.array([b for u, b in by_frame.get(f, []) if u != k]).reshape(-1, 4)
+
+    det_runs, occ_runs = [], []
+    frames_alone = frames_behind = 0
+    for k, t in enumerate(tracks):
+        obs = np.flatnonzero(t.observed)
+        # a detected frame is "behind" someone when another track covers a quarter of it
+        for i in obs[::3]:  # every third: a fair sample at a third of the cost
+            if _covered(t.boxes[i], others(k, int(t.frames[i]))) >= 0.25:
+                frames_behind += 3
+            else:
+                frames_alone += 3
+        for a, b in zip(obs, obs[1:]):
+            n = int(b - a - 1)
+            if n <= 0:
+                continue
+            mid = (a + b) // 2
+            (occ_runs if _covered(t.boxes[mid], others(k, int(t.frames[mid]))) >= 0.5
+             else det_runs).append(n)
+    d = Rates()
+
+    def rate(events: int, trials: int, prior: float) -> float:
+        return (events + PSEUDO * prior) / (trials + PSEUDO)
+
+    def length(runs: list[int], prior: float) -> float:
+        return (sum(runs) + PSEUDO * prior) / (len(runs) + PSEUDO)
+
+    return Rates(miss_onset=float(np.clip(rate(len(det_runs), frames_alone, d.miss_onset), 1e-3, 0.5)),
+                 miss_length=float(np.clip(length(det_runs, d.miss_length), 1.05, 500)),
+                 occlusion_onset=float(np.clip(rate(len(occ_runs), frames_behind, d.occlusion_onset),
+                                               1e-3, 0.9)),
+                 occlusion_length=float(np.clip(length(occ_runs, d.occlusion_length), 1.05, 500)))
+
+
+def _at_border(box: np.ndarray, w: int, h: int, band: tuple[int, int]) -> list[str]:
+    """The borders whose strip the box's interior meets, as space/borders.lp decides it on
+    the integer box the facts give (``facts._ibox``)."""
+    x1, y1 = int(round(box[0])), int(round(box[1]))
+    x2, y2 = max(int(round(box[0] + box[2])), x1 + 1), max(int(round(box[1] + box[3])), y1 + 1)
+    out = []
+    if x1 < band[0]:
+        out.append("left")
+    if x2 > w - band[0]:
+        out.append("right")
+    if y1 < band[1]:
+        out.append("top")
+    if y2 > h - band[1]:
+        out.append("bottom")
+    return out
+
+
+#: a velocity (px/frame) pointing out through each border is positive along this axis
+OUTWARD = {"left": (0, -1), "right": (0, 1), "top": (1, -1), "bottom": (1, 1)}
+
+
+def cell(box: np.ndarray, v: np.ndarray | None, side: str, w: int, h: int,
+         band: tuple[int, int]) -> str:
+    """Where a start (``side`` "start") or end lies: "mid", or at the border with the
+    track heading the way an entry (exit) would ("in"), the other way ("out"), or
+    "unknown"."""
+    borders = _at_border(box, w, h, band)
+    if not borders:
+        return "mid"
+    if v is None or not np.isfinite(v).all():
+        return "unknown"
+    outward = [s * v[a] for a, s in (OUTWARD[b] for b in borders)]
+    moving_out = max(outward) > 0
+    if side == "start":
+        return "out" if moving_out and min(outward) > 0 else "in"
+    return "in" if moving_out else "out"
+
+
+def estimate_priors(tracks: list[Tracklet], side: str, first: int, last: int, w: int, h: int,
+                    band: tuple[int, int], band_share: float, fresh: float) -> Priors:
+    """Hazards of entries (exits) and of appearing (vanishing), per detection, from where the
+    tracker's confirmed tracks start (end) and where their detections lie: continuations,
+    and new objects seen mid-image, start where detections are (``band_share`` of them at
+    the border, heading either way), entries at the border heading in; their excess there is
+    the entries. ``fresh`` is the measured share of new objects among the starts mid-image
+    (``facts.fresh_shares``)."""
+    n = {"mid": 0, "in": 0, "out": 0, "unknown": 0}
+    dets_band = dets_mid = 0
+    for t in tracks:
+        obs = np.flatnonzero(t.observed)
+        at = sum(bool(_at_border(t.boxes[i], w, h, band)) for i in obs)
+        dets_band += at
+        dets_mid += len(obs) - at
+        f = t.start if side == "start" else t.end
+        if f <= first or f >= last:
+            continue
+        pick = obs[:FIT_FRAMES] if side == "start" else obs[-FIT_FRAMES:]
+        v = _fit_v(t.frames[pick].astype(float), _centres(t)[pick]) if len(pick) >= 3 else None
+        n[cell(t.boxes[0] if side == "start" else t.boxes[-1], v, side, w, h, band)] += 1
+    d = Priors()
+    share = min(max(band_share, 0.02), 0.9)
+    inner = n["mid"] / (1 - share)  # continuations and new objects, in all cells
+    at = n["in"] + n["out"] + n["unknown"]
+    known = (n["in"] + n["out"]) / at if at else 0.5
+    # those at the border head either way alike; an entry (exit) heads in (out)
+    expected = {"in": inner * share * known / 2, "out": inner * share * known / 2,
+                "unknown": inner * share * (1 - known)}
+    border = {}
+    for c in ("in", "out", "unknown"):
+        entries = max(n[c] - expected[c], 0.0)
+        border[c] = float(np.clip((entries + PSEUDO * d.border[c]) / (dets_band + PSEUDO),
+                                  1e-4, 0.5))
+    new = fresh * n["mid"]
+    return Priors(border=border,
+                  fresh=float(np.clip((new + PSEUDO * d.fresh) / (dets_mid + PSEUDO), 1e-4, 0.5)))
+
+
+def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
+             width: int, height: int, config: EvidenceConfig, links=None) -> SequenceModel:
+    """The sequence's model from the tracker's tracks (``tracklets``, before any cut; its
+    confirmed ones, not leftovers, are the evidence) and its detections. ``links(tracks,
+    model)``: the shares of the tracks' starts and ends mid-image that no other track could
+    continue (``facts.fresh_shares``): new objects for sure."""
+    model = SequenceModel(width, height, config=config,
+                          plane=ground_plane([t for t in tracklets if t.confirmed]))
+    band = model.band()
+    for c in sorted({t.cls for t in tracklets} | set(np.unique(dets.cls).tolist() if len(dets) else [])):
+        tracks = [t for t in tracklets if t.cls == c and t.confirmed and not t.unsure]
+        boxes = dets.box[dets.cls == c]
+        heights = boxes[:, 3] if len(boxes) else np.zeros(0)
+        model.motion[c] = estimate_motion(tracks, heights)
+        model.rates[c] = estimate_rates(tracks)
+        if len(boxes):
+            touching = [bool(_at_border(b, width, height, band)) for b in boxes]
+            share = float(np.mean(touching))
+        else:
+            share = 0.1
+        fresh_s = fresh_e = 0.3
+        if links is not None and tracks:
+            fresh_s, fresh_e = links(tracks, model)
+        model.starts[c] = estimate_priors(tracks, "start", first, last, width, height, band,
+                                          share, fresh_s)
+        model.ends[c] = estimate_priors(tracks, "end", first, last, width, height, band, share,
+                                        fresh_e)
+    return model
+
+
+#: ground-plane fit: at least this many observed boxes of a class, from tracks of at least
+#: PLANE_TRACK_FRAMES observed frames
+PLANE_MIN_BOXES = 50
+PLANE_TRACK_FRAMES = 5
+#: the spread never counts as less than this (log height): a scene whose people all stand at
+#: one depth (TUD-Campus) fits almost exactly and would make every box an outlier
+PLANE_SIGMA_FLOOR = 0.05
+
+
+def ground_plane(tracks: list[Tracklet]) -> dict[int, tuple[float, float, float, float]]:
+    """Per class, the scene's height model: box height linear in the box's foot row
+    (``h = a * y_bottom + b``, what a fixed camera over a ground plane sees), fitted by least
+    squares with outliers trimmed; the robust spread sigma of log(h / fitted h); and the
+    fit's weight as evidence, its R^2 on log heights (near 0 where the camera moves or people
+    stand at one depth, so that the plane then says little). A few lines of numpy: a robust
+    linear fit of two parameters needs no library."""
+    out = {}
+    for c in {t.cls for t in tracks}:
+        ts = [t for t in tracks if t.cls == c and not t.unsure
+              and int(t.observed.sum()) >= PLANE_TRACK_FRAMES]
+        if not ts:
+            continue
+        b = np.concatenate([t.boxes[t.observed] for t in ts])
+        if len(b) < PLANE_MIN_BOXES:
+            continue
+        y, h = b[:, 1] + b[:, 3], b[:, 3]
+        a_mat = np.c_[y, np.ones(len(y))]
+        keep = np.ones(len(y), bool)
+        sigma, res = PLANE_SIGMA_FLOOR, np.zeros(len(y))
+        coef = np.zeros(2)
+        for _ in range(4):  # trimmed least squares: refit without the boxes beyond 2.5 sigma
+            coef = np.linalg.lstsq(a_mat[keep], h[keep], rcond=None)[0]
+            res = np.log(h / np.maximum(a_mat @ coef, 1.0))
+            sigma = max(1.4826 * float(np.median(np.abs(res[keep]))), PLANE_SIGMA_FLOOR)
+            keep = np.abs(res) <= 2.5 * sigma
+            if keep.sum() < PLANE_MIN_BOXES // 2:
+                break
+        lh = np.log(h[keep])
+        total = float(np.var(lh)) if keep.sum() > 1 else 0.0
+        r2 = 1 - float(np.var(res[keep])) / total if total > 0 else 0.0
+        out[int(c)] = (float(coef[0]), float(coef[1]), sigma, float(np.clip(r2, 0.0, 1.0)))
+    return out
+
+
+# ---------------------------------------------------------------------------- the costs
+
+
+def track_evidence(t: Tracklet, p_true: np.ndarray, model: SequenceModel) -> float:
+    """Nats in favour of ``t`` showing a real object rather than false detections: its
+    detections' log-odds (clipped, weighted by ``detection_weight``) plus, where the
+    sequence has a ground plane, how well its boxes' heights fit it (weighted by the fit's
+    quality)."""
+    cfg = model.config
+    obs = t.observed
+    if not obs.any():
+        return 0.0
+    p = np.clip(p_true[t.det_index[obs]], cfg.confidence_clip, 1 - cfg.confidence_clip)
+    e = cfg.detection_weight * float(np.log(p / (1 - p)).sum())
+    if t.cls in model.plane:
+        a, b, sigma, weight = model.plane[t.cls]
+        bx = t.boxes[obs]
+        fit = np.maximum(a * (bx[:, 1] + bx[:, 3]) + b, 1.0)
+        r = float(np.median(np.log(bx[:, 3] / fit)))
+        # a person's height is where the plane puts it (N(0, sigma)); a false response's
+        # anything within a factor e of it (uniform over +-1 in log height)
+        llr = -math.log(sigma * math.sqrt(2 * math.pi)) - 0.5 * (r / sigma) ** 2 - math.log(0.5)
+        e += weight * max(llr, -10.0)
+    return e
+
+
+def prior_costs(t: Tracklet, side: str, model: SequenceModel, v: np.ndarray | None) -> dict[str, int]:
+    """-log P(cause) of the start (or end) of ``t`` at its first (last) detection, for each
+    cause: entering (exiting) through the border, appearing (vanishing) mid-image. A
+    continuation ("link") costs nothing here: its gap and motion are charged (costs/gap,
+    costs/motion), as the miss run that a gap is has its own hazard (``Rates``)."""
+    pri = (model.starts if side == "start" else model.ends).get(t.cls, Priors())
+    box = t.boxes[0] if side == "start" else t.boxes[-1]
+    c = cell(box, v, side, model.width, model.height, model.band())
+    out = {"link": 0, ("appears" if side == "start" else "vanishes"): nats(-math.log(pri.fresh))}
+    if c != "mid":
+        out["enters" if side == "start" else "exits"] = nats(-math.log(pri.border[c]))
+    return out
+
+
+def gap_costs(k: int, rates: Rates) -> dict[str, int]:
+    """-log P(k frames unseen | cause), each cause a run starting after a detected frame and
+    continuing frame by frame (geometric length)."""
+    out = {}
+    for cause, onset, length in (("detector", rates.miss_onset, rates.miss_length),
+                                 ("occlusion", rates.occlusion_onset, rates.occlusion_length)):
+        go_on = 1 - 1 / length
+        out[cause] = nats(-math.log(onset) - (k - 1) * math.log(go_on) - math.log(1 - go_on))
+    return out
+
+
+def gap_rates(rates: Rates) -> dict[str, tuple[int, int]]:
+    """Each cause's gap cost as (onset, per unseen frame after the first), so that the
+    encodings charge onset + per_frame * (k - 1) for k unseen frames (costs/gap.lp)."""
+    out = {}
+    for cause, onset, length in (("detector", rates.miss_onset, rates.miss_length),
+                                 ("occlusion", rates.occlusion_onset, rates.occlusion_length)):
+        go_on = 1 - 1 / length
+        out[cause] = (nats(-math.log(onset) - math.log(1 - go_on)), nats(-math.log(go_on)))
+    return out
+
+
+def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: SequenceModel,
+                gate: float = 10.0, tracker_link: bool = False) -> int:
+    """-log of the likelihood ratio that ``b`` continues ``a`` against ``b`` being another
+    object that merely starts within the link gate: on each axis (centre x, y in box heights,
+    log height) the error of where ``a``'s end, moved on at ``a``'s velocity for the frames
+    between, predicts ``b``'s start, under a Student t of the spread the sequence's own
+    tracks show over that many frames (``Motion``), against uniform over the gate (``gate``
+    spreads either way, ``FactConfig.link_gate``, but within the image). About -6 nats for a perfect fit. A link
+    the tracker did not make costs ``EvidenceConfig.untracked`` more: the prior odds
+    against the tracker having missed it."""
+    m = model.motion.get(a.cls, Motion())
+    g = b.start - a.end
+    h = 0.5 * (a.boxes[-1, 3] + b.boxes[0, 3])
+    ca = a.boxes[-1, :2] + a.boxes[-1, 2:] / 2
+    cb = b.boxes[0, :2] + b.boxes[0, 2:] / 2
+    sx, sy, sh = float(m.sigma(g, "x")), float(m.sigma(g, "y")), float(m.sigma(g, "h"))
+    if va is None or not np.isfinite(va).all():
+        va = np.zeros(2)
+        sx = math.hypot(sx, m.speed * g)
+        sy = math.hypot(sy, m.speed * g)
+    d = (ca + va * g - cb) / h
+    r = math.log(b.boxes[0, 3] / a.boxes[-1, 3])
+    # the gate, in spreads, on each axis, no wider than the image (or the heights it shows)
+    widths = (min(2 * gate, model.width / (sx * h)), min(2 * gate, model.height / (sy * h)),
+              min(2 * gate, 6 * m.log_height[1] / sh))
+    llr = sum(t_log_density(z) + math.log(max(w, 1.0))
+              for z, w in zip((d[0] / sx, d[1] / sy, r / sh), widths))
+    extra = 0.0 if tracker_link else model.config.untracked
+    return nats(min(max(-llr, -20.0), 50.0) + extra)
