@@ -16,7 +16,7 @@ from clorm import unify
 
 from vxp import schema
 from vxp.abduction import SolverConfig, require_model, solve
-from vxp.correction import correct, weave_ends, weave_sightings
+from vxp.correction import correct, weave_sightings
 from vxp.domains import Domain
 from vxp.errors import VxpError, warn
 from vxp.explanation import Explanation
@@ -154,17 +154,12 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     accounting of every detection)."""
     t2 = time.perf_counter()
     # the beliefs that shape the corrected tracks, read through the schema's classes
-    fb = unify([schema.SameObject, schema.Noise, schema.SeenInGap, schema.SeenAtEnd], symbols)
+    fb = unify([schema.SameObject, schema.Noise, schema.SeenInGap], symbols)
     links = sorted((a.trk1, a.trk2) for a in fb.query(schema.SameObject).all())
     noise = {a.trk for a in fb.query(schema.Noise).all()}
     seen = sorted((a.trk, a.trk1, a.trk2) for a in fb.query(schema.SeenInGap).all())
     woven, hidden = weave_sightings(tracklets, links, seen)
-    # sightings at an object's ends extend it: the first or last piece of its chain
-    ends = sorted((a.trk, a.trk1, a.side) for a in fb.query(schema.SeenAtEnd).all())
-    more, left_out = weave_ends(tracklets, ends)
-    woven += more
-    hidden |= left_out
-    corrected, objects = correct(tracklets, woven, noise | hidden, {u for u, _, _ in ends})
+    corrected, objects = correct(tracklets, woven, noise | hidden)
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,

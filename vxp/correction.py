@@ -1,9 +1,8 @@
 """Stage 6: MT_VXP, corrected tracks grounded in the explanation.
 
 ``same_object`` chains become one identity, the frames between two linked tracks are filled
-by linear interpolation (or pass through the weak sightings ``seen_in_gap`` found there), an
-object begins or ends with the sightings ``seen_at_end`` of it, and tracks believed to be
-``noise`` are dropped.
+by linear interpolation (or pass through the weak sightings ``seen_in_gap`` found there), and
+tracks believed to be ``noise`` are dropped.
 """
 
 from __future__ import annotations
@@ -66,29 +65,6 @@ def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
         chain.append(b)
         out.extend(zip(chain, chain[1:]))
     return out, hidden
-
-
-def weave_ends(tracklets: list[Tracklet], sightings: list[tuple[int, int, str]]
-               ) -> tuple[list[tuple[int, int]], set[int]]:
-    """Links that put the leftover tracklets seen at an object's ends (``seen_at_end(L,A,
-    Side)``) before A's start or after A's end, in time order; a sighting that overlaps the
-    chain in time is left out (returned among the tracklets to leave out)."""
-    by_id = {t.id: t for t in tracklets}
-    sides: dict[tuple[int, str], list[int]] = {}
-    for u, a, side in sightings:
-        sides.setdefault((a, side), []).append(u)
-    links, hidden = [], set()
-    for (a, side), us in sides.items():
-        before = side == "start"  # then the chain grows backwards from A
-        chain = [a]
-        for u in sorted(us, key=lambda u: -by_id[u].end if before else by_id[u].start):
-            last = by_id[chain[-1]]
-            if by_id[u].end < last.start if before else by_id[u].start > last.end:
-                links.append((u, chain[-1]) if before else (chain[-1], u))
-                chain.append(u)
-            else:
-                hidden.add(u)
-    return links, hidden
 
 
 def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int],

@@ -51,9 +51,10 @@ class EvidenceConfig(Settings):
 
     ``detection_weight``: how much one detection's log-odds count (0..1): a track's
     detections are not independent (a false response that persists), so its evidence is
-    less than their sum. ``confidence_clip``: no detection's P(true | score) is taken nearer
-    0 or 1 than this. ``untracked``: nats a link costs that the tracker did not make itself
-    (the prior odds against the tracker having missed a continuation it could see)."""
+    less than their sum. ``untracked``: nats a link costs that the tracker did not make
+    itself (the prior odds against the tracker having missed a continuation it could see).
+    ``confidence_clip`` is a definition, not tuned: no detection is taken as surer than 98 %
+    either way (a detector's score says no more)."""
 
     detection_weight: float = 0.5
     confidence_clip: float = 0.02
@@ -98,6 +99,9 @@ class Motion:
     x: tuple = tuple(_default_spread(np.array(LAGS), 0.05 ** 2, 0.02 ** 2))
     y: tuple = tuple(_default_spread(np.array(LAGS), 0.03 ** 2, 0.01 ** 2))
     h: tuple = tuple(_default_spread(np.array(LAGS), 0.05 ** 2, 0.005 ** 2))
+    #: the change of the fitted velocity (heights per frame) from k frames before
+    vx: tuple = tuple(_default_spread(np.array(LAGS), 0.004 ** 2, 0.0005 ** 2))
+    vy: tuple = tuple(_default_spread(np.array(LAGS), 0.004 ** 2, 0.0005 ** 2))
     speed: float = 0.05  #: spread of velocities (heights per frame), for tracks with none
     log_height: tuple[float, float] = (4.5, 0.5)  #: median and spread of log box heights
 
@@ -135,7 +139,9 @@ class SequenceModel:
                          "ends": {"border": {k: r(v) for k, v in self.ends.get(c, Priors()).border.items()},
                                   "fresh": r(self.ends.get(c, Priors()).fresh)},
                          "motion_spread": {"lags": list(m.lags), "x": [r(v) for v in m.x],
-                                           "y": [r(v) for v in m.y], "log_height": [r(v) for v in m.h]}
+                                           "y": [r(v) for v in m.y], "log_height": [r(v) for v in m.h],
+                                           "velocity_x": [r(v) for v in m.vx],
+                                           "velocity_y": [r(v) for v in m.vy]}
                          if (m := self.motion.get(c)) else None,
                          "ground_plane_weight": r(self.plane[c][3]) if c in self.plane else 0.0}
                 for c in sorted(set(self.rates) | set(self.motion) | set(self.starts))}
@@ -186,6 +192,7 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
     """The tracker's own prediction errors at each lag of ``LAGS``: a velocity fitted on
     ``FIT_FRAMES`` observed frames, carried k frames on, against the box seen there."""
     errs: dict[int, list[tuple[float, float, float]]] = {k: [] for k in LAGS}
+    dvs: dict[int, list[tuple[float, float]]] = {k: [] for k in LAGS}
     speeds = []
     for t in tracks:
         obs = np.flatnonzero(t.observed)
@@ -199,11 +206,16 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
             i = past[-1]
             v = _fit_v(fr[past].astype(float), c[past])
             speeds.append(float(np.hypot(*(v / h[i]))))
+            pos = {int(o): q for q, o in enumerate(obs)}
             for k in LAGS:
                 j = i + k
                 if j < len(t) and t.observed[j]:
                     e = (c[i] + v * k - c[j]) / h[i]
                     errs[k].append((e[0], e[1], math.log(h[j] / h[i])))
+                    ahead = obs[pos[j]:pos[j] + FIT_FRAMES]
+                    if len(ahead) == FIT_FRAMES and fr[ahead[-1]] - fr[ahead[0]] <= 2 * FIT_FRAMES:
+                        dv = (_fit_v(fr[ahead].astype(float), c[ahead]) - v) / h[i]
+                        dvs[k].append((dv[0], dv[1]))
     m = Motion()
     got = [k for k in LAGS if len(errs[k]) >= 20]
     if got:
@@ -212,6 +224,9 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
         table = {w: [max(_spread([e[col] for e in errs[k]]), 0.01) for k in got]
                  for w, col in (("x", 0), ("y", 1), ("h", 2))}
         # a spread never shrinks with the lag (few long-lag samples must not say otherwise)
+        for w, col in (("vx", 0), ("vy", 1)):
+            table[w] = [max(_spread([e[col] for e in dvs[k]]), 0.001) if len(dvs[k]) >= 20
+                        else float(getattr(Motion(), w)[LAGS.index(k)]) for k in got]
         table = {w: tuple(np.maximum.accumulate(v)) for w, v in table.items()}
         m = Motion(lags=lags, **table)
     if len(speeds) >= 20:
@@ -488,11 +503,13 @@ def gap_rates(rates: Rates) -> dict[str, tuple[int, int]]:
 
 
 def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: SequenceModel,
-                gate: float = 10.0, tracker_link: bool = False) -> int:
+                gate: float = 10.0, tracker_link: bool = False,
+                vb: np.ndarray | None = None) -> int:
     """-log of the likelihood ratio that ``b`` continues ``a`` against ``b`` being another
     object that merely starts within the link gate: on each axis (centre x, y in box heights,
     log height) the error of where ``a``'s end, moved on at ``a``'s velocity for the frames
-    between, predicts ``b``'s start, under a Student t of the spread the sequence's own
+    between, predicts ``b``'s start (and, where both are known, of ``b``'s starting velocity
+    against ``a``'s ending one), under a Student t of the spread the sequence's own
     tracks show over that many frames (``Motion``), against uniform over the gate (``gate``
     spreads either way, ``FactConfig.link_gate``, but within the image). About -6 nats for a perfect fit. A link
     the tracker did not make costs ``EvidenceConfig.untracked`` more: the prior odds
@@ -514,5 +531,12 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
               min(2 * gate, 6 * m.log_height[1] / sh))
     llr = sum(t_log_density(z) + math.log(max(w, 1.0))
               for z, w in zip((d[0] / sx, d[1] / sy, r / sh), widths))
+    if vb is not None and np.isfinite(vb).all() and np.isfinite(va).all() and va.any():
+        # the velocity b starts with: near the one a ended with (the spread of velocity
+        # changes over g frames), against any velocity the sequence's tracks show
+        dv, sp = (vb - va) / h, max(m.speed, 1e-3)
+        for z, sv, u in ((dv[0] / float(m.sigma(g, "vx")), float(m.sigma(g, "vx")), vb[0] / h),
+                         (dv[1] / float(m.sigma(g, "vy")), float(m.sigma(g, "vy")), vb[1] / h)):
+            llr += (t_log_density(z) - math.log(sv)) - (t_log_density(u / sp) - math.log(sp))
     extra = 0.0 if tracker_link else model.config.untracked
     return nats(min(max(-llr, -20.0), 50.0) + extra)

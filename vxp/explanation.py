@@ -14,7 +14,7 @@ import clingo
 
 from vxp import schema
 
-BELIEF_TYPES = ("same_object", "continues", "identity_switch", "seen_in_gap", "seen_at_end",
+BELIEF_TYPES = ("same_object", "continues", "identity_switch", "seen_in_gap",
                 "noise", "belongs_to", "missing_person")
 
 
@@ -156,11 +156,6 @@ class Explanation:
                 i = info.get(r["trk"], {})
                 lines.append(f"track {r['trk']} (weak detections, frames {i.get('start', '?')}-"
                              f"{i.get('end', '?')}) shows {who(r['trk1'])} while it is hidden")
-            elif r["type"] == "seen_at_end":
-                i = info.get(r["trk"], {})
-                when = "before it is tracked" if r["side"] == "start" else "after it is tracked"
-                lines.append(f"track {r['trk']} (weak detections, frames {i.get('start', '?')}-"
-                             f"{i.get('end', '?')}) shows {who(r['trk1'])} {when}")
             elif r["type"] == "identity_switch":
                 t = info.get(r["trk1"], {}).get("end", "?")
                 lines.append(f"after frame {t} the tracker continued track {r['trk1']} by track "

@@ -48,10 +48,6 @@ class FactConfig(Settings):
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
-    #: a leftover tracklet ending at most this many frames before a track starts (or starting
-    #: as soon after it ends) and overlapping its extrapolated boxes by gap_detection_iou is a
-    #: sighting of that object as it comes into or goes out of view (end_detection/3; 0: none)
-    end_sighting_frames: int = 10
     #: link candidates through the leftover tracklets seen in a gap (A -> L -> B beside A -> B),
     #: so that each part of the gap gets its own cause (hidden by one person, then by another);
     #: beliefs/seen_in_gap lets such a leftover be linked only between two of an object's tracks
@@ -217,47 +213,6 @@ def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
     (``_lies_on``)."""
     inside = np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls))
     return [tracklets[k] for k in inside if _lies_on(tracklets[k], hidden, t1, min_iou)]
-
-
-def end_sightings(tracklets: list[Tracklet], s: "TrackSummary", max_frames: int,
-                  min_iou: float):
-    """(track, side, leftover) for leftover tracklets that end at most ``max_frames`` before a
-    confident track of their class starts (side ``start``), or start as soon after it ends
-    (``end``), and whose observed boxes overlap the track's boxes extrapolated at constant
-    velocity (none known: standing still) by ``min_iou`` on mean."""
-    if max_frames <= 0:
-        return
-    lefts = np.flatnonzero(s.unsure)
-    sure = np.flatnonzero(~s.unsure)
-    if not len(lefts) or not len(sure):
-        return
-    # every (leftover, track) pair near in time, found at once, then one IoU over all their
-    # frames: a loop over Venice-2's ~500 leftovers took about 9 % of its whole run
-    obs = [tracklets[k].observed for k in lefts]
-    n_obs = np.array([int(o.sum()) for o in obs])
-    frames = np.concatenate([tracklets[k].frames[o] for k, o in zip(lefts, obs)])
-    boxes = np.concatenate([tracklets[k].boxes[o] for k, o in zip(lefts, obs)])
-    first = np.r_[0, np.cumsum(n_obs)[:-1]]
-    same_cls = s.cls[lefts][:, None] == s.cls[sure][None, :]
-    found = []
-    gap_after = s.start[sure][None, :] - s.end[lefts][:, None]  # track starts after leftover
-    gap_before = s.start[lefts][:, None] - s.end[sure][None, :]  # leftover starts after track
-    for side, box, v, t0, gap in (("start", s.start_box, s.v_start, s.start, gap_after),
-                                  ("end", s.end_box, s.v_end, s.end, gap_before)):
-        li, sj = np.nonzero(same_cls & (gap >= 1) & (gap <= max_frames) & (n_obs[:, None] > 0))
-        if not len(li):
-            continue
-        j = sure[sj]
-        seg = np.r_[0, np.cumsum(n_obs[li])[:-1]]  # where each pair's rows begin
-        j_ = np.repeat(j, n_obs[li])
-        row = np.repeat(first[li] - seg, n_obs[li]) + np.arange(len(j_))  # leftover box rows
-        path = box[j_].copy()
-        path[:, :2] += (frames[row] - t0[j_])[:, None] * np.nan_to_num(v[j_])
-        mean = np.add.reduceat(box_iou(boxes[row], path), seg) / n_obs[li]
-        found += [(int(lefts[a]), side, int(b)) for a, b, m in zip(li, j, mean) if m >= min_iou]
-    order = {"start": 0, "end": 1}
-    for k, side, j in sorted(found, key=lambda x: (x[0], order[x[1]], x[2])):
-        yield tracklets[j], side, tracklets[k]
 
 
 def _gap_path(a: Tracklet, b: Tracklet) -> np.ndarray:
@@ -703,9 +658,6 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
         more = _through_sightings(tracklets, s, links, seen)
         look(more)
         links += more
-    # leftovers just before a track starts or just after it ends: the object, seen weakly
-    for t, side, u in end_sightings(tracklets, s, cfg.end_sighting_frames, cfg.gap_detection_iou):
-        out.append(f"end_detection({t.id},{side},{u.id}).")  # boxes: every track's ends
     n_occ = 0
     seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3: the occluder's piece at a gap's end
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
@@ -740,7 +692,8 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
-        w = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked)
+        w = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked,
+                        s.v_start[j])
         out.append(f"link_candidate({a.id},{b.id}). link_motion({a.id},{b.id},{w}).")
         t1, t2 = a.end, b.start
         hidden = paths[i, j]

@@ -82,15 +82,6 @@ class Velocity(Predicate):
         name = "velocity"
 
 
-class VelocityError(Predicate):
-    trk = IntegerField
-    side = ConstantField
-    e = IntegerField
-
-    class Meta:
-        name = "velocity_error"
-
-
 class Height(Predicate):
     trk = IntegerField
     side = ConstantField
@@ -156,22 +147,6 @@ class TrackUnsure(Predicate):
         name = "track_unsure"
 
 
-class ScaleError(Predicate):
-    trk = IntegerField
-    z = IntegerField
-
-    class Meta:
-        name = "scale_error"
-
-
-class TrackCover(Predicate):
-    trk = IntegerField
-    percent = IntegerField
-
-    class Meta:
-        name = "track_cover"
-
-
 class GapDetection(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -179,15 +154,6 @@ class GapDetection(Predicate):
 
     class Meta:
         name = "gap_detection"
-
-
-class EndDetection(Predicate):
-    trk = IntegerField
-    side = ConstantField
-    trk2 = IntegerField
-
-    class Meta:
-        name = "end_detection"
 
 
 class OccluderCover(Predicate):
@@ -324,8 +290,61 @@ class Window(Predicate):
         name = "window"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, ScaleError, TrackCover, GapDetection,
-          EndDetection, Box, Velocity, VelocityError, Height,
+class Evidence(Predicate):
+    trk = IntegerField
+    w = IntegerField
+
+    class Meta:
+        name = "evidence"
+
+
+class StartPrior(Predicate):
+    trk = IntegerField
+    cause = ConstantField
+    w = IntegerField
+
+    class Meta:
+        name = "start_prior"
+
+
+class EndPrior(Predicate):
+    trk = IntegerField
+    cause = ConstantField
+    w = IntegerField
+
+    class Meta:
+        name = "end_prior"
+
+
+class LinkMotion(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    w = IntegerField
+
+    class Meta:
+        name = "link_motion"
+
+
+class GapRate(Predicate):
+    cls = ConstantField
+    cause = ConstantField
+    onset = IntegerField
+    per_frame = IntegerField
+
+    class Meta:
+        name = "gap_rate"
+
+
+class BorderBand(Predicate):
+    mx = IntegerField
+    my = IntegerField
+
+    class Meta:
+        name = "border_band"
+
+
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, GapDetection,
+          Evidence, StartPrior, EndPrior, LinkMotion, GapRate, BorderBand, Box, Velocity, Height,
           LinkCandidate, TrackerLink, TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair, OccluderCrossed,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
@@ -442,15 +461,6 @@ class SeenInGap(Predicate):
         name = "seen_in_gap"
 
 
-class SeenAtEnd(Predicate):
-    trk = IntegerField
-    trk1 = IntegerField
-    side = ConstantField
-
-    class Meta:
-        name = "seen_at_end"
-
-
 class IdentitySwitch(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -505,5 +515,5 @@ class MissingPerson(Predicate):
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
            (Enters, Exits, Occludes, OccludedInTurn, OccludedCrossed, MissingDet, Appears, Vanishes, SameObject, Continues,
-            IdentitySwitch, SeenInGap, SeenAtEnd, Noise,
+            IdentitySwitch, SeenInGap, Noise,
             PassingBehind, MovingTogether, BelongsTo, MissingPerson)}

@@ -51,9 +51,10 @@ class Fixture:
         return Fixture([m for m in self.modules if Path(m).resolve() not in drop], dict(self.constants))
 
     def optimal(self, facts: str, max_models: int = 0) -> list[frozenset[str]]:
-        """All optimal models (shown atoms) of the modules plus ``facts``."""
-        res = solve(self.modules, facts, self.constants, SolverConfig(max_models=max_models,
-                                                                       time_limit=60))
+        """All optimal models (shown atoms) of the modules plus ``facts``, completed with the
+        cost facts a fixture leaves out (:func:`complete`)."""
+        res = solve(self.modules, complete(facts), self.constants,
+                    SolverConfig(max_models=max_models))
         if not res.satisfiable:
             return []
         return [frozenset(m.atoms) for m in res.models]
@@ -94,3 +95,77 @@ def track_facts(tid: int, start: int, end: int, box_start, box_end, n: int | Non
         if v is not None:
             out.append(f"velocity({tid},{side},{v[0]},{v[1]}).")
     return " ".join(out) + "\n"
+
+
+def complete(facts: str, model=None) -> str:
+    """``facts`` with the cost facts that vxp's Python side would give and a fixture leaves
+    out, derived as ``vxp.facts`` derives them but with the default estimates of
+    :class:`vxp.evidence.SequenceModel` (no sequence to estimate from): ``border_band/2``,
+    ``gap_rate/4``, and for each track without them ``evidence/2`` (from ``track_conf`` and
+    ``track_len``), ``start_prior/3``, ``end_prior/3``, and ``link_motion/3`` for each
+    ``link_candidate`` without one. A fixture that states any of these keeps its own."""
+    import clingo
+    import numpy as np
+
+    from vxp.evidence import (Rates, SequenceModel, gap_rates, link_motion, nats, prior_costs,
+                              track_evidence)
+    from vxp.observations import CLASS_IDS
+    from vxp.tracking import Tracklet
+
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], facts)
+    ctl.ground([("base", [])])
+    atoms: dict[str, list[list]] = {}
+    for a in ctl.symbolic_atoms:
+        s = a.symbol
+        if s.type == clingo.SymbolType.Function and s.name:
+            atoms.setdefault(s.name, []).append([x.number if x.type == clingo.SymbolType.Number
+                                                 else str(x) for x in s.arguments])
+    have = set(atoms)
+    size = atoms.get("frame_size", [[640, 480]])[0]
+    fps = atoms.get("frame_rate", [[25]])[0][0]
+    model = model or SequenceModel(int(size[0]), int(size[1]))
+    out = [facts]
+    if "border_band" not in have:
+        out.append("border_band(%d,%d)." % model.band())
+    classes = {c for _, c in atoms.get("track_class", [])} or {"person"}
+    if "gap_rate" not in have:
+        for c in sorted(classes):
+            for cause, (on, per) in gap_rates(Rates()).items():
+                out.append(f"gap_rate({c},{cause},{on},{per}).")
+    one = {name: {r[0]: r[1:] for r in atoms.get(name, [])} for name in
+           ("track_start", "track_end", "track_len", "track_conf", "track_class", "evidence")}
+    boxes = {(r[0], r[1]): r[2:] for r in atoms.get("box", [])}
+    vel = {(r[0], r[1]): np.array(r[2:], float) / fps for r in atoms.get("velocity", [])}
+    priors = {(r[0], side) for side in ("start", "end") for r in atoms.get(f"{side}_prior", [])}
+    made: dict[int, Tracklet] = {}
+    for (t,) in atoms.get("track", []):
+        if t not in one["track_start"] or t not in one["track_end"]:
+            continue
+        a, z = one["track_start"][t][0], one["track_end"][t][0]
+        b0, b1 = boxes.get((t, a)), boxes.get((t, z))
+        if b0 is None or b1 is None:
+            continue
+        ltwh = np.array([[b[0], b[1], b[2] - b[0], b[3] - b[1]] for b in (b0, b1)], float)
+        n = one["track_len"].get(t, [z - a + 1])[0]
+        cls = CLASS_IDS.get(one["track_class"].get(t, ["person"])[0], 1)
+        tr = Tracklet(t, np.array([a, z]), ltwh, np.ones(2), np.array([True, True]),
+                      np.array([0, 1]), cls)
+        made[t] = tr
+        if t not in one["evidence"]:
+            p = one["track_conf"].get(t, [700])[0] / 1000
+            full = Tracklet(t, np.arange(n), np.repeat(ltwh[:1], n, 0), np.ones(n),
+                            np.ones(n, bool), np.arange(n), cls)
+            out.append(f"evidence({t},{nats(track_evidence(full, np.full(n, p), model))}).")
+        for side in ("start", "end"):
+            if (t, side) not in priors:
+                for cause, w in prior_costs(tr, side, model, vel.get((t, side))).items():
+                    out.append(f"{side}_prior({t},{cause},{w}).")
+    given = {(r[0], r[1]) for r in atoms.get("link_motion", [])}
+    tracked = {(r[0], r[1]) for r in atoms.get("tracker_link", [])}
+    for i, j in atoms.get("link_candidate", []):
+        if (i, j) not in given and i in made and j in made:
+            w = link_motion(made[i], made[j], vel.get((i, "end")), model,
+                            tracker_link=(i, j) in tracked, vb=vel.get((j, "start")))
+            out.append(f"link_motion({i},{j},{w}).")
+    return "\n".join(out) + "\n"

@@ -17,27 +17,14 @@ modules:
   - beliefs/noise
   - beliefs/objects
   - beliefs/belongs_to
-  - costs/events
+  - costs/evidence
+  - costs/priors
   - costs/gap
   - costs/motion
-  - costs/noise
+  - costs/events
   - costs/tracker_prior
 constants:
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
-  border_margin: 20
-  cost_enters: 10
-  cost_exits: 10
-  cost_missing_det: 5
-  cost_occludes: 5
-  cost_appears: 60
-  cost_vanishes: 60
-  gap_detector: 3
-  gap_occlusion: 2
-  cost_velocity: 10
-  cost_size: 10
-  noise_per_frame: 6
-  noise_len_cap: 40
-  noise_conf_floor: 200
   upper_part: 50
   cost_missing_person: 40
   cost_face_unlinked: 15
@@ -55,7 +42,6 @@ facts:
   co_visibility: true
   sample_every: 5
 solver:
-  time_limit: 60
   max_models: 20
 window:
   length: 300

@@ -21,27 +21,14 @@ modules:
   - beliefs/objects
   - complex/passing_behind
   - complex/moving_together
-  - costs/events
+  - costs/evidence
+  - costs/priors
   - costs/gap
   - costs/motion
-  - costs/noise
+  - costs/events
   - costs/tracker_prior
 constants:
   occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
-  border_margin: 20
-  cost_enters: 10
-  cost_exits: 10
-  cost_missing_det: 5
-  cost_occludes: 3
-  cost_appears: 60
-  cost_vanishes: 60
-  gap_detector: 3
-  gap_occlusion: 1
-  cost_velocity: 10
-  cost_size: 10
-  noise_per_frame: 6
-  noise_len_cap: 40
-  noise_conf_floor: 200
   near_factor: 150
   # at least a second together (6 samples 5 frames apart at 25 fps), not two people passing:
   # simulated movies seeds 101-104 (not the benchmark's 13), pooled F1 0.74 -> 0.88
@@ -64,7 +51,6 @@ facts:
   co_visibility: true
   sample_every: 5
 solver:
-  time_limit: 60
   max_models: 20
 window:
   length: 300

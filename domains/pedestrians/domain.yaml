@@ -26,11 +26,11 @@ modules:
   - costs/motion
   - costs/events
   - costs/tracker_prior
-# Ten free parameters, chosen by benchmarks/tune_cv.py (tracker: benchmarks/tune_tracker.py),
-# each with leave-one-sequence-out cross-validation: tracker.{min_conf, low_conf, gate,
-# hits_to_confirm, max_lost}, evidence.{detection_weight, confidence_clip, untracked},
-# facts.{split_encounters, split_jumps}. Every cost is estimated per sequence (vxp.evidence);
-# the other values below are definitions, documented where they are declared.
+# Ten free parameters, chosen by grid searches with leave-one-sequence-out cross-validation:
+# tracker.{min_conf, low_conf, gate, hits_to_confirm, max_lost} (benchmarks/tune_tracker.py),
+# evidence.{detection_weight, untracked} and facts.{split_gaps, split_encounters, split_jumps}
+# (benchmarks/tune_cv.py). Every cost is estimated per sequence (vxp.evidence); the other
+# values below are definitions, documented where they are declared (docs/tuning.md).
 constants:
   occlusion_cover: 50  # per cent: an occluder hides at least half the box
   ground_margin: 5  # per cent of the hidden box's height the occluder's foot may lie above
@@ -51,7 +51,6 @@ abduction_tracker:
   leftovers: true
 evidence:
   detection_weight: 0.5
-  confidence_clip: 0.02
   untracked: 2.0
 facts:
   max_gap: 60

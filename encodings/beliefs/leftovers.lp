@@ -1,11 +1,11 @@
 % Leftover tracklets are noise unless they show a hidden object. With the tracker's leftovers
 % (abduction_tracker.leftovers), the detections the confident tracking did not use are
 % tracked among themselves (track_unsure/1); this module lets such a tracklet be only a false
-% detection (noise) or, with beliefs/seen_in_gap or beliefs/seen_at_end, a weak sighting of an
+% detection (noise) or, with beliefs/seen_in_gap, a weak sighting of an
 % object in one of its gaps or at its ends (sighting/1): never an object of its own, nor
 % linked to a confident one but between two tracks of one object (seen_in_gap's bridges/1).
 % So the leftovers are accounted for in the explanation without changing the confident
-% tracks (measured on MOT15: README). costs/unsure.lp is the softer alternative.
+% tracks.
 
 %*! unexplained_leftover(L)
 Leftover tracklet L is neither noise nor a sighting of an object (forbidden).

@@ -2,7 +2,7 @@
 % leftovers (track_unsure/1), detections the confident tracking did not use become tracklets
 % of their own; one that lies in a gap of an object and on its path (gap_detection/3, from
 % vxp.facts) is that object, half occluded or poorly detected, rather than a false detection.
-% Needs beliefs/same_object; use with costs/unsure.
+% Needs beliefs/same_object.
 
 %*! seen_in_gap(L,Trk1,Trk2)
 Belief: leftover tracklet L shows the object hidden in the gap from Trk1 to Trk2 (a link that
@@ -16,10 +16,8 @@ explains(seen_in_gap(L,A,B),gap(T),L) :- candidate(seen_in_gap(L,A,B)), inner_ga
 :- happens(seen_in_gap(L,A,B)), A != B, not same_object(A,B).
 :- happens(seen_in_gap(L,A,A)), noise(A).
 seen_in_gap(L,A,B) :- happens(seen_in_gap(L,A,B)).
-% part of an object: not an unsure track kept alone (costs/unsure.lp), nor a track of its own
-chained(L) :- seen_in_gap(L,_,_).
 %*! sighting(L)
-Track L shows another track's object (a sighting module's belief: seen_in_gap, seen_at_end):
+Track L shows another track's object (a sighting module's belief, e.g. seen_in_gap):
 it is part of that object, not a track kept on its own nor an object of its own.
 *%
 sighting(L) :- seen_in_gap(L,_,_).
@@ -33,7 +31,6 @@ predecessor and a successor: a chain of leftovers never ends an object, see beli
 *%
 bridges(L) :- track_unsure(L), same_object(_,L), same_object(L,_).
 sighting(L) :- bridges(L).
-chained(L) :- bridges(L).
 #defined track_unsure/1.
 #defined same_object/2.
 

@@ -1,5 +1,5 @@
 % Observations (VO): the facts vxp generates from the tracker's tracklets.
-% All coordinates are integer pixels; confidences are ranks in 0..1000.
+% All coordinates are integer pixels; confidences per mille; costs in 1/10 nat.
 
 %*! track(Trk)
 Trk is a tracklet of the tracker (an integer id).
@@ -17,7 +17,7 @@ T is the last observed frame of Trk.
 Trk holds N observed (detected) frames.
 *%
 %*! track_conf(Trk,C)
-C is the mean detection confidence of Trk as a rank in the sequence, 0..1000.
+C is the mean P(true | score) of the detections of Trk, per mille (vxp.confidence).
 *%
 %*! track_confirmed(Trk)
 The tracker confirmed Trk (enough confident detections in a row); the others are tentative
@@ -26,26 +26,10 @@ tracks or leftovers, which tracking alone would drop.
 %*! track_unsure(Trk)
 Trk was tracked from the detections the confident tracks left over (tracker.leftovers).
 *%
-%*! scale_error(Trk,Z)
-How far Trk's box heights stray from the scene's ground plane (the height a box of that
-foot row has, fitted over all tracks of the class in the window): the median of
-|log(height / fitted height)| over Trk's observed boxes, in hundredths of the scene's robust
-spread of that quantity (100 = one sigma). Absent when the scene gives no fit.
-*%
-%*! track_cover(Trk,P)
-How much others hide Trk: over its observed boxes, the mean of the largest share (per cent)
-another track of its class (not a leftover) covers of it in that frame. Absent when 0 or
-without facts.track_cover.
-*%
 %*! gap_detection(Trk1,Trk2,L)
 Leftover tracklet L (track_unsure) lies strictly inside the gap between the end of Trk1 and
 the start of Trk2 (a link candidate), or inside a gap the tracker bridged in Trk1 = Trk2, and
 its boxes overlap the hidden object's interpolated or predicted boxes there.
-*%
-%*! end_detection(Trk,Side,L)
-Leftover tracklet L (track_unsure) ends shortly before Trk starts (Side = start) or starts
-shortly after Trk ends (Side = end), and its boxes overlap Trk's boxes extrapolated there at
-constant velocity.
 *%
 %*! box(Trk,T,X1,Y1,X2,Y2)
 The box of Trk at frame T, closed rectangle [X1,X2]x[Y1,Y2] in pixels. Emitted only at the
@@ -54,10 +38,6 @@ frames that events look at (track starts and ends, and candidate occluders there
 %*! velocity(Trk,Side,VX,VY)
 Velocity of Trk's box centre at its start or end (Side), in pixels per second, fitted over
 its first or last observed frames (absent for tracklets too short for a fit).
-*%
-%*! velocity_error(Trk,Side,E)
-The standard error of velocity(Trk,Side,_,_), pixels per second (both axes summed), from the
-fit's residuals: how far jitter alone may have moved the estimate.
 *%
 %*! height(Trk,Side,H)
 Box height of Trk at its start or end (Side) in pixels.
@@ -153,10 +133,7 @@ The video runs from frame T0 to frame T1.
 #defined track_conf/2.
 #defined track_unsure/1.
 #defined track_confirmed/1.
-#defined scale_error/2.
-#defined track_cover/2.
 #defined gap_detection/3.
-#defined end_detection/3.
 #defined box/6.
 #defined velocity/4.
 #defined height/3.
@@ -165,7 +142,6 @@ The video runs from frame T0 to frame T1.
 #defined occluder_cover/4.
 #defined inner_gap/3.
 #defined gap_occluder/4.
-#defined velocity_error/3.
 #defined occluder_pair/5.
 #defined gap_occluder_pair/5.
 #defined occluder_crossed/7.
