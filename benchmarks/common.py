@@ -11,6 +11,14 @@ DATA = Path(os.environ.get("VXP_DATA", ROOT.parent / "shared" / "data"))
 MOT15 = DATA / "mot15"
 SEQS = ["Venice-2", "TUD-Campus", "TUD-Stadtmitte", "PETS09-S2L1", "KITTI-13"]
 RESULTS = ROOT / "benchmarks" / "results"
+#: the development runs: (sequence folder under DATA, detection file): the five MOT15
+#: sequences with ACF and Faster R-CNN detections, the four MOT17 ones with theirs
+RUNS = ([(f"mot15/{s}", d) for s in SEQS for d in ("det/det.txt", "det_frcnn/det.txt")]
+        + [(f"mot17/{s}", "det/det.txt") for s in ("MOT17-02", "MOT17-04", "MOT17-11", "MOT17-13")])
+
+
+def run_key(run) -> str:
+    return f"{run[0]}:{run[1]}"
 
 
 def need(path: Path) -> None:

@@ -23,26 +23,17 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, need
-
-#: the development runs: (sequence folder under DATA, detection file)
-RUNS = ([(f"mot15/{s}", d) for s in ("Venice-2", "TUD-Campus", "TUD-Stadtmitte", "PETS09-S2L1",
-                                      "KITTI-13") for d in ("det/det.txt", "det_frcnn/det.txt")]
-        + [(f"mot17/{s}", "det/det.txt") for s in ("MOT17-02", "MOT17-04", "MOT17-11", "MOT17-13")])
+from common import DATA, RESULTS, RUNS, need, run_key as key
 
 #: abduction's free parameters (domain YAML section.key) and the values tried
 GRID = {
-    "evidence.detection_weight": [0.25, 0.5, 1.0],
-    "evidence.untracked": [0.0, 2.0, 5.0],
+    "evidence.detection_weight": [0.3, 0.6, 1.0],
+    "evidence.untracked": [0.0, 3.0],
     "facts.split_gaps": [0, 3],
     "facts.split_encounters": [0.0, 0.3],
     "facts.split_jumps": [0.0, 0.25],
 }
 CACHE = RESULTS / "cache" / "tune_cv"
-
-
-def key(run) -> str:
-    return f"{run[0]}:{run[1]}"
 
 
 def apply(domain, params: dict):

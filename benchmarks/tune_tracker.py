@@ -1,33 +1,30 @@
-"""Choose the pedestrians tracker parameters by a grid search with leave-one-sequence-out
-cross-validation on the MOT15 sequences (ACF detections).
+"""Choose the tracker's five free parameters by a grid search with leave-one-sequence-out
+cross-validation on the nine development sequences (14 runs: the five MOT15 sequences with
+ACF and Faster R-CNN detections, the four MOT17 ones).
 
-Objective: MOTA + IDF1 over the training sequences combined (TrackEval). For each fold the best
-grid point on four sequences is scored on the fifth (held-out figures); the parameter set
-written to the results is the best on all five. Thresholds are on a per-sequence scale, so
-the same numbers mean the same for ACF (unbounded) and Faster R-CNN (0..1) scores: confidence
-ranks, or the probability of the detector's upper mode (``confidence: mixture``); the grid
-tries both.
+Objective on a set of runs: combined MOTA + IDF1 + HOTA (TrackEval). For each sequence the
+best point on the other eight (both detector runs of a sequence held out together) is scored
+on it: the cross-validated figure; the point best on all nine is what the domain keeps.
+Thresholds act on P(true | score) from each sequence's confidence mixture
+(``vxp.confidence``), so the same numbers mean the same for every detector.
 
-    python benchmarks/tune_tracker.py            # writes benchmarks/results/tune_tracker.json
+    python benchmarks/tune_tracker.py [--jobs 2]   # writes benchmarks/results/tune_tracker.json
 """
 
 from __future__ import annotations
 
+import argparse
 import itertools
 import json
+import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 
-from common import MOT15, RESULTS, SEQS, need
-
-from vxp.api import track_only
-from vxp.observations import read_sequence
-from vxp.scoring import combine, evaluate_raw
-from vxp.tracking import TrackerConfig
+from common import DATA, RESULTS, RUNS, need, run_key
 
 GRID = {
-    "confidence": ["rank", "mixture"],
-    "min_conf": [0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95],
+    "min_conf": [0.5, 0.6, 0.7, 0.8, 0.9],
     "low_conf": [0.0, 0.1],
     "hits_to_confirm": [2, 3, 4],
     "max_lost": [30, 60],
@@ -35,38 +32,69 @@ GRID = {
 }
 
 
-def main() -> None:
-    need(MOT15)
-    det = sys.argv[1] if len(sys.argv) > 1 else "det/det.txt"
-    seqs = {s: read_sequence(MOT15 / s, det) for s in SEQS}
-    keys = list(GRID)
-    table = []  # (params, {seq: raw TrackEval results})
-    t0 = time.time()
+def one_run(run) -> list[dict]:
+    """Every grid point's raw TrackEval results on one run (the sequence read once)."""
+    import logging
+
+    logging.disable(logging.WARNING)
+    from vxp.api import track_only, tracker_config
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence
+    from vxp.scoring import evaluate_raw
+
+    seq = read_sequence(DATA / run[0], run[1])
+    base = get_domain("pedestrians").tracker
+    out = []
     for values in itertools.product(*GRID.values()):
-        params = dict(zip(keys, values))
-        cfg = TrackerConfig(**params)
-        table.append((params, {s: evaluate_raw(s, q.gt, track_only(q, cfg), q.info.length)
-                               for s, q in seqs.items()}))
-    print(f"{len(table)} grid points in {time.time() - t0:.0f} s", file=sys.stderr)
+        cfg = tracker_config(None, {**base, **dict(zip(GRID, values))})
+        out.append(evaluate_raw(run_key(run), seq.gt, track_only(seq, cfg), seq.info.length))
+    return out
+
+
+def main() -> None:
+    from vxp.scoring import combine
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default=str(RESULTS / "tune_tracker.json"))
+    args = ap.parse_args()
+    need(DATA / "mot15")
+    need(DATA / "mot17")
+    points = [dict(zip(GRID, v)) for v in itertools.product(*GRID.values())]
+    t0 = time.time()
+    with ProcessPoolExecutor(args.jobs) as pool:
+        per_run = dict(zip([run_key(r) for r in RUNS], pool.map(one_run, RUNS)))
+    print(f"{len(points)} points x {len(RUNS)} runs in {time.time() - t0:.0f} s", file=sys.stderr)
+    table = [(p, {k: per_run[k][n] for k in per_run}) for n, p in enumerate(points)]
 
     def objective(raws: dict) -> float:
-        c = combine(raws)
-        return c["MOTA"] + c["IDF1"]
+        c = combine(raws).values
+        return c["MOTA"] + c["IDF1"] + c["HOTA"]
 
-    folds = {}
-    for held in SEQS:
-        params, raws = max(table, key=lambda r: objective({k: v for k, v in r[1].items() if k != held}))
-        folds[held] = {"params": params, "held_out": combine({held: raws[held]}).values}
-    params, raws = max(table, key=lambda r: objective(r[1]))
-    comb = combine(raws).values
-    out = {"det": det, "objective": "MOTA + IDF1, combined", "grid": GRID,
-           "best": {"params": params, "combined": comb,
-                    "per_sequence": {k: combine({k: v}).values for k, v in raws.items()}},
-           "cross_validation": folds}
-    RESULTS.mkdir(exist_ok=True)
-    name = "tune_tracker.json" if det == "det/det.txt" else "tune_tracker_" + det.split("/")[0] + ".json"
-    (RESULTS / name).write_text(json.dumps(out, indent=1))
-    print(json.dumps(out["best"]["params"]), f"MOTA {comb['MOTA']:.1f} IDF1 {comb['IDF1']:.1f}")
+    def scores(raws: dict) -> dict:
+        v = combine(raws).values
+        return {k: round(float(v[k]), 2) for k in ("MOTA", "IDF1", "HOTA", "FP", "FN", "IDSW")}
+
+    folds, held = {}, {}
+    for s in sorted({r[0] for r in RUNS}):
+        train = [run_key(r) for r in RUNS if r[0] != s]
+        best, raws = max(table, key=lambda pr: objective({k: pr[1][k] for k in train}))
+        folds[s] = best
+        held.update({run_key(r): raws[run_key(r)] for r in RUNS if r[0] == s})
+    best, raws = max(table, key=lambda pr: objective(pr[1]))
+    report = {"grid": GRID, "objective": "MOTA + IDF1 + HOTA, combined",
+              "seconds": round(time.time() - t0),
+              "cross_validated": {"combined": scores(held), "chosen": folds,
+                                  "runs": {k: scores({k: v}) for k, v in held.items()}},
+              "in_sample": {"params": best, "combined": scores(raws),
+                            "runs": {k: scores({k: v}) for k, v in raws.items()}}}
+    tmp = args.out + ".tmp"
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(tmp, "w") as fh:
+        json.dump(report, fh, indent=1)
+    os.replace(tmp, args.out)
+    print(json.dumps({k: report[k]["combined"] for k in ("cross_validated", "in_sample")}))
+    print("chosen on all nine:", best)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from vxp.domains import Domain
 from vxp.errors import VxpError, warn
 from vxp.explanation import Explanation
 from vxp.confidence import p_true
-from vxp.evidence import EvidenceConfig, SequenceModel, estimate
+from vxp.evidence import EvidenceConfig, SequenceModel, estimate, true_share
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
 from vxp.tracking import (
@@ -110,7 +110,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
     if tracklets is None:
         tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
-    ranks = p_true(seq.dets)
+    ranks = p_true(seq.dets, true_share(tracklets, seq.dets))
     model = sequence_model(seq, domain, tracklets, fcfg)
     tracklets, prior = split_tracklets(tracklets, **fcfg.cuts)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
@@ -248,7 +248,8 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
     tracked = track_for_abduction(seq, domain, tracker_overrides)
     model = sequence_model(seq, domain, tracked, fcfg)
     tracklets, prior = split_tracklets(tracked, **fcfg.cuts)
-    facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets), domain.class_ids,
+    facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets, true_share(tracked, seq.dets)),
+                       domain.class_ids,
                        prior=prior, model=model)
     return tracklets, facts
 

@@ -16,6 +16,8 @@ scores heap at one value (MOT17's 1.0) still gives its near-1 scores to the uppe
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from vxp.errors import warn
@@ -93,10 +95,21 @@ class ConfidenceMixture:
             w = np.clip(n / len(x), cls.MIN_WEIGHT, 1 - cls.MIN_WEIGHT)
             mu = (r * x[:, None]).sum(0) / n
             sd = np.maximum(np.sqrt((r * (x[:, None] - mu) ** 2).sum(0) / n), floor)
-        if abs(mu[1] - mu[0]) <= floor:
+        if abs(mu[1] - mu[0]) <= floor or not cls._two_modes(x, mu, sd, w, floor):
             return None
         order = np.argsort(mu)  # component 1 is the upper mode
         return cls(mu[order], sd[order], w[order], bounds)
+
+    @staticmethod
+    def _two_modes(x: np.ndarray, mu, sd, w, floor: float) -> bool:
+        """Whether two modes explain the scores better than one by the Bayesian information
+        criterion (three more parameters): scores spread evenly, or in one heap, show no
+        false mode, and then say nothing of which detections are false."""
+        def loglik(m, s, ww):
+            d = (ww * np.exp(-0.5 * ((x[:, None] - m) / s) ** 2) / (s * math.sqrt(2 * math.pi))).sum(1)
+            return float(np.log(np.maximum(d, 1e-300)).sum())
+        one = loglik(np.array([x.mean()]), np.array([max(x.std(), floor)]), np.array([1.0]))
+        return 2 * (loglik(mu, sd, w) - one) > 3 * math.log(len(x))
 
     def _posterior(self, x: np.ndarray) -> np.ndarray:
         d = self.weights * np.exp(-0.5 * ((x[:, None] - self.means) / self.sds) ** 2) / self.sds
@@ -128,9 +141,10 @@ def _report_outliers(conf: np.ndarray, model: ConfidenceMixture, lines, path) ->
 
 def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None, lines=None,
                        path=None) -> np.ndarray:
-    """Each detection's :class:`ConfidenceMixture` score, fitted per class in its sequence;
-    a class too small for a fit gets its ranks instead. ``lines`` and ``path`` name the
-    detections in the warning about outliers."""
+    """Each detection's :class:`ConfidenceMixture` score, fitted per class in its sequence.
+    A class whose scores show no two modes (too few, all equal, spread evenly) has no false
+    mode to tell apart: its detections all score 1, confident alike. ``lines`` and ``path``
+    name the detections in the warning about outliers."""
     if cls is None:
         cls = np.zeros(len(conf), np.int64)
     out = np.empty(len(conf))
@@ -138,7 +152,7 @@ def mixture_confidence(conf: np.ndarray, cls: np.ndarray | None = None, lines=No
         m = cls == c
         model = ConfidenceMixture.fit(conf[m])
         if model is None:
-            out[m] = rank_confidence(conf[m])
+            out[m] = 1.0
             continue
         _report_outliers(conf[m], model, None if lines is None else np.asarray(lines)[m], path)
         out[m] = model.score(conf[m])
@@ -161,11 +175,12 @@ def detections_scale(dets, mode: str) -> np.ndarray:
     return confidence_scale(dets.conf, dets.cls, mode, dets.line, dets.path)
 
 
-def p_true(dets) -> np.ndarray:
+def p_true(dets, prior: dict[int, float] | None = None) -> np.ndarray:
     """P(true | score) of every detection: its upper-mode probability under its class's
-    mixture in the sequence; 0.5 (no evidence either way) where a class has too few or only
-    equal scores for a fit."""
-    out = np.full(len(dets), 0.5)
+    mixture in the sequence. Where a class has too few or only equal scores for a fit, the
+    score says nothing and the detection gets its class's ``prior`` (P(true) without a
+    score: ``vxp.evidence.true_share``, the share the tracker confirms), else 0.5."""
+    out = np.array([(prior or {}).get(int(c), 0.5) for c in dets.cls], float)
     for c in np.unique(dets.cls) if len(dets) else []:
         m = dets.cls == c
         model = ConfidenceMixture.fit(dets.conf[m])

@@ -440,6 +440,19 @@ def ground_plane(tracks: list[Tracklet]) -> dict[int, tuple[float, float, float,
     return out
 
 
+def true_share(tracklets: list[Tracklet], dets) -> dict[int, float]:
+    """Per class, the share of the detections that the tracker's confirmed tracks take: what
+    P(true) is for a detection whose score says nothing (a detector whose scores are all
+    equal), clipped to 0.05..0.95."""
+    out = {}
+    for c in np.unique(dets.cls) if len(dets) else []:
+        n = int((dets.cls == c).sum())
+        used = sum(int(t.observed.sum()) for t in tracklets if t.cls == c and t.confirmed
+                   and not t.unsure)
+        out[int(c)] = float(np.clip((used + 1) / (n + 2), 0.05, 0.95))
+    return out
+
+
 # ---------------------------------------------------------------------------- the costs
 
 
@@ -540,3 +553,23 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
             llr += (t_log_density(z) - math.log(sv)) - (t_log_density(u / sp) - math.log(sp))
     extra = 0.0 if tracker_link else model.config.untracked
     return nats(min(max(-llr, -20.0), 50.0) + extra)
+
+
+def sighting_fit(u: Tracklet, hidden: np.ndarray, t1: int, lag: int, p_true: np.ndarray,
+                 model: SequenceModel) -> int:
+    """How much it lying on a hidden object's path (``hidden``: one box a frame of the gap
+    that starts after t1, ``lag`` frames from the nearest seen end) speaks for leftover
+    ``u`` showing that object: its first box against the path's box there, under the
+    prediction spread over ``lag`` frames, against a false detection anywhere in the image.
+    Capped at the evidence against ``u``'s own detections: a sighting on the path is at most
+    made free, never rewarded (a reward would buy the link it lies in)."""
+    m = model.motion.get(u.cls, Motion())
+    i = int(np.flatnonzero(u.observed)[0])
+    box, path = u.boxes[i], hidden[int(u.frames[i]) - t1 - 1]
+    h = 0.5 * (box[3] + path[3])
+    d = ((box[:2] + box[2:] / 2) - (path[:2] + path[2:] / 2)) / h
+    sx, sy = float(m.sigma(lag, "x")), float(m.sigma(lag, "y"))
+    llr = (t_log_density(d[0] / sx) + t_log_density(d[1] / sy)
+           + math.log(model.width * model.height / (sx * sy * h * h)))
+    against = -track_evidence(u, p_true, model)
+    return nats(max(0.0, min(llr, against)))

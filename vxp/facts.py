@@ -15,8 +15,9 @@ from scipy.ndimage import uniform_filter1d
 from vxp import schema
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.evidence import (PSEUDO, Motion, _at_border, Rates, SequenceModel, gap_rates, link_motion, nats,
-                          prior_costs, track_evidence)
+from vxp.evidence import (PSEUDO, Motion, _at_border, Rates, SequenceModel, gap_costs, gap_rates,
+                          link_motion, nats,
+                          prior_costs, sighting_fit, track_evidence)
 from vxp.tracking import Tracklet, box_intersection, box_iou, chains, interpolate_boxes
 
 
@@ -48,10 +49,6 @@ class FactConfig(Settings):
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
-    #: link candidates through the leftover tracklets seen in a gap (A -> L -> B beside A -> B),
-    #: so that each part of the gap gets its own cause (hidden by one person, then by another);
-    #: beliefs/seen_in_gap lets such a leftover be linked only between two of an object's tracks
-    sighting_links: bool = False
     #: link candidates to and from leftover tracklets (track_unsure/1): needed by
     #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
     #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
@@ -73,11 +70,6 @@ class FactConfig(Settings):
     #: occluder's box meets the hidden object's path at every frame of the gap (a long
     #: occlusion: someone standing in front of it); 0: none
     occluded_max_gap: int = 0
-    #: where the tracker continued an occluder's track by the hidden object's track after the
-    #: gap (it took the object coming out from behind the occluder for the occluder), the
-    #: occluder of that link is its track up to there, standing at its last box for at most
-    #: this many frames until the object is seen again; 0: such an occluder is none
-    occluder_handover: int = 0
 
     @property
     def cuts(self) -> dict:
@@ -192,11 +184,24 @@ def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
     return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
 
 
-def _lies_on(u: Tracklet, hidden: np.ndarray, t1: int, min_iou: float) -> bool:
-    """Whether tracklet ``u`` (strictly inside a gap starting at t1) overlaps the hidden
-    object's boxes there (``hidden``: one box a gap frame) by ``min_iou`` on mean."""
-    iou = box_iou(u.boxes[u.observed], hidden[u.frames[u.observed] - t1 - 1])
-    return bool(len(iou)) and float(iou.mean()) >= min_iou
+def _on_path(tracklets: list[Tracklet], inside: np.ndarray, hidden: np.ndarray, t1: int,
+             min_iou: float) -> np.ndarray:
+    """Which of the tracklets ``inside`` (indices; strictly inside a gap starting at t1)
+    overlap the hidden object's boxes there (``hidden``: one box a gap frame) by ``min_iou``
+    on mean: one IoU over all their observed boxes at once."""
+    if not len(inside):
+        return np.zeros(0, bool)
+    parts = [tracklets[k] for k in inside]
+    masks = [t.observed for t in parts]
+    n = np.array([int(m.sum()) for m in masks])
+    boxes = np.concatenate([t.boxes[m] for t, m in zip(parts, masks)]).reshape(-1, 4)
+    frames = np.concatenate([t.frames[m] for t, m in zip(parts, masks)])
+    if not len(frames):
+        return np.zeros(len(inside), bool)
+    iou = box_iou(boxes, hidden[frames - t1 - 1])
+    starts = np.r_[0, np.cumsum(n)[:-1]]
+    mean = np.add.reduceat(iou, np.minimum(starts, len(iou) - 1)) / np.maximum(n, 1)
+    return (n > 0) & (mean >= min_iou)
 
 
 def _seen_on_path(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
@@ -204,41 +209,34 @@ def _seen_on_path(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int
     """Whether any tracklet, confident or leftover, lies strictly inside the gap (t1, t2) on
     the hidden object's path: the object may have been seen there."""
     inside = np.flatnonzero((s.start > t1) & (s.end < t2) & (s.cls == cls))
-    return any(_lies_on(tracklets[k], hidden, t1, min_iou) for k in inside)
+    return bool(_on_path(tracklets, inside, hidden, t1, min_iou).any())
 
 
 def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
                hidden: np.ndarray, cls: int, min_iou: float) -> list[Tracklet]:
     """Leftover tracklets lying strictly inside the gap (t1, t2) on the hidden object's path
-    (``_lies_on``)."""
+    (``_on_path``)."""
     inside = np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls))
-    return [tracklets[k] for k in inside if _lies_on(tracklets[k], hidden, t1, min_iou)]
+    return [tracklets[k] for k in inside[_on_path(tracklets, inside, hidden, t1, min_iou)]]
+
+
+def _dominated(tracklets: list[Tracklet], i: int, j: int, motion: int, alone: dict,
+               model: SequenceModel, seen: list[Tracklet], p_true: np.ndarray) -> bool:
+    """Whether the link i -> j can never be part of an optimal explanation: it costs more
+    (motion and its gap's cheapest cause) than ending i and starting j otherwise, which is
+    always possible, plus what it could save by letting the leftovers in its gap be
+    sightings rather than noise. Dropping it shrinks the problem and changes no optimum."""
+    a, b = tracklets[i], tracklets[j]
+    k = b.start - a.end - 1
+    gap = min(gap_costs(k, model.rates.get(a.cls, Rates())).values()) if k > 0 else 0
+    saving = sum(max(nats(track_evidence(u, p_true, model)), 0) for u in seen)
+    return motion + gap > alone[i, "end"] + alone[j, "start"] + saving + 2  # 2: rounding
 
 
 def _gap_path(a: Tracklet, b: Tracklet) -> np.ndarray:
     """The boxes of an object unseen between the end of ``a`` and the start of ``b``, one a
     gap frame, interpolated linearly between the two."""
     return interpolate_boxes(a.boxes[-1], b.boxes[0], b.start - a.end - 1)
-
-
-def _through_sightings(tracklets: list[Tracklet], s: "TrackSummary", links,
-                       seen: dict[tuple[int, int], list[Tracklet]]):
-    """Link candidates from a confident track through the leftover tracklets seen in a gap
-    of one of its candidate links (``seen``) to the other end: every pair, in time order, of
-    A, the sightings and B but (A, B) itself."""
-    have = {(i, j) for i, j, _ in links}
-    index = {t.id: k for k, t in enumerate(tracklets)}
-    out = []
-    for i, j, _ in links:
-        if s.unsure[i] or s.unsure[j] or not seen[i, j]:
-            continue
-        chain = [i] + [index[u.id] for u in sorted(seen[i, j], key=lambda u: u.start)] + [j]
-        for p, x in enumerate(chain):
-            for y in chain[p + 1:]:
-                if (x, y) not in have and tracklets[y].start > tracklets[x].end:
-                    have.add((x, y))
-                    out.append((x, y, 0.0))
-    return out
 
 
 def _ibox(b: np.ndarray) -> tuple[int, int, int, int]:
@@ -369,48 +367,18 @@ class _Occluders:
                 _cover(hidden, _steady(path)[t1 - sp + 1:t2 - sp]))
 
     def find(self, tracklets: list[Tracklet], before: np.ndarray, after: np.ndarray,
-             hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set, later: int | None = None,
-             handover: int = 0):
+             hidden: np.ndarray, t1: int, t2: int, cls: int, skip: set):
         """Occluders of an object unseen strictly between t1 and t2: of its class (a person's
         own box covers its face), tracked from t1 to t2, meeting its box ``before`` at t1 and
         ``after`` at t2; never a leftover tracklet, nor a chain holding a piece of ``skip``
-        (the object's own tracks). But where a chain runs into ``later`` (the object's track
-        from t2) and ends its own pieces at most ``handover`` frames before t2, it is the
-        occluder up to there, standing at its last box until t2
-        (``FactConfig.occluder_handover``). Yields (piece at t1, piece at t2, box at t1, box
-        at t2, per cent of ``hidden`` covered)."""
-        for k in np.flatnonzero((self.start <= t1) & (self.cls == cls)):
+        (the object's own tracks). Yields (piece at t1, piece at t2, box at t1, box at t2,
+        per cent of ``hidden`` covered)."""
+        for k in self._spanning(t1, t2, cls, skip):
             path, s, steady, owner = self.paths[k], self.start[k], self.steady[k], self.owner[k]
-            if skip.intersection(self.chains[k]):
-                held = self._handed_over(tracklets, k, skip, later, t1, t2, handover)
-                if held is None:
-                    continue
-                path, steady, owner = held
-            elif self.end[k] < t2:
-                continue
             c1, c2 = path[t1 - s], path[t2 - s]
             if _meet(before, c1) and _meet(after, c2):
                 yield (tracklets[owner[t1 - s]], tracklets[owner[t2 - s]], c1, c2,
                        _cover(hidden, steady[t1 - s + 1:t2 - s]))
-
-    def _handed_over(self, tracklets: list[Tracklet], k: int, skip: set, later: int | None,
-                     t1: int, t2: int, handover: int):
-        """Chain k's path, steady path and owners up to the piece before ``later``, its last
-        box held until t2; None unless ``later`` is the first of ``skip`` in the chain and
-        the pieces before it end within [max(t1, t2 - handover), t2)."""
-        chain = self.chains[k]
-        first = next(n for n, c in enumerate(chain) if c in skip)
-        if handover <= 0 or later is None or chain[first] != later or first == 0:
-            return None
-        end = tracklets[chain[first - 1]].end
-        if end < max(t1, t2 - handover):
-            return None
-        m, n = end - self.start[k] + 1, t2 - end
-
-        def held(a: np.ndarray) -> np.ndarray:
-            return np.concatenate([a[:m], np.repeat(a[m - 1:m], n, 0)])
-
-        return held(self.paths[k]), held(self.steady[k]), held(self.owner[k])
 
     def _spanning(self, t1: int, t2: int, cls: int, skip: set) -> list[int]:
         """The chains of class ``cls`` tracked from t1 to t2 that hold no piece of ``skip``."""
@@ -599,6 +567,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             out.append(f"gap_rate({name},{cause},{onset},{per}).")
     s = summarise(tracklets, cfg)
     boxes: set[tuple] = set()
+    alone: dict[tuple[int, str], int] = {}  # the cheapest cause of a start or end but a link
     for i, t in enumerate(tracklets):
         obs = t.observed
         n_obs = int(obs.sum())
@@ -609,8 +578,10 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                    f"track_len({tid},{n_obs}). track_conf({tid},{c}). "
                    f"evidence({tid},{nats(track_evidence(t, p_true, model))}).")
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
-            for cause, w in prior_costs(t, side, model, v).items():
+            costs = prior_costs(t, side, model, v)
+            for cause, w in costs.items():
                 out.append(f"{side}_prior({tid},{cause},{w}).")
+            alone[i, side] = min(w for cause, w in costs.items() if cause != "link")
         if t.unsure:
             out.append(f"track_unsure({tid}).")
         elif t.confirmed:
@@ -642,22 +613,17 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # a jump is a link only where the candidates' gates let it through: made one anyway, a
     # piece too short for a velocity fact would bridge two people at no velocity cost
     out.extend(f"tracker_jump({a},{b})." for a, b in jumps)
-    # each candidate link's gap path and the leftovers seen on it, once (sighting_links reads
-    # them, the link facts below too)
-    paths, seen = {}, {}
-
-    def look(pairs) -> None:
-        for i, j, _ in pairs:
-            a, b = tracklets[i], tracklets[j]
-            paths[i, j] = _gap_path(a, b)
-            seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
-                                    cfg.gap_detection_iou)
-
-    look(links)
-    if cfg.sighting_links:
-        more = _through_sightings(tracklets, s, links, seen)
-        look(more)
-        links += more
+    # each candidate link's gap path, the leftovers seen on it and its motion, once
+    paths, seen, motion = {}, {}, {}
+    for i, j, _ in links:
+        a, b = tracklets[i], tracklets[j]
+        paths[i, j] = _gap_path(a, b)
+        seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
+                                cfg.gap_detection_iou)
+        motion[i, j] = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked,
+                                   s.v_start[j])
+    links = [(i, j, x) for i, j, x in links if not _dominated(
+        tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
     n_occ = 0
     seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3: the occluder's piece at a gap's end
     # gaps the tracker bridged inside a track, and the tracks that may hide it there
@@ -666,9 +632,11 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
             if not window[0] <= t1 <= window[1] and (t.id, t1) not in decided_gaps:
                 continue  # decided by another window (needs/2 asks only for these)
             out.append(f"inner_gap({t.id},{t1},{t2}).")
-            for u in _sightings(tracklets, s, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
-                                t.cls, cfg.gap_detection_iou):
-                out.append(f"gap_detection({t.id},{t.id},{u.id}).")
+            path = t.boxes[t1 - t.start + 1:t2 - t.start]
+            for u in _sightings(tracklets, s, t1, t2, path, t.cls, cfg.gap_detection_iou):
+                fit = sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start), p_true, model)
+                out.append(f"gap_detection({t.id},{t.id},{u.id}). "
+                           f"sighting_fit({t.id},{t.id},{u.id},{fit}).")
             boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
             boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
             for c, d, c1, c2, p in occluders.find(tracklets, t.boxes[t1 - t.start],
@@ -692,15 +660,14 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     # occluders of links: tracks that span the gap and meet both ends of it
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
-        w = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked,
-                        s.v_start[j])
-        out.append(f"link_candidate({a.id},{b.id}). link_motion({a.id},{b.id},{w}).")
+        out.append(f"link_candidate({a.id},{b.id}). link_motion({a.id},{b.id},{motion[i, j]}).")
         t1, t2 = a.end, b.start
         hidden = paths[i, j]
         for u in seen[i, j]:
-            out.append(f"gap_detection({a.id},{b.id},{u.id}).")
+            fit = sighting_fit(u, hidden, t1, min(u.start - t1, t2 - u.start), p_true, model)
+            out.append(f"gap_detection({a.id},{b.id},{u.id}). sighting_fit({a.id},{b.id},{u.id},{fit}).")
         for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
-                                              a.cls, {i, j}, j, cfg.occluder_handover):
+                                              a.cls, {i, j}):
             out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
                        f"occluder_cover({a.id},{b.id},{c.id},{p}).")
             seen_at.add((c.id, t2, d.id))

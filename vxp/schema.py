@@ -335,6 +335,16 @@ class GapRate(Predicate):
         name = "gap_rate"
 
 
+class SightingFit(Predicate):
+    trk1 = IntegerField
+    trk2 = IntegerField
+    trk3 = IntegerField
+    w = IntegerField
+
+    class Meta:
+        name = "sighting_fit"
+
+
 class BorderBand(Predicate):
     mx = IntegerField
     my = IntegerField
@@ -344,7 +354,7 @@ class BorderBand(Predicate):
 
 
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, GapDetection,
-          Evidence, StartPrior, EndPrior, LinkMotion, GapRate, BorderBand, Box, Velocity, Height,
+          Evidence, StartPrior, EndPrior, LinkMotion, GapRate, SightingFit, BorderBand, Box, Velocity, Height,
           LinkCandidate, TrackerLink, TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair, OccluderCrossed,
           CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)

@@ -108,9 +108,9 @@ def complete(facts: str, model=None) -> str:
     import numpy as np
 
     from vxp.evidence import (Rates, SequenceModel, gap_rates, link_motion, nats, prior_costs,
-                              track_evidence)
+                              sighting_fit, track_evidence)
     from vxp.observations import CLASS_IDS
-    from vxp.tracking import Tracklet
+    from vxp.tracking import Tracklet, interpolate_boxes
 
     ctl = clingo.Control(["--warn=none"])
     ctl.add("base", [], facts)
@@ -168,4 +168,18 @@ def complete(facts: str, model=None) -> str:
             w = link_motion(made[i], made[j], vel.get((i, "end")), model,
                             tracker_link=(i, j) in tracked, vb=vel.get((j, "start")))
             out.append(f"link_motion({i},{j},{w}).")
+    fits = {(r[0], r[1], r[2]) for r in atoms.get("sighting_fit", [])}
+    for a, b, u in atoms.get("gap_detection", []):
+        if (a, b, u) in fits or not {a, b, u} <= set(made):
+            continue
+        ta, tb, tu = made[a], made[b], made[u]
+        t1, t2 = ta.end, (tb.start if a != b else next(r[2] for r in atoms.get("inner_gap", [])
+                                                       if r[0] == a))
+        path = interpolate_boxes(ta.boxes[-1] if a != b else ta.boxes[0], tb.boxes[0], t2 - t1 - 1)
+        p = one["track_conf"].get(u, [700])[0] / 1000
+        n = int(tu.frames[-1] - tu.frames[0] + 1)
+        full = Tracklet(u, np.arange(tu.start, tu.start + n), np.repeat(tu.boxes[:1], n, 0),
+                        np.ones(n), np.ones(n, bool), np.arange(n), tu.cls)
+        fit = sighting_fit(full, path, t1, min(tu.start - t1, t2 - tu.start), np.full(n, p), model)
+        out.append(f"sighting_fit({a},{b},{u},{fit}).")
     return "\n".join(out) + "\n"

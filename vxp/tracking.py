@@ -69,11 +69,6 @@ class TrackerConfig(Settings):
     #: boxes by this IoU join the track there (0: off; offline only, a stream cannot look
     #: back); see refill_gaps
     refill_gaps: float = 0.0
-    #: None: tentative tracks get only the confident detections the confirmed and lost tracks
-    #: left (ByteTrack's order). A number: they compete in the first round, their costs raised
-    #: by it, so that a confirmed track whose own detection is missing cannot take a new
-    #: track's detection that fits it much worse (two people side by side, one just emerged)
-    tentative_penalty: float | None = None
 
 
 @dataclass
@@ -249,12 +244,11 @@ def _to_box(z: np.ndarray) -> np.ndarray:
     return np.array([z[0] - w / 2, z[1] - h / 2, w, h])
 
 
-def _match(cost: np.ndarray, gate: float, extra: np.ndarray | None = None) -> list[tuple[int, int]]:
-    """Min-cost assignment of rows to columns within ``gate``; ``extra`` (per row) is added
-    to the costs the assignment minimises, not to the gated ones."""
+def _match(cost: np.ndarray, gate: float) -> list[tuple[int, int]]:
+    """Min-cost assignment of rows to columns within ``gate``."""
     if cost.size == 0:
         return []
-    c = np.where(cost <= gate, cost if extra is None else cost + extra[:, None], gate + 1e3)
+    c = np.where(cost <= gate, cost, gate + 1e3)
     rows, cols = linear_sum_assignment(c)
     return [(r, k) for r, k in zip(rows, cols) if cost[r, k] <= gate]
 
@@ -403,15 +397,10 @@ class ClassState:
         unmatched_t = list(range(len(live)))
         hi = np.flatnonzero(high)
         lo = np.flatnonzero(~high)
-        # round 1: confident detections against confirmed and lost tracks (and, with
-        # tentative_penalty, tentative ones, at that extra cost)
+        # round 1: confident detections against confirmed and lost tracks
         est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE]
-        extra = np.zeros(len(est))
-        if cfg.tentative_penalty is not None:
-            tent = [i for i in unmatched_t if live[i].state is State.TENTATIVE]
-            est, extra = est + tent, np.r_[extra, np.full(len(tent), cfg.tentative_penalty)]
         matched_d: set[int] = set()
-        for r, k in _match(cost(preds[est], boxes[hi]), cfg.gate, extra):
+        for r, k in _match(cost(preds[est], boxes[hi]), cfg.gate):
             t, d = live[est[r]], hi[k]
             t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
             unmatched_t.remove(est[r])

@@ -278,7 +278,8 @@ class OnlineExplainer:
         self.next_id = 1
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
-        self.ranks: list[float] = []  # the facts' confidence of each detection when it arrived
+        self.ranks: list[float] = []  # P(true | score) of each detection when it arrived
+        self.model, self.modelled = None, 0  # the sequence's estimates, from how many tracks
         self.scores: list[float] = []  # what the tracker's thresholds saw
         self.mixture: dict[int, tuple[int, object]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
@@ -291,7 +292,8 @@ class OnlineExplainer:
     def _score(self, cls: int, conf: float, rank: float, mode: str) -> float:
         """One arriving detection's confidence on a scale (``mode``): raw, its rank so far, or
         its score under the mixture fitted on its class so far (refitted as the class grows
-        by a quarter, so fitting stays linear overall; ranks until there are enough scores)."""
+        by a quarter, so fitting stays linear overall), ``rank`` while no two modes show
+        (as ``mixture_confidence`` offline: 1 for the tracker's thresholds)."""
         if mode == "raw":
             return conf
         if mode == "mixture":
@@ -323,8 +325,9 @@ class OnlineExplainer:
             pos = int(np.searchsorted(seen, c, side="right"))
             self.seen[k_cls] = seen = np.insert(seen, pos, c)
             rank = (pos + 1) / len(seen)
-            self.scores.append(self._score(k_cls, c, rank, self.tracker.cfg.confidence))
-            self.ranks.append(self._score(k_cls, c, rank, self.fcfg.confidence))
+            self.scores.append(self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture"
+                                           else rank, self.tracker.cfg.confidence))
+            self.ranks.append(self._score(k_cls, c, 0.5, "mixture"))
             self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
         self.frame = frame
         if len(self.rows) > start:
@@ -351,6 +354,22 @@ class OnlineExplainer:
                                                    until=None if self.done else self.frame)
         return tl
 
+    def _estimate(self) -> None:
+        """The sequence's estimates (vxp.evidence) from the stream so far, made again as the
+        tracker's tracks grow by a quarter (so estimating stays linear overall)."""
+        from vxp.evidence import EvidenceConfig, estimate
+        from vxp.facts import fresh_shares
+
+        tl = [t for st in self.states.values() for t in st.tracklets()]
+        if self.model is not None and len(tl) < 1.25 * self.modelled:
+            return
+        n = self.frame
+        self.model = estimate(tl, self._boxes(), 1, n, self.info.width, self.info.height,
+                              EvidenceConfig.from_dict(self.domain.evidence),
+                              links=lambda ts, m: fresh_shares(ts, self.fcfg, 1, n, m))
+        self.modelled = len(tl)
+        self.committer.model = self.model
+
     def _explain(self, final: bool) -> list[Hypothesis]:
         tl = self._tracklets()
         if not tl:
@@ -359,6 +378,7 @@ class OnlineExplainer:
         # decide from the first frame not yet final: windows stay delay + step frames long
         a = self.boundary
         self.committer.conf_rank = np.asarray(self.ranks)
+        self._estimate()
         nxt = last + 1 if final else max(last - self.delay + 1, a)
         new = self.committer.window(tl, a, last, last, nxt, {t.id: t for t in tl})
         self.boundary = nxt

@@ -3,7 +3,7 @@
 % tracked among themselves (track_unsure/1); this module lets such a tracklet be only a false
 % detection (noise) or, with beliefs/seen_in_gap, a weak sighting of an
 % object in one of its gaps or at its ends (sighting/1): never an object of its own, nor
-% linked to a confident one but between two tracks of one object (seen_in_gap's bridges/1).
+% linked to a confident one.
 % So the leftovers are accounted for in the explanation without changing the confident
 % tracks.
 

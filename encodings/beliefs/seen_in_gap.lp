@@ -16,24 +16,25 @@ explains(seen_in_gap(L,A,B),gap(T),L) :- candidate(seen_in_gap(L,A,B)), inner_ga
 :- happens(seen_in_gap(L,A,B)), A != B, not same_object(A,B).
 :- happens(seen_in_gap(L,A,A)), noise(A).
 seen_in_gap(L,A,B) :- happens(seen_in_gap(L,A,B)).
+%*! sighting_fit(Trk1,Trk2,L,W)
+Leftover L lying on the path of the object hidden between Trk1 and Trk2 speaks W (1/10 nat)
+for its showing that object rather than a false detection (vxp.evidence.sighting_fit: at
+most the evidence against L's own detections, so a sighting is never rewarded).
+*%
+#defined sighting_fit/4.
+cost(seen_in_gap(L,A,B),fit,-W) :- candidate(seen_in_gap(L,A,B)), sighting_fit(A,B,L,W), W > 0.
+% Where a sighting and noise cost the same, the leftover on the path is the sighting (a
+% tie-break below every cost, priority -1).
+:~ noise(L), candidate(seen_in_gap(L,A,B)), same_object(A,B). [1@-1,L,unseen]
+:~ noise(L), candidate(seen_in_gap(L,A,A)). [1@-1,L,unseen]
 %*! sighting(L)
 Track L shows another track's object (a sighting module's belief, e.g. seen_in_gap):
 it is part of that object, not a track kept on its own nor an object of its own.
 *%
 sighting(L) :- seen_in_gap(L,_,_).
 
-% With facts.sighting_links the leftover may instead be linked into the chain, between two of
-% the object's tracks (A -> L -> B), so that each part of the gap has a cause of its own (the
-% object hidden by one person, then by another); the links' costs say which reading wins.
-%*! bridges(L)
-Leftover tracklet L is linked into an object's chain between two of its tracks (it has a
-predecessor and a successor: a chain of leftovers never ends an object, see beliefs/leftovers).
-*%
-bridges(L) :- track_unsure(L), same_object(_,L), same_object(L,_).
-sighting(L) :- bridges(L).
 #defined track_unsure/1.
 #defined same_object/2.
-
 #defined gap_detection/3.
 #defined noise/1.
 #show seen_in_gap/3.

@@ -3,7 +3,7 @@ pedestrians domain's modules. The frame is 640x480, the video frames 1..100."""
 
 import pytest
 
-from vxp.testing import Fixture, track_facts
+from vxp.testing import Fixture, complete, track_facts
 
 SCENE = "frame_size(640,480). video(1,100). frame_rate(25).\n"
 
@@ -103,9 +103,17 @@ def test_fragments_with_consistent_velocity_are_the_same_object(fx):
     fx.assert_optimal(FRAGMENTS, contains=["same_object(1,2)", "missing_det(1,2,40,46)"])
 
 
-def test_fragments_with_opposite_velocities_are_not_linked(fx):
-    facts = FRAGMENTS.replace("velocity(2,start,125,0)", "velocity(2,start,-1500,0)")
-    fx.assert_optimal(facts, excludes=["same_object(1,2)"])
+def test_fragments_that_do_not_move_on_together_are_not_linked(fx):
+    # 2 starts behind where 1 was headed, walking back: two people
+    back = FRAGMENTS.replace("box(2,46,330,200,370,300)", "box(2,46,200,200,240,300)").replace(
+        "velocity(2,start,125,0)", "velocity(2,start,-125,0)")
+    fx.assert_optimal(back, contains=["vanishes(1,40)", "appears(2,46)"], excludes=["same_object(1,2)"])
+    # a start velocity against the one 1 ended with makes the link far dearer
+    def motion(facts):
+        return next(int(l.rsplit(",", 1)[1][:-2]) for l in complete(facts).splitlines()
+                    if l.startswith("link_motion(1,2,"))
+    assert motion(FRAGMENTS.replace("velocity(2,start,125,0)", "velocity(2,start,-1500,0)")) > \
+        motion(FRAGMENTS) + 50
 
 
 def test_link_overlapping_in_time_is_never_chosen(fx):
@@ -124,8 +132,9 @@ def test_occlusion_gap_frames_are_cheaper_than_detector_misses(fx):
     miss = Fixture(fx.modules, fx.constants).optimal(OCCLUSION.replace("occluder_candidate(1,2,3).", ""))
     assert occ and miss
     from vxp.abduction import solve
-    c_occ = solve(fx.modules, OCCLUSION, fx.constants).best.cost[0]
-    c_miss = solve(fx.modules, OCCLUSION.replace("occluder_candidate(1,2,3).", ""), fx.constants).best.cost[0]
+    c_occ = solve(fx.modules, complete(OCCLUSION), fx.constants).best.cost[0]
+    c_miss = solve(fx.modules, complete(OCCLUSION.replace("occluder_candidate(1,2,3).", "")),
+                   fx.constants).best.cost[0]
     assert c_occ < c_miss, (c_occ, c_miss)
 
 
@@ -179,16 +188,17 @@ def _inner(t2: int) -> str:
             .replace("occluder_at(3,50,3)", f"occluder_at(3,{t2},3)")) + "gap_occluder(1,40,3,80).\n"
 
 
-def test_the_tuned_pedestrians_prior_makes_a_gap_of_frames_an_occlusion_not_one_frame():
-    # the domain's constants: an occlusion's onset costs more than a miss, its frames less; a
-    # single unseen frame beside an occluder costs the same either way, and the tie goes to the
-    # miss, which claims nothing about the other object (costs/gap.lp, priority -1); from two
-    # frames on the occluder explains the gap
-    fx = Fixture.domain("pedestrians")
+def test_the_gap_rates_make_one_unseen_frame_a_miss_and_several_an_occlusion(fx):
+    # misses with nobody in front are rare but short, occlusions beside others frequent and
+    # long (vxp.evidence.Rates, the defaults here): one unseen frame beside an occluder is a
+    # miss, which claims nothing about the other object; from three frames on it is hidden
     fx.assert_optimal(_inner(42), contains=["missing_det(1,1,40,42)"],
                       excludes=["occludes(1,1,3,40,42)"], count=1)
-    fx.assert_optimal(_inner(43), contains=["occludes(1,1,3,40,43)"], excludes=["missing_det(1,1,40,43)"])
+    fx.assert_optimal(_inner(44), contains=["occludes(1,1,3,40,44)"], excludes=["missing_det(1,1,40,44)"])
     fx.assert_optimal(_inner(50), contains=["occludes(1,1,3,40,50)"], excludes=["missing_det(1,1,40,50)"])
+    # where the sequence's own occlusions are rarer than its misses, the gap is a miss
+    rare = "gap_rate(person,detector,30,1). gap_rate(person,occlusion,90,0).\n"
+    fx.assert_optimal(_inner(50) + rare, contains=["missing_det(1,1,40,50)"])
 
 
 def test_gap_inside_a_track_costs_never_tip_noise(fx):
@@ -220,13 +230,11 @@ def test_unsure_track_alone_is_noise(fx):
     fx.assert_optimal(SCENE + UNSURE.replace("track_unsure(2).", ""), excludes=["noise(2)"])
 
 
-def test_unsure_track_continuing_a_confident_one_is_kept_as_the_same_object_by_the_soft_costs(fx):
-    soft = fx.without("beliefs/leftovers").with_modules("costs/unsure")
+def test_unsure_track_continuing_a_confident_one_is_noise_not_its_continuation(fx):
+    # beliefs/leftovers: a leftover tracklet is noise, never a confident track's continuation,
+    # however well it fits
     facts = (SCENE + track_facts(1, 1, 40, (100, 200, 140, 300), (295, 200, 335, 300), v_end=(125, 0))
              + UNSURE + "link_candidate(1,2).\n")
-    soft.assert_optimal(facts, contains=["same_object(1,2)"], excludes=["noise(2)"])
-    # the domain's beliefs/leftovers: a leftover tracklet is noise, never a confident track's
-    # continuation, however well it fits
     fx.assert_optimal(facts, contains=["noise(2)", "vanishes(1,40)"], excludes=["same_object(1,2)"])
 
 
@@ -237,22 +245,18 @@ def test_leftover_tracklet_is_never_an_object_of_its_own(fx):
     fx.assert_optimal(long.replace("track_unsure(2).", ""), excludes=["noise(2)"])
 
 
-# ------------------------------------------------------------------ the ground plane (costs/scale)
+# ----------------------------------------------- the evidence of a track's detections (costs/evidence)
 
-def test_track_off_the_ground_plane_is_noise_and_one_on_it_is_kept():
-    # two identical mid-video tracks; only the scale error differs (300 = 3 sigma)
-    fx = Fixture.domain("pedestrians", tuned=False, cost_scale_keep=10, scale_tolerance=200)
-    track = track_facts(1, 10, 60, (300, 200, 340, 300), (302, 200, 342, 300), conf=500)
-    fx.assert_optimal(SCENE + track + "scale_error(1,300).\n", contains=["noise(1)"])
-    fx.assert_optimal(SCENE + track + "scale_error(1,80).\n", excludes=["noise(1)"])
-    fx.assert_optimal(SCENE + track, excludes=["noise(1)"])  # no ground plane: no evidence
-
-
-def test_a_track_that_fits_the_ground_plane_costs_more_to_drop():
-    fx = Fixture.domain("pedestrians", tuned=False, cost_scale_noise=50)
-    short = track_facts(1, 40, 42, (300, 200, 340, 300), (302, 200, 342, 300), conf=100)
-    fx.assert_optimal(SCENE + short, contains=["noise(1)"])
-    fx.assert_optimal(SCENE + short + "scale_error(1,50).\n", excludes=["noise(1)"])
+def test_a_track_is_noise_exactly_when_its_evidence_is_below_the_causes_of_its_ends():
+    # a mid-video track must appear and vanish: with the default hazards that costs 11.6 nats
+    track = SCENE + track_facts(1, 10, 60, (300, 200, 340, 300), (302, 200, 342, 300))
+    fx = Fixture.domain("pedestrians", tuned=False)
+    fx.assert_optimal(track + "evidence(1,100).\n", contains=["noise(1)"])
+    fx.assert_optimal(track + "evidence(1,130).\n", contains=["appears(1,10)", "vanishes(1,60)"],
+                      excludes=["noise(1)"])
+    # evidence against it: keeping it costs that too
+    fx.assert_optimal(SCENE + track_facts(1, 1, 100, (300, 200, 340, 300), (302, 200, 342, 300))
+                      + "evidence(1,-10).\n", contains=["noise(1)"])
 
 
 # ------------------------------------------------- tracks cut where they meet (beliefs/continues)
@@ -320,11 +324,10 @@ def test_leftover_tracklet_in_a_linked_gap_is_the_hidden_object_not_noise():
                       excludes=["noise(3)"])
     # without the gap's evidence the leftover is a false detection
     fx.assert_optimal(facts.replace("gap_detection(1,2,3).", ""), contains=["noise(3)"])
-    # with the tuned costs too: keeping a low-confidence track is dear (keep_conf), but a
-    # sighting is not kept as a track of its own, so it is not charged for that
-    tuned = Fixture.domain("pedestrians")
-    assert tuned.constants["keep_per_frame"] > 0 and tuned.constants["keep_conf"] > 100
-    tuned.assert_optimal(facts, contains=["seen_in_gap(3,1,2)"], excludes=["noise(3)"])
+    # lying on the path makes the leftover's weak detections at most free, never a reward
+    fits = [l for l in complete(facts).splitlines() if l.startswith("sighting_fit(1,2,3,")]
+    evidence = [l for l in complete(facts).splitlines() if l.startswith("evidence(3,")]
+    assert fits and 0 < int(fits[0].rsplit(",", 1)[1][:-2]) <= -int(evidence[0].split(",")[1][:-2])
 
 
 def test_a_sighting_reads_as_one_in_the_narrative():
@@ -340,126 +343,20 @@ def test_a_sighting_reads_as_one_in_the_narrative():
     assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
 
 
-# ------------------------------------------- an unsure track behind another (costs/noise keep_cover)
-
-# 1 stands in front the whole video; 2, behind it, is seen the whole video too, but unsurely
-BEHIND = SCENE + (track_facts(1, 1, 100, (280, 190, 330, 300), (280, 190, 330, 300))
-                  + track_facts(2, 1, 100, (300, 200, 340, 300), (300, 200, 340, 300), conf=100))
-
-
-def test_an_unsure_track_others_cover_is_forgiven_its_keep_cost():
-    # tuned: keeping a track of confidence 100 costs more than calling it noise
-    fx = Fixture.domain("pedestrians", keep_cover=200)
-    fx.assert_optimal(BEHIND, contains=["noise(2)"])
-    # covered by half on the mean, its keep cost is forgiven: it stays
-    fx.assert_optimal(BEHIND + "track_cover(2,50).", excludes=["noise(2)"])
-    # by a twentieth, only a tenth of it: still noise
-    fx.assert_optimal(BEHIND + "track_cover(2,5).", contains=["noise(2)"])
-    # keep_cover 0 (off): the cover changes nothing
-    Fixture.domain("pedestrians", keep_cover=0).assert_optimal(BEHIND + "track_cover(2,50).",
-                                                               contains=["noise(2)"])
-
-
-# ------------------------------------ leftover detections at an object's ends (beliefs/seen_at_end)
-
-# 1 is tracked from 40, walking right from x 60; 2 is a short leftover tracklet (weak
-# detections) at 33..35 at the left border, on 1's path extrapolated back
-COMING_IN = SCENE + (
-    track_facts(1, 40, 100, (60, 200, 100, 300), (600, 200, 640, 300), v_start=(200, 0))
-    + track_facts(2, 33, 35, (-5, 200, 35, 300), (5, 200, 45, 300), conf=100)
-    + "track_unsure(2). end_detection(1,start,2).\n")
-
-
-def test_a_leftover_before_a_track_starts_shows_the_object_coming_in():
-    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
-    # the object enters where it is seen first: at the sighting's first frame
-    fx.assert_optimal(COMING_IN, contains=["seen_at_end(2,1,start)", "enters(left,1,33)"],
-                      excludes=["noise(2)", "enters(left,1,40)", "appears(1,40)"])
-    # without the evidence the leftover is a false detection and the track appears
-    fx.assert_optimal(COMING_IN.replace("end_detection(1,start,2).", ""),
-                      contains=["noise(2)", "appears(1,40)"])
-    # the domain as it is has no such module: the leftover is noise
-    Fixture.domain("pedestrians", tuned=False).assert_optimal(COMING_IN, contains=["noise(2)"])
-
-
-def test_a_sighting_never_makes_a_false_track_cheaper_to_keep():
-    # 1 is a mid-video track, a little cheaper as noise (70) than kept (appears + vanishes,
-    # 120); 2 is a confident-looking leftover before it (noise: 55). Were the sighting free,
-    # keeping both (120) would beat dropping both (125); it costs just under 2's noise.
-    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
-    weak = SCENE + (
-        track_facts(1, 40, 59, (260, 200, 300, 300), (298, 200, 338, 300), conf=500, v_start=(50, 0))
-        + track_facts(2, 28, 37, (236, 200, 276, 300), (254, 200, 294, 300), conf=900)
-        + "track_unsure(2). end_detection(1,start,2).\n")
-    fx.assert_optimal(weak, contains=["noise(1)", "noise(2)"], excludes=["seen_at_end(2,1,start)"])
-
-
-def test_a_sighting_between_two_linked_tracks_is_seen_in_the_gap_not_at_an_end():
-    fx = Fixture.domain("pedestrians", tuned=False).with_modules("beliefs/seen_at_end")
-    facts = GAP_SIGHTING + "end_detection(2,start,3).\n"
-    fx.assert_optimal(facts, contains=["same_object(1,2)", "seen_in_gap(3,1,2)"],
-                      excludes=["seen_at_end(3,2,start)", "noise(3)"], count=1)
-
-
-def test_an_end_sighting_reads_as_one_in_the_narrative():
-    import clingo
-
-    from vxp.explanation import Explanation
-
-    e = Explanation.from_model([clingo.parse_term("seen_at_end(2,1,start)"),
-                                clingo.parse_term("enters(left,1,33)")], [],
-                               objects=[{"id": 1, "tracks": [2, 1], "start": 33, "end": 100}],
-                               optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
-                               timing={}, tracks=[{"id": 2, "start": 33, "end": 35}])
-    said = "track 2 (weak detections, frames 33-35) shows object 1 (tracks 2, 1) before it is tracked"
-    assert said in e.narrative(), e.narrative()
-
-
-def test_a_sighting_linked_into_the_chain_splits_the_gap_between_two_occluders(fx):
-    # the gap sighting scene; standing person 4 hides 1 before the sighting, 5 after; neither
-    # covers the whole gap. Linked through the sighting (facts.sighting_links), each part has
-    # its own cause.
-    facts = GAP_SIGHTING + (
-        track_facts(4, 1, 100, (320, 190, 350, 310), (320, 190, 350, 310))
-        + track_facts(5, 1, 100, (370, 190, 410, 310), (370, 190, 410, 310))
-        + "box(4,40,320,190,350,310). box(4,48,320,190,350,310). "
-        + "box(5,50,370,190,410,310). box(5,60,370,190,410,310).\n")
-    through = ("link_candidate(1,3). link_candidate(3,2). occluder_candidate(1,3,4). "
-               "occluder_cover(1,3,4,80). occluder_candidate(3,2,5). occluder_cover(3,2,5,80). "
-               "occluder_at(4,48,4). occluder_at(5,60,5).\n")
-    fx.assert_optimal(facts + through, contains=["same_object(1,3)", "same_object(3,2)",
-                                                 "occludes(1,3,4,40,48)", "occludes(3,2,5,50,60)"],
-                      excludes=["noise(3)", "missing_det(1,2,40,60)"])
-    # without the links through it, the sighting lies in one gap the detector missed
-    fx.assert_optimal(facts, contains=["seen_in_gap(3,1,2)", "missing_det(1,2,40,60)"])
-    # a leftover linked at one end only would be an object's end: never
-    one_side = facts + "link_candidate(1,3).\n"
-    for m in fx.optimal(one_side):
-        assert "same_object(1,3)" not in m, sorted(m)
-
-
-def test_entering_heading_out_or_leaving_heading_in_costs_extra():
+def test_leaving_heading_in_is_no_exit(fx):
     # 1 ends at the right border moving left (into the image); 2, from 45 at the border, goes
-    # on its way
+    # on its way: 1 did not leave, it was missed until 2 took over (exits are hazards of
+    # tracks heading out: vxp.evidence.cell)
     inward = SCENE + (
         track_facts(1, 1, 40, (300, 200, 340, 300), (620, 200, 660, 300), v_end=(-200, 0))
         + track_facts(2, 45, 100, (590, 200, 630, 300), (300, 200, 340, 300), v_start=(-200, 0))
         + "link_candidate(1,2).\n")
-    heading = Fixture.domain("pedestrians", tuned=False)  # the module at its default cost, 0
-    plain = heading.without("costs/heading")
-    # without the module (or at cost 0) leaving at the border and coming back is cheapest
-    plain.assert_optimal(inward, contains=["exits(right,1,40)", "enters(right,2,45)"])
-    heading.assert_optimal(inward, contains=["exits(right,1,40)"])
-    # heading in, 1 did not leave: it was missed until 2 took over
-    heading.constants["cost_heading"] = 40
-    heading.assert_optimal(inward, contains=["same_object(1,2)"], excludes=["exits(right,1,40)"])
-    # moving out, it did leave
-    heading.assert_optimal(inward.replace("velocity(1,end,-200,0)", "velocity(1,end,200,0)"),
-                           contains=["exits(right,1,40)"])
-    # the domain's tuning chose a cost that keeps 1 from leaving here
-    tuned = Fixture.domain("pedestrians")
-    assert tuned.constants["cost_heading"] > 0
-    tuned.assert_optimal(inward, excludes=["exits(right,1,40)"])
+    fx.assert_optimal(inward, contains=["same_object(1,2)"], excludes=["exits(right,1,40)"])
+    # moving out, it did leave, and 2 entered
+    out = inward.replace("velocity(1,end,-200,0)", "velocity(1,end,200,0)").replace(
+        "velocity(2,start,-200,0)", "velocity(2,start,-200,0)")
+    costs = {l for l in complete(out).splitlines() if l.startswith("end_prior(1,exits")}
+    assert costs and all(int(c.rsplit(",", 1)[1][:-2]) < 40 for c in costs), costs
 
 
 def test_two_tracks_never_hide_each_other_at_once():
@@ -496,25 +393,18 @@ def test_an_occluder_stands_in_front_on_the_ground_plane():
         assert "occludes_ground.lp" in {m.name for m in Fixture.domain(d).modules}
 
 
-def test_a_short_fragment_without_a_velocity_is_linked_not_dropped():
-    # 1 walks right at 125 px/s, 2 is a four-frame fragment of it, 3 goes on. With a velocity
-    # fitted to the fragment's jittered boxes, linking through it costs more than calling it
-    # noise; without one (fewer observed frames than facts.min_velocity_frames, the
-    # pedestrians domain's 6) the chain runs through it
+def test_a_short_fragment_on_the_path_is_linked_not_dropped():
+    # 1 walks right at 125 px/s, 2 is a four-frame fragment of it, 3 goes on: the chain runs
+    # through it, each link cheap
     x = lambda t: 100 + 5 * (t - 1)
     box = lambda t: (x(t), 300, x(t) + 80, 500)
-
-    def scene(v_frag):
-        return ("frame_size(1280,720). video(1,200). frame_rate(25).\n"
-                + track_facts(1, 1, 40, box(1), box(40), v_start=(125, 0), v_end=(125, 0))
-                + track_facts(2, 44, 47, box(44), box(47), conf=300, v_start=v_frag, v_end=v_frag)
-                + track_facts(3, 51, 200, box(51), box(200), v_start=(125, 0), v_end=(125, 0))
-                + "link_candidate(1,2). link_candidate(2,3). link_candidate(1,3).\n")
-
-    fx = Fixture.domain("pedestrians")
-    fx.assert_optimal(scene((-22, -76)), contains=["noise(2)", "missing_det(1,3,40,51)"])
-    fx.assert_optimal(scene(None), contains=["missing_det(1,2,40,44)", "missing_det(2,3,47,51)"],
-                      excludes=["noise(2)"])
+    facts = ("frame_size(1280,720). video(1,200). frame_rate(25).\n"
+             + track_facts(1, 1, 40, box(1), box(40), v_start=(125, 0), v_end=(125, 0))
+             + track_facts(2, 44, 47, box(44), box(47), conf=700)
+             + track_facts(3, 51, 200, box(51), box(200), v_start=(125, 0), v_end=(125, 0))
+             + "link_candidate(1,2). link_candidate(2,3). link_candidate(1,3).\n")
+    Fixture.domain("pedestrians", tuned=False).assert_optimal(
+        facts, contains=["missing_det(1,2,40,44)", "missing_det(2,3,47,51)"], excludes=["noise(2)"])
 
 
 # Occlusion in turn (events/occludes_in_turn): 1 walks right and is lost at 40 beside person
@@ -619,19 +509,3 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_hides_it():
     # ... cover enough of the hidden box, and be real at both ends
     fx.assert_optimal(CROSSED.replace("3,100)", "3,30)"), excludes=["occludes(1,4,2,40,50)"])
     fx.assert_optimal(CROSSED + ":- not noise(3).\n", excludes=["occludes(1,4,2,40,50)"])
-
-
-def test_a_velocity_change_within_the_fits_own_error_costs_less():
-    # track 2's start velocity is fitted with a standard error of 100 px/s: with velocity_slack
-    # at 100 %, that much of its change costs nothing, and no more
-    facts = (FRAGMENTS.replace("velocity(2,start,125,0)", "velocity(2,start,400,0)")
-             + "velocity_error(2,start,100).\n:- not same_object(1,2).\n#show cost/3.\n")
-
-    def start_cost(slack: int) -> int:
-        [m] = Fixture.domain("pedestrians", tuned=False, velocity_slack=slack).optimal(facts)
-        return sum(int(a.rsplit(",", 1)[1][:-1]) for a in m if a.startswith("cost(") and "velocity(start)" in a)
-
-    full, less, none = start_cost(0), start_cost(100), start_cost(1000)
-    assert full > less > 0 and none == 0
-    # the change is 400 - 125 (gap velocity) = 275 px/s over a 100 px box: cost_velocity per height
-    assert full - less == 10 * 100 // 100

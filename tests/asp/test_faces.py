@@ -72,7 +72,7 @@ def test_person_evidence_links_two_face_fragments(fx):
     # little dearer than leaving them apart; carried by one person track 1 they are linked
     frags = (track_facts(2, 1, 45, (330, 220, 370, 270), (330, 220, 370, 270), cls="face", v_end=(0, 0))
              + track_facts(3, 56, 100, (330, 220, 370, 270), (330, 220, 370, 270), cls="face",
-                           v_start=(420, 0)) + "link_candidate(2,3).\n")
+                           v_start=(420, 0)) + "link_candidate(2,3). link_motion(2,3,20).\n")
     fx.assert_optimal(SCENE + frags, excludes=["same_object(2,3)"])
     facts = SCENE + frags + person(1, 300)
     facts += samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))], 5, 45)

@@ -62,7 +62,7 @@ def test_only_queried_pairs_are_related():
 
 def test_borders_and_orientation():
     mods = SPACE + [ENCODINGS / "space/borders.lp", ENCODINGS / "space/orientation.lp"]
-    facts = """frame_size(1000,500).
+    facts = """frame_size(1000,500). border_band(21,11).
     box(1,5,0,100,40,200). box(2,5,990,100,1040,200). box(3,5,400,100,440,200).
     border_query(1,5). border_query(2,5). border_query(3,5).
     box(4,5,420,100,460,200). orient_query(at(3,5),at(4,5)). orient_query(at(1,5),at(2,5)).

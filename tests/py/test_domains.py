@@ -36,7 +36,8 @@ def test_effective_constants_are_the_encodings_defaults_under_the_domains(tmp_pa
     d = get_domain("pedestrians")
     c = d.effective_constants()
     assert c["occlusion_cover"] == 50 == d.constants["occlusion_cover"]  # the YAML's
-    assert "noise_base" not in d.constants and c["noise_base"] == 0  # costs/noise.lp's default
+    assert "fit_share" not in d.constants and c.get("together_min_samples") is None
+    assert get_domain("faces").effective_constants()["fit_share"] == 80  # belongs_to.lp's default
     mine = copy_domain(tmp_path)
     (mine / "stops.lp").write_text("#const cost_stops = 7.\n#const stop_kind = slow.\n")
     y = (mine / "domain.yaml").read_text().replace("modules:\n", "modules:\n  - stops.lp\n", 1)
@@ -70,10 +71,11 @@ def test_entry_point_domains(tmp_path):
 @pytest.mark.parametrize("edit,message", [
     (lambda y: y + "colour: red\n", "unknown key 'colour'"),
     (lambda y: y.replace("  - events/exits\n", "  - events/exits_nowhere\n"), "module 'events/exits_nowhere' not found"),
-    (lambda y: re.sub(r"cost_enters: \d+", "cost_enters: ten", y), "'constants.cost_enters'"),
+    (lambda y: re.sub(r"occlusion_cover: \d+", "occlusion_cover: half", y), "'constants.occlusion_cover'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lost: lots", y), "'tracker.max_lost'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
-    (lambda y: re.sub(r"time_limit: \d+", "time_limit: [1]", y), "'solver.time_limit'"),
+    (lambda y: re.sub(r"max_models: \d+", "max_models: [1]", y), "'solver.max_models'"),
+    (lambda y: re.sub(r"detection_weight: [\d.]+", "detection_weight: .nan", y), "'evidence.detection_weight': nan is not a finite number"),
     (lambda y: re.sub(r"length: \d+", "length: long", y), "'window.length'"),
     (lambda y: y.replace("confidence: mixture", "confidence: ranked", 1), "'tracker.confidence: 'ranked', expected one of"),
     (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
@@ -153,7 +155,7 @@ def test_domains_show_lists_modules_and_the_constants_a_domain_solves_with(tmp_p
     r = vxp("domains", "--show", "pedestrians")
     assert r.returncode == 0, r.stderr
     assert "events/occludes_in_turn.lp" in r.stdout
-    assert "  occlusion_cover = 50 *" in r.stdout and "  noise_base = 0\n" in r.stdout
+    assert "  occlusion_cover = 50 *" in r.stdout and "  cost_in_turn = 1 *" in r.stdout
     # an encoding that does not parse: the file and line, exit 2, nothing on stdout
     mine = copy_domain(tmp_path)
     (mine / "bad.lp").write_text("ok.\nbroken( :- .\n")

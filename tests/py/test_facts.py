@@ -47,7 +47,7 @@ def test_inner_gap_facts_name_the_occluder_and_its_cover():
 # ------------------------------------------------------------------ the ground plane
 
 def test_ground_plane_fit_flags_boxes_of_the_wrong_size():
-    from vxp.facts import ground_plane, scale_error
+    from vxp.evidence import SequenceModel, ground_plane, track_evidence
 
     # people whose height grows with the foot row (h = 0.4 y_bottom - 20), one "person" 3x
     # too small for where it stands (a false detection on a shop window, say)
@@ -62,19 +62,16 @@ def test_ground_plane_fit_flags_boxes_of_the_wrong_size():
             rows.append([50 + 10 * k, yb - h, h / 2.5, h])
         people.append(_track(k + 1, 1, rows, [True] * 30))
     fake = _track(9, 1, [[400, 300 - 20, 8, 20]] * 10, [True] * 10)
-    model = ground_plane(people + [fake], FactConfig())
-    a, b, sigma = model[1]
-    assert abs(a - 0.4) < 0.05 and sigma < 0.05 + 1e-9
-    assert all(scale_error(t, model[1]) < 150 for t in people)
-    assert scale_error(fake, model[1]) > 1000
-    text = make_facts(people + [fake], SeqInfo("s", 640, 480, 30), FactConfig()).text
-    assert re.search(r"scale_error\(9,\d{4,}\)\.", text)
-    # too few boxes for a fit: no evidence at all
-    assert ground_plane(people[:1], FactConfig()) == {}
-    assert "scale_error" not in make_facts(people[:1], SeqInfo("s", 640, 480, 30), FactConfig()).text
+    plane = ground_plane(people + [fake])
+    a, b, sigma, weight = plane[1]
+    assert abs(a - 0.4) < 0.05 and sigma < 0.05 + 1e-9 and weight > 0.9
+    model = SequenceModel(640, 480, plane=plane)
+    half = np.full(400, 0.5)  # scores that say nothing: only the plane speaks
+    assert all(track_evidence(t, half, model) > 0 for t in people)
+    assert track_evidence(fake, half, model) < -5
+    # no plane (a moving camera, people at one depth): no evidence either way
+    assert track_evidence(fake, half, SequenceModel(640, 480)) == 0
 
-
-# ------------------------------------------------------------------ cuts where tracks meet
 
 def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
     from vxp.tracking import PIECES, encounter_cuts, split_tracklets
@@ -175,19 +172,20 @@ def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
     assert jump_cuts([_track(1, 1, path[:21], [True] * 21), left], 0.25) == {}
 
 
-def test_fact_confidence_is_ranks_or_mixture_scores():
-    from vxp.facts import fact_confidence
+def test_p_true_is_the_mixture_posterior_or_the_share_the_tracker_confirms():
+    from vxp.confidence import mixture_confidence, p_true
     from vxp.observations import Boxes
-    from vxp.confidence import mixture_confidence, rank_confidence
 
     rng = np.random.default_rng(1)
     conf = np.r_[rng.normal(10, 3, 60), rng.normal(60, 10, 400)]
     n = len(conf)
     dets = Boxes(np.arange(n), np.full(n, -1), np.ones((n, 4)), conf, np.ones(n, np.int64), np.arange(n))
-    assert np.allclose(fact_confidence(dets, FactConfig()), rank_confidence(conf))
-    mix = fact_confidence(dets, FactConfig(confidence="mixture"))
-    assert np.allclose(mix, mixture_confidence(conf))
-    assert mix[:60].mean() < 0.1 < 0.9 < mix[60:].mean()
+    p = p_true(dets)
+    assert np.allclose(p, mixture_confidence(conf))
+    assert p[:60].mean() < 0.1 < 0.9 < p[60:].mean()
+    # scores all equal say nothing: the prior the caller gives, else 0.5
+    same = Boxes(np.arange(n), np.full(n, -1), np.ones((n, 4)), np.ones(n), np.ones(n, np.int64), np.arange(n))
+    assert np.allclose(p_true(same), 0.5) and np.allclose(p_true(same, {1: 0.8}), 0.8)
 
 
 def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_through_them():
@@ -211,55 +209,9 @@ def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_th
     assert weave_sightings([a, on_path], [], [(3, 1, 1)]) == ([], {3})
 
 
-def test_sighting_links_run_through_the_leftovers_seen_in_a_gap():
-    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
-    b = _track(2, 21, [[200 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
-    first = _track(3, 13, [[160 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
-    second = _track(4, 17, [[180 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
-    for t in (first, second):
-        t.unsure = True
-    ts, info = [a, b, first, second], SeqInfo("s", 640, 480, 40)
-    links = set(re.findall(r"link_candidate\((\d+),(\d+)\)", make_facts(
-        ts, info, FactConfig(sighting_links=True, leftover_links=False)).text))
-    assert links == {("1", "2"), ("1", "3"), ("1", "4"), ("3", "4"), ("3", "2"), ("4", "2")}
-    assert set(re.findall(r"link_candidate\((\d+),(\d+)\)", make_facts(ts, info, FactConfig(leftover_links=False)).text)) \
-        == {("1", "2")}
-
-
-def test_leftovers_at_a_tracks_ends_are_sightings_and_the_object_begins_with_them():
-    from vxp.correction import correct, weave_ends
-
-    # a walks right from frame 11 (5 px a frame); 3 and 4 are leftovers on its path before it
-    # starts (the earlier one first), 5 is one off the path, 6 one too long before
-    a = _track(1, 11, [[150 + 5 * k, 200, 40, 100] for k in range(20)], [True] * 20)
-    early = _track(3, 4, [[115 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
-    late = _track(4, 8, [[135 + 5 * k, 200, 40, 100] for k in range(2)], [True] * 2)
-    off = _track(5, 8, [[500, 10, 40, 100]] * 2, [True] * 2)
-    far = _track(6, 1, [[100, 200, 40, 100]] * 2, [True] * 2)
-    ts = [a, early, late, off, far]
-    for t in ts[1:]:
-        t.unsure = True
-    text = make_facts(ts, SeqInfo("s", 640, 480, 40), FactConfig(end_sighting_frames=6)).text
-    assert "end_detection(1,start,3)." in text and "end_detection(1,start,4)." in text
-    assert "end_detection(1,start,5)" not in text and "end_detection(1,start,6)" not in text
-    assert "end_detection" not in make_facts(ts, SeqInfo("s", 640, 480, 40),
-                                             FactConfig(end_sighting_frames=0)).text
-    links, hidden = weave_ends(ts, [(3, 1, "start"), (4, 1, "start")])
-    assert sorted(links) == [(3, 4), (4, 1)] and hidden == set()
-    rows, objects = correct(ts, links, {5, 6}, {3, 4})
-    # one object, named by its track (as beliefs/objects.lp names it), from the first sighting
-    assert [(o.id, o.tracks, o.start) for o in objects] == [(1, [3, 4, 1], 4)]
-    assert set(rows.frame.tolist()) == set(range(4, 31))
-    # after the end, forwards; one overlapping the first in time is left out
-    after = _track(7, 33, [[260, 200, 40, 100]] * 2, [True] * 2)
-    clash = _track(8, 34, [[262, 200, 40, 100]] * 2, [True] * 2)
-    assert weave_ends(ts + [after, clash], [(8, 1, "end"), (7, 1, "end")]) == ([(1, 7)], {8})
-
-
-# ------------------------------------------------- leftover tracklets leave the others alone
 
 def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_tracks():
-    from vxp.facts import TrackSummary, link_candidates, ground_plane
+    from vxp.facts import TrackSummary, link_candidates
     from vxp.tracking import encounter_cuts
 
     a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
@@ -296,7 +248,9 @@ def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_trac
     odd = [_track(10 + k, 1, [[400 + 5 * k, 100, 30, 300]] * 30, [True] * 30) for k in range(8)]
     for t in odd:
         t.unsure = True
-    assert ground_plane(people + odd, FactConfig()) == ground_plane(people, FactConfig())
+    from vxp.evidence import ground_plane
+
+    assert ground_plane(people + odd) == ground_plane(people)
 
 
 def test_an_occluder_cut_apart_is_still_one_occluder_for_the_facts():
@@ -390,24 +344,6 @@ def test_two_people_who_hide_a_gap_together_are_named_in_one_order():
 
 
 # ------------------------------------------------------------------ cover by others
-
-def test_track_cover_is_the_mean_share_others_hide_of_its_observed_boxes():
-    info = SeqInfo("s", 640, 480, 20)
-    # 1 stands still; 2 covers its left half in every frame, 3 (a leftover) all of it
-    behind = _track(1, 1, [[100, 200, 40, 100]] * 20, [True] * 20)
-    front = _track(2, 1, [[80, 200, 40, 100]] * 20, [True] * 20)
-    text = make_facts([behind, front], info, FactConfig(track_cover=True)).text
-    assert "track_cover(1,50)." in text and "track_cover(2,50)." in text
-    # only its observed boxes count: uncovered where detected, covered where predicted
-    half = _track(1, 1, [[100, 200, 40, 100]] * 10 + [[300, 200, 40, 100]] * 10,
-                  [False] * 10 + [True] * 10)
-    text = make_facts([half, front], info, FactConfig(track_cover=True)).text
-    assert "track_cover(1," not in text
-    leftover = _track(3, 1, [[100, 200, 40, 100]] * 20, [True] * 20)
-    leftover.unsure = True
-    text = make_facts([behind, leftover], info, FactConfig(track_cover=True)).text
-    assert "track_cover(1," not in text and "track_cover(3,100)." in text
-    assert "track_cover" not in make_facts([behind, front], info, FactConfig()).text
 
 
 def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_the_swap():
@@ -508,29 +444,3 @@ def test_a_gap_longer_than_max_gap_is_linked_only_behind_an_occluder_throughout(
     assert "link_candidate(1,3)." not in make_facts([before, moves, after], info, long).text
     assert FactConfig(max_gap=45, occluded_max_gap=90).longest_gap == 90
     assert FactConfig(max_gap=45, occluded_max_gap=30).longest_gap == 45
-
-
-def test_an_occluder_whose_track_the_tracker_handed_to_the_hidden_walker_covers_its_gap():
-    # the walker (track 1) is lost at 10 behind a stander; the tracker continued the
-    # stander's track 2 (1..13) by the walker's reappearance, track 3 from 15 (tracker_link
-    # 2 -> 3, across a frame: occluder_gaps): the stander's chain runs into the walker's own
-    # later track, so it was no occluder of the link 1 -> 3; with occluder_handover it is,
-    # held at its last box
-    walker = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
-    later = _track(3, 15, [[170 + 5 * k, 200, 40, 100] for k in range(6)], [True] * 6)
-    stander = _track(2, 1, [[150, 195, 50, 110]] * 13, [True] * 13)
-    info = SeqInfo("s", 640, 480, 20)
-
-    def facts(handover, prior=((2, 3),)):
-        return make_facts([walker, stander, later], info,
-                          FactConfig(occluder_handover=handover, occluder_gaps=5),
-                          prior=list(prior)).text
-
-    assert "link_candidate(1,3)." in facts(0) and "occluder_candidate(1,3," not in facts(0)
-    text = facts(2)
-    assert "occluder_candidate(1,3,2)." in text
-    assert "occluder_at(2,15,2)." in text and "box(2,15,150,195,200,305)." in text
-    # it ends 2 frames before the walker is back: a handover of 1 frame is not enough
-    assert "occluder_candidate(1,3," not in facts(1)
-    # without the tracker's continuation the stander simply ends before the gap does
-    assert "occluder_candidate(1,3," not in facts(2, prior=())

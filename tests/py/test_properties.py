@@ -80,7 +80,9 @@ def check_invariants(run, seq):
             if len(lo) and len(hi):
                 a, z = b[lo[-1]], b[i + hi[0]]
                 assert np.all(b[i] >= np.minimum(a, z) - 1e-6) and np.all(b[i] <= np.maximum(a, z) + 1e-6)
-    margin = DOMAIN.constants["border_margin"] / 1000  # per mille
+    from vxp.evidence import BORDER_PER_MILLE
+
+    margin = BORDER_PER_MILLE / 1000
     for r in run.explanation.events:  # shown events' preconditions hold on the input boxes
         if r["type"] in ("enters", "exits"):
             t = by_id[r["trk"]]
@@ -125,7 +127,10 @@ CORRUPTIONS = st.sampled_from(["abc", "", "nan", "inf", "-0", "1e400", "0", "-5"
 @given(rows=det_rows(), where=st.integers(0, 10_000), col=st.integers(0, 9), bad=CORRUPTIONS)
 def test_corrupted_files_give_a_clear_error_or_a_result(tmp_path_factory, rows, where, col, bad):
     rows = list(rows) or ["1,-1,10,10,20,40,5,-1,-1,-1"]
-    i = where % len(rows)
+    data = [k for k, r in enumerate(rows) if not r.startswith("#")] or [0]
+    if rows[data[0]].startswith("#"):
+        rows[data[0]] = "1,-1,10,10,20,40,5,-1,-1,-1"
+    i = data[where % len(data)]
     parts = rows[i].split(",")
     parts[col] = bad
     rows[i] = ",".join(parts)

@@ -140,9 +140,10 @@ def test_confidence_mixture_finds_the_false_mode_whatever_the_scale():
     assert (s[100:] >= 0.5).mean() > 0.98 and (s[:100] >= 0.5).mean() < 0.1
     # the same scores on another scale (ACF-like, unbounded) give the same mixture scores
     assert np.allclose(mixture_confidence(40 * conf - 7), s, atol=1e-6)
-    # too few scores, or all equal: no fit, and mixture_confidence falls back to ranks
-    assert ConfidenceMixture.fit(conf[:10]) is None and ConfidenceMixture.fit(np.ones(50)) is None
-    assert np.allclose(mixture_confidence(conf[:10]), rank_confidence(conf[:10]))
+    # too few scores, all equal, or spread evenly: no false mode, all detections confident
+    even = np.linspace(60, 66, 40)
+    for no in (conf[:10], np.ones(50), even):
+        assert ConfidenceMixture.fit(no) is None and np.all(mixture_confidence(no) == 1.0)
 
 
 def test_mixture_thresholds_track_and_stream():
@@ -177,18 +178,3 @@ def test_refill_gaps_gives_a_bridged_gap_the_detection_the_online_tracker_missed
     assert not t.observed[t.frames == 18].any()
 
 
-def test_tentative_penalty_keeps_a_new_track_its_detection_when_a_neighbours_is_missing():
-    # A stands at x=100 and is missed at frame 12; B appears beside it at frame 11 (IoU 0.23
-    # with A, inside the gate). ByteTrack's order lets A take B's detection at 12 and B dies;
-    # competing in the first round, B keeps it.
-    a = walker(100, 0, range(1, 21), skip=(12,))
-    b = walker(125, 0, range(11, 21))
-    cfg = TrackerConfig(min_conf=0.5, hits_to_confirm=2, max_lost=10, gate=0.9)
-    def tracks(**kw):
-        tl = Tracker(TrackerConfig(**{**cfg.__dict__, **kw})).run(boxes(sorted(a + b)))
-        return {(t.start, t.end, int(t.observed.sum())) for t in tl}
-    assert (1, 20, 20) in tracks()  # A took B's detection at 12 ...
-    assert (1, 20, 19) in tracks(tentative_penalty=0.0)  # ... or bridged its own miss
-    assert (11, 20, 10) in tracks(tentative_penalty=0.0)
-    assert (13, 20, 8) in tracks()  # B started again after its detection was taken
-    assert tracks(tentative_penalty=0.8) == tracks()  # B's cost 0 + 0.8 > A's 1 - 0.23
