@@ -27,8 +27,8 @@ from common import DATA, RESULTS, RUNS, need, run_key as key
 
 #: abduction's free parameters (domain YAML section.key) and the values tried
 GRID = {
-    "evidence.detection_weight": [0.3, 0.6, 1.0],
-    "evidence.untracked": [0.0, 3.0],
+    "evidence.detection_weight": [0.3, 0.7],
+    "evidence.tracker_weight": [0.0, 4.0],
     "facts.split_gaps": [0, 3],
     "facts.split_encounters": [0.0, 0.3],
     "facts.split_jumps": [0.0, 0.25],

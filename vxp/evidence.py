@@ -51,14 +51,15 @@ class EvidenceConfig(Settings):
 
     ``detection_weight``: how much one detection's log-odds count (0..1): a track's
     detections are not independent (a false response that persists), so its evidence is
-    less than their sum. ``untracked``: nats a link costs that the tracker did not make
-    itself (the prior odds against the tracker having missed a continuation it could see).
+    less than their sum. ``tracker_weight``: nats the tracker's own association counts in
+    favour of a link it made itself (cut apart by vxp), against any other explanation of
+    those two tracks' end and start: how much its Kalman-gated, IoU-based choice says.
     ``confidence_clip`` is a definition, not tuned: no detection is taken as surer than 98 %
     either way (a detector's score says no more)."""
 
     detection_weight: float = 0.5
     confidence_clip: float = 0.02
-    untracked: float = 2.0
+    tracker_weight: float = 2.0
 
 
 @dataclass
@@ -525,8 +526,7 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
     against ``a``'s ending one), under a Student t of the spread the sequence's own
     tracks show over that many frames (``Motion``), against uniform over the gate (``gate``
     spreads either way, ``FactConfig.link_gate``, but within the image). About -6 nats for a perfect fit. A link
-    the tracker did not make costs ``EvidenceConfig.untracked`` more: the prior odds
-    against the tracker having missed it."""
+    the tracker made itself costs ``EvidenceConfig.tracker_weight`` less."""
     m = model.motion.get(a.cls, Motion())
     g = b.start - a.end
     h = 0.5 * (a.boxes[-1, 3] + b.boxes[0, 3])
@@ -540,8 +540,7 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
     d = (ca + va * g - cb) / h
     r = math.log(b.boxes[0, 3] / a.boxes[-1, 3])
     # the gate, in spreads, on each axis, no wider than the image (or the heights it shows)
-    widths = (min(2 * gate, model.width / (sx * h)), min(2 * gate, model.height / (sy * h)),
-              min(2 * gate, 6 * m.log_height[1] / sh))
+    widths = (model.width / (sx * h), model.height / (sy * h), 6 * m.log_height[1] / sh)
     llr = sum(t_log_density(z) + math.log(max(w, 1.0))
               for z, w in zip((d[0] / sx, d[1] / sy, r / sh), widths))
     if vb is not None and np.isfinite(vb).all() and np.isfinite(va).all() and va.any():
@@ -551,7 +550,7 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
         for z, sv, u in ((dv[0] / float(m.sigma(g, "vx")), float(m.sigma(g, "vx")), vb[0] / h),
                          (dv[1] / float(m.sigma(g, "vy")), float(m.sigma(g, "vy")), vb[1] / h)):
             llr += (t_log_density(z) - math.log(sv)) - (t_log_density(u / sp) - math.log(sp))
-    extra = 0.0 if tracker_link else model.config.untracked
+    extra = -model.config.tracker_weight if tracker_link else 0.0
     return nats(min(max(-llr, -20.0), 50.0) + extra)
 
 

@@ -28,7 +28,7 @@ modules:
   - costs/tracker_prior
 # Ten free parameters, chosen by grid searches with leave-one-sequence-out cross-validation:
 # tracker.{min_conf, low_conf, gate, hits_to_confirm, max_lost} (benchmarks/tune_tracker.py),
-# evidence.{detection_weight, untracked} and facts.{split_gaps, split_encounters, split_jumps}
+# evidence.{detection_weight, tracker_weight} and facts.{split_gaps, split_encounters, split_jumps}
 # (benchmarks/tune_cv.py). Every cost is estimated per sequence (vxp.evidence); the other
 # values below are definitions, documented where they are declared (docs/tuning.md).
 constants:
@@ -37,10 +37,10 @@ constants:
   cost_in_turn: 1  # 1/10 nat: where one occluder explains a gap, it does, not two
 tracker:
   confidence: mixture
-  min_conf: 0.8
-  low_conf: 0.1
+  min_conf: 0.5
+  low_conf: 0.0
   cost: iou
-  gate: 0.9
+  gate: 0.8
   low_gate: 0.5
   hits_to_confirm: 4
   max_lost: 60
@@ -51,7 +51,7 @@ abduction_tracker:
   leftovers: true
 evidence:
   detection_weight: 0.5
-  untracked: 2.0
+  tracker_weight: 2.0
 facts:
   max_gap: 60
   split_gaps: 3
