@@ -20,6 +20,7 @@ from vxp.correction import correct, weave_sightings
 from vxp.domains import Domain
 from vxp.errors import VxpError, warn
 from vxp.explanation import Explanation
+from vxp.vocabulary import of_modules
 from vxp.confidence import p_true
 from vxp.evidence import EvidenceConfig, SequenceModel, estimate, true_share
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
@@ -171,7 +172,7 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
                          for f, b in zip(t.frames[t.observed], t.boxes[t.observed])]}
               for t in tracklets]
     expl = Explanation.from_model(
-        symbols, others,
+        symbols, others, vocabulary=of_modules(tuple(domain.modules)),
         objects=[{"id": o.id, "tracks": o.tracks, "start": o.start, "end": o.end} for o in objects],
         optimal_models=info["optimal_models"], proven_optimal=info["proven_optimal"],
         models_capped=info["models_capped"], cost=cost,

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from vxp import vocabulary
 from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import Domain
 from vxp.errors import VxpError
@@ -48,8 +49,20 @@ def track_to_gt(tracklets: list[Tracklet], gt, min_iou: float = 0.5) -> dict[int
                     for t in tracklets], gt, min_iou)
 
 
+def targets(gt):
+    """The ground truth's targets: rows that count (consider != 0; in MOT16/17 also class 1)."""
+    keep = gt.extra.get("consider", np.ones(len(gt))) != 0
+    if len(gt) and not bool(gt.extra.get("mot15", np.ones(1, bool)).all()):
+        keep &= gt.cls == 1
+    return gt.subset(keep)
+
+
 def error_analysis(run, gt) -> dict:
-    """Links and noise beliefs of the explanation judged against the ground truth."""
+    """Links and noise beliefs of the explanation judged against the ground truth, and what
+    abduction took from the evidence (do no harm): the detections matching a target
+    (IoU >= 0.5) in tracks called noise, and the links joining two targets' tracks with the
+    frames they fill."""
+    gt = targets(gt)
     owner = track_to_gt(run.tracklets, gt)
     links = [(r["trk1"], r["trk2"]) for r in run.explanation.beliefs if r["type"] == "same_object"]
     noise = {r["trk"] for r in run.explanation.beliefs if r["type"] == "noise"}
@@ -67,9 +80,19 @@ def error_analysis(run, gt) -> dict:
         for a, b in zip(ts, ts[1:]):
             if b.start > a.end and (a.id, b.id) not in linked:
                 missed += 1
+    index = _GroundTruth(gt)
+    by_id = {t.id: t for t in run.tracklets}
+    noise_boxes = sum(1 for t in noise if t in by_id
+                      for f, b in zip(by_id[t].frames[by_id[t].observed], by_id[t].boxes[by_id[t].observed])
+                      if index.at(int(f), b) is not None)
+    joined = [(a, b) for a, b in links if a in owner and b in owner and owner[a] != owner[b]]
     return {"links": len(links), "links_right": right, "links_wrong": wrong, "links_missed": missed,
             "noise": len(noise), "noise_right": sum(1 for t in noise if t not in owner),
-            "noise_wrong": sum(1 for t in noise if t in owner)}
+            "noise_wrong": sum(1 for t in noise if t in owner),
+            "harm_noise_target_boxes": int(noise_boxes),
+            "harm_links_joining_targets": len(joined),
+            "harm_frames_filled_by_them": int(sum(max(by_id[b].start - by_id[a].end - 1, 0)
+                                                  for a, b in joined))}
 
 
 def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
@@ -269,6 +292,7 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
     by_id = {t["id"]: t for t in expl["tracks"]}
     in_turn = {(r["trk1"], r["trk2"], r["trk3"], r["t1"], r["t2"]): r["trk4"]
                for r in expl["events"] if r["type"] == "occluded_in_turn"}
+    vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
     out = []
     for r in expl["events"] + expl["beliefs"]:
         k = r["type"]
@@ -296,6 +320,12 @@ def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, in
         elif k == "belongs_to":
             out.append({"type": k, "objects": [face_owner.get(r["face"]), g(r["person"])],
                         "frames": None})
+        elif (w := vocab.get(f"{k}/{len(r) - 1}")) is not None and w.kind == "event" and \
+                k not in ("occluded_in_turn", "occluded_crossed", "appears", "vanishes"):
+            # a module's own event (vxp.vocabulary): its tracks' owners, its frames
+            named = vocabulary.values(w, r)
+            objs = [g(v) for a, v in named.items() if a.startswith("Trk") and isinstance(v, int)]
+            out.append({"type": k, "objects": objs, "frames": vocabulary.frames(w, r)})
     return out
 
 

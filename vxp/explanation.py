@@ -12,7 +12,8 @@ from dataclasses import asdict, dataclass, field
 
 import clingo
 
-from vxp import schema
+from vxp import schema, vocabulary
+from vxp.vocabulary import Word
 
 BELIEF_TYPES = ("same_object", "continues", "identity_switch", "seen_in_gap",
                 "noise", "belongs_to", "missing_person")
@@ -26,11 +27,15 @@ def _value(sym: clingo.Symbol):
     return str(sym)
 
 
-def record(sym: clingo.Symbol) -> dict:
-    """A shown atom as a record: ``{"type": name, field: value, ...}``."""
+def record(sym: clingo.Symbol, vocab: dict[str, Word] | None = None) -> dict:
+    """A shown atom as a record: ``{"type": name, field: value, ...}``: fields named by its
+    schema class, else by the signature its module documents, else arg1, arg2..."""
     cls = schema.OUTPUTS.get((sym.name, len(sym.arguments)))
+    word = (vocab or {}).get(f"{sym.name}/{len(sym.arguments)}")
     if cls is not None:
         names = [f.name for f in cls.meta]
+    elif word is not None:
+        names = word.fields
     else:
         names = [f"arg{i + 1}" for i in range(len(sym.arguments))]
     rec = {"type": sym.name}
@@ -63,6 +68,9 @@ class Explanation:
     tracks: list[dict] = field(default_factory=list)
     accounting: dict = field(default_factory=dict)
     windows: list[dict] = field(default_factory=list)
+    #: how each shown predicate is told and drawn, as its module declares it
+    #: (``vxp.vocabulary``): "name/arity" -> kind, args, say, label
+    vocabulary: dict = field(default_factory=dict)
     #: how the search ended: ``stopped_by`` (the worst over the windows: "exhausted",
     #: "models", "conflicts" or "time") and ``time_guard`` (the wall-clock guard fired: the
     #: result may differ on a faster or slower machine)
@@ -73,15 +81,23 @@ class Explanation:
     domain: str = ""
 
     @classmethod
-    def from_model(cls, symbols: list[clingo.Symbol], others: list[list[str]], **kw) -> "Explanation":
+    def from_model(cls, symbols: list[clingo.Symbol], others: list[list[str]],
+                   vocabulary: dict[str, Word] | None = None, **kw) -> "Explanation":
+        vocab = vocabulary or {}
         atoms = sorted(str(s) for s in symbols)
-        recs = [record(s) for s in sorted(symbols)]
-        events = [r for r in recs if r["type"] not in BELIEF_TYPES]
-        beliefs = [r for r in recs if r["type"] in BELIEF_TYPES]
+        recs = [(s, record(s, vocab)) for s in sorted(symbols)]
+
+        def belief(s, r) -> bool:
+            w = vocab.get(f"{s.name}/{len(s.arguments)}")
+            return w.kind == "belief" if w is not None else r["type"] in BELIEF_TYPES
+
+        events = [r for s, r in recs if not belief(s, r)]
+        beliefs = [r for s, r in recs if belief(s, r)]
         events.sort(key=lambda r: ((_frames(r) or (0, 0))[0], r["type"]))
         base = set(atoms)
         alts = [{"added": sorted(set(o) - base), "removed": sorted(base - set(o))} for o in others]
-        return cls(atoms=atoms, events=events, beliefs=beliefs, alternatives=alts, **kw)
+        return cls(atoms=atoms, events=events, beliefs=beliefs, alternatives=alts,
+                   vocabulary={k: w.to_dict() for k, w in vocab.items()}, **kw)
 
     def counts(self) -> dict[str, int]:
         out: dict[str, int] = {}
@@ -115,57 +131,27 @@ class Explanation:
             tracks = next((x["tracks"] for x in self.objects if x["id"] == o), [o])
             return f"object {o} (track{'s' if len(tracks) > 1 else ''} {', '.join(map(str, tracks))})"
 
+        vocab = vocabulary.from_dict(self.vocabulary)
+
+        def word(r: dict):
+            arity = len(r) - 1
+            return vocab.get(f"{r['type']}/{arity}")
+
         lines = []
-        for r in self.events:
-            k = r["type"]
-            if k == "enters":
-                s = f"{who(r['trk'])} enters from the {r['border']} at frame {r['t']}"
-            elif k == "exits":
-                s = f"{who(r['trk'])} exits to the {r['border']} at frame {r['t']}"
-            elif k == "occludes":
-                s = (f"{who(r['trk1'])} is occluded by {who(r['trk3'])} from frame {r['t1']} to "
-                     f"{r['t2']}")
-            elif k == "occluded_in_turn":
-                s = (f"{who(r['trk2'])} comes out from behind {who(r['trk4'])} at frame {r['t2']} "
-                     f"(it went behind {who(r['trk3'])} at frame {r['t1']})")
-            elif k == "occluded_crossed":
-                s = (f"{who(r['trk2'])} comes out from behind {who(r['trk3'])} (seen as track "
-                     f"{r['trk4']}) at frame {r['t2']}, where the tracker had swapped the two")
-            elif k == "missing_det":
-                s = f"{who(r['trk1'])} is missed by the detector from frame {r['t1']} to {r['t2']}"
-            elif k == "appears":
-                s = f"{who(r['trk'])} is first detected at frame {r['t']}, away from the borders"
-            elif k == "vanishes":
-                s = f"{who(r['trk'])} is last detected at frame {r['t']}, away from the borders"
-            elif k == "passing_behind":
-                s = (f"{obj(r['o1'])} passes behind {obj(r['o2'])} from frame {r['t1']} to "
-                     f"{r['t2']}")
-            elif k == "moving_together":
-                s = (f"{obj(r['o1'])} and {obj(r['o2'])} move together from frame {r['t1']} "
-                     f"to {r['t2']}")
-            else:
+        for r in self.events + [b for b in self.beliefs if b["type"] != "noise"]:
+            w = word(r)
+            if w is not None and w.say:
+                lines.append(vocabulary.fill(w.say, w, r, who, obj))
+            elif w is None:  # a shown atom no module documents: told as it is
                 args = ", ".join(f"{a}={v}" for a, v in r.items() if a != "type")
-                s = f"{k}: {args}"
-            lines.append(s)
-        for r in self.beliefs:
-            if r["type"] == "belongs_to":
-                lines.append(f"face track {r['face']} belongs to {who(r['person'])}")
-            elif r["type"] == "missing_person":
-                lines.append(f"face track {r['face']} belongs to a person the detector never saw")
-            elif r["type"] == "seen_in_gap":
-                i = info.get(r["trk"], {})
-                lines.append(f"track {r['trk']} (weak detections, frames {i.get('start', '?')}-"
-                             f"{i.get('end', '?')}) shows {who(r['trk1'])} while it is hidden")
-            elif r["type"] == "identity_switch":
-                t = info.get(r["trk1"], {}).get("end", "?")
-                lines.append(f"after frame {t} the tracker continued track {r['trk1']} by track "
-                             f"{r['trk2']}, but {who(r['trk1'])} continues as track {r['trk3']}: "
-                             f"an identity switch undone")
+                lines.append(f"{r['type']}: {args}")
         noise = [r["trk"] for r in self.beliefs if r["type"] == "noise"]
         if noise:
             def desc(t):
                 i = info.get(t, {})
-                return f"{t} ({i.get('observed', '?')} frames, rank {i.get('conf', '?')})"
+                n, c = i.get("observed", "?"), i.get("conf")
+                sure = f", P(true) {c / 1000:.2f}" if isinstance(c, (int, float)) else ""
+                return f"{t} ({n} frame{'' if n == 1 else 's'}{sure})"
             shown = ", ".join(desc(t) for t in noise[:12])
             more = f" and {len(noise) - 12} more" if len(noise) > 12 else ""
             what = "track" if len(noise) == 1 else f"{len(noise)} tracks"

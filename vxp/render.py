@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vxp import vocabulary
 from vxp.errors import VxpError
 from vxp.files import atomic_write, write_bytes
 from vxp.observations import Boxes
@@ -56,24 +57,20 @@ def labels(expl: dict | None, fps: float) -> dict[int, list[tuple[int, str]]]:
         for f in range(t0, t1 + 1):
             out.setdefault(f, []).append((who, text))
 
+    vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
     for r in expl.get("events", []):
-        k = r["type"]
-        if k == "enters":
-            put(r["t"], r["t"] + span, obj_of.get(r["trk"], r["trk"]), f"enters {r['border']}")
-        elif k == "exits":
-            put(r["t"] - span, r["t"], obj_of.get(r["trk"], r["trk"]), f"exits {r['border']}")
-        elif k == "occludes":
-            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]),
-                f"occluded by {obj_of.get(r['trk3'], r['trk3'])}")
-        elif k == "occluded_in_turn":  # beside its occludes label: who hides it at the end
-            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]),
-                f"then by {obj_of.get(r['trk4'], r['trk4'])}")
-        elif k == "missing_det":
-            put(r["t1"], r["t2"], obj_of.get(r["trk1"], r["trk1"]), "missed by detector")
-        elif k == "passing_behind":
-            put(r["t1"], r["t2"], r["o1"], f"passes behind {r['o2']}")
-        elif k == "moving_together":
-            put(r["t1"], r["t2"], r["o1"], f"with {r['o2']}")
+        w = vocab.get(f"{r['type']}/{len(r) - 1}")
+        if w is None or not w.label:
+            continue
+        who = vocabulary.subject(w, r, obj_of)
+        span_of = vocabulary.frames(w, r)
+        if who is None or span_of is None:
+            continue
+        t0, t1 = span_of
+        if t0 == t1:  # an instant: up for a second around it
+            t0, t1 = t0 - span // 2, t1 + span // 2
+        text = vocabulary.fill(w.label, w, r, lambda t: str(obj_of.get(t, t)), str)
+        put(t0, t1, who, text)
     return out
 
 
@@ -265,6 +262,7 @@ def timeline(expl: dict, out: str | Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    plt.rcParams["svg.fonttype"] = "none"  # an SVG's text stays text (searchable, selectable)
     tracks = {t["id"]: t for t in expl.get("tracks", [])}
     objects = expl.get("objects", [])
     cause = {}
@@ -292,12 +290,33 @@ def timeline(expl: dict, out: str | Path) -> Path:
         if r["type"] in ("passing_behind", "moving_together") and r["o1"] in row:
             ax.plot([r["t1"], r["t2"]], [row[r["o1"]] + 0.35] * 2, lw=3,
                     color="#55a868" if r["type"] == "moving_together" else "#8172b2")
+    # any other event a module declares (vxp.vocabulary): a star at its frame, or a line over
+    # its frames, on the row of the object it is about, one colour a type
+    vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
+    drawn = {"enters", "exits", "appears", "vanishes", "passing_behind", "moving_together",
+             "occludes", "missing_det", "occluded_in_turn", "occluded_crossed"}
+    palette = ["#937860", "#da8bc3", "#8c8c8c", "#ccb974", "#64b5cd"]
+    extra: dict[str, str] = {}
+    for r in expl.get("events", []):
+        w = vocab.get(f"{r['type']}/{len(r) - 1}")
+        if r["type"] in drawn or w is None:
+            continue
+        who, span_of = vocabulary.subject(w, r, obj_of), vocabulary.frames(w, r)
+        if who not in row or span_of is None:
+            continue
+        c = extra.setdefault(r["type"], palette[len(extra) % len(palette)])
+        if span_of[0] == span_of[1]:
+            ax.plot(span_of[0], row[who], "*", color=c, ms=9)
+        else:
+            ax.plot(list(span_of), [row[who] - 0.35] * 2, lw=3, color=c)
     ax.set_yticks(range(len(objects)), [f"object {o['id']}" for o in objects], fontsize=7)
     ax.set_xlabel("frame")
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     ax.legend(handles=[Patch(color="#4c72b0", label="track"), Patch(color="#dd8452", label="occluded"),
+                       Patch(color="#999999", label="gap, no cause shown"),
+                       *[Line2D([], [], color=c, lw=3, marker="*", label=k) for k, c in extra.items()],
                        Patch(color="#c44e52", label="missed detection"),
                        Patch(color="#8172b2", label="passes behind"), Patch(color="#55a868", label="moves together"),
                        *[Line2D([], [], ls="", marker=m, color="black", label=k) for k, m in marks.items()]],

@@ -63,7 +63,6 @@ class TrackerConfig(Settings):
     #: judges them (noise, or fragments of real objects) without their competing with the
     #: confident detections for the tracks
     leftovers: bool = False
-    low_lost: int = 0  #: uncertain detections also continue tracks lost up to this many frames
     write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
     #: after tracking, detections no track took that overlap a bridged gap's interpolated
     #: boxes by this IoU join the track there (0: off; offline only, a stream cannot look
@@ -197,12 +196,19 @@ class _Track:
 
     def predict(self, frame: int) -> np.ndarray:
         """Advance the filter to ``frame`` (one step per frame, also across empty frames)."""
+        kf = self.kf
+        q = np.zeros((8, 8))
         while self.kf_frame < frame:
-            h = max(self.kf.x[3, 0], 1.0)
-            q = np.r_[np.full(4, (self.cfg.std_pos * h) ** 2), np.full(4, (self.cfg.std_vel * h) ** 2)]
-            if self.kf.x[2, 0] + self.kf.x[6, 0] <= 1 or self.kf.x[3, 0] + self.kf.x[7, 0] <= 1:
-                self.kf.x[6:, 0] = 0  # never let the size shrink through zero
-            self.kf.predict(Q=np.diag(q))
+            h = max(kf.x[3, 0], 1.0)
+            if kf.x[2, 0] + kf.x[6, 0] <= 1 or kf.x[3, 0] + kf.x[7, 0] <= 1:
+                kf.x[6:, 0] = 0  # never let the size shrink through zero
+            # filterpy's KalmanFilter.predict, written out: its per-call bookkeeping (copies
+            # of the prior) cost half the tracker's time across long gaps
+            a, b = (self.cfg.std_pos * h) ** 2, (self.cfg.std_vel * h) ** 2
+            q[_DIAG4, _DIAG4] = a
+            q[_DIAG8, _DIAG8] = b
+            kf.x = np.dot(kf.F, kf.x)
+            kf.P = kf._alpha_sq * np.dot(np.dot(kf.F, kf.P), kf.F.T) + q
             self.kf_frame += 1
         return _to_box(self.kf.x[:4, 0])
 
@@ -233,6 +239,9 @@ class _Track:
         return Tracklet(self.id, np.asarray(self.frames, np.int64), np.asarray(self.boxes),
                         np.asarray(self.conf, np.float64), det >= 0, det, self.cls,
                         self.hits >= self.cfg.hits_to_confirm)
+
+
+_DIAG4, _DIAG8 = np.arange(4), np.arange(4, 8)
 
 
 def _to_z(box: np.ndarray) -> np.ndarray:
@@ -405,10 +414,10 @@ class ClassState:
             t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))
             unmatched_t.remove(est[r])
             matched_d.add(d)
-        # round 2: uncertain detections only continue confirmed tracks seen last frame (or
-        # lost for at most low_lost frames)
+        # round 2: uncertain detections only continue confirmed tracks seen last frame (a
+        # lost track takes none: ByteTrack's rule)
         est = [i for i in unmatched_t if live[i].state is not State.TENTATIVE
-               and live[i].lost <= cfg.low_lost]
+               and live[i].lost == 0]
         for r, k in _match(cost(preds[est], boxes[lo]), cfg.low_gate):
             t, d = live[est[r]], lo[k]
             t.update(frame, boxes[d], float(dets.conf[chunk[d]]), int(chunk[d]))

@@ -24,7 +24,7 @@ modules:
   - costs/events
   - costs/tracker_prior
 constants:
-  occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
+  occlusion_cover: 50  # per cent: an occluder hides at least half the box
   upper_part: 50
   cost_missing_person: 40
   cost_face_unlinked: 15
@@ -34,7 +34,7 @@ tracker:
   low_conf: 0.0
   hits_to_confirm: 3
   max_lost: 30
-abduction_tracker:  # chosen by benchmarks/tune_faces.py (grid on simulated faces scenes)
+abduction_tracker:  # benchmarks/tune_faces.py
   hits_to_confirm: 1
   min_conf: 0.1
 facts:

@@ -28,10 +28,9 @@ modules:
   - costs/events
   - costs/tracker_prior
 constants:
-  occlusion_cover: 50  # an occluder covers at least half the hidden box (a definition, not tuned)
+  occlusion_cover: 50  # per cent: an occluder hides at least half the box
   near_factor: 150
-  # at least a second together (6 samples 5 frames apart at 25 fps), not two people passing:
-  # simulated movies seeds 101-104 (not the benchmark's 13), pooled F1 0.74 -> 0.88
+  # at least a second together (6 samples 5 frames apart at 25 fps), not two people passing
   together_min_samples: 6
   together_speed: 35
   together_min_speed: 15
@@ -40,9 +39,7 @@ tracker:
   min_conf: 0.3
   low_conf: 0.0
   # the detections in a bridged gap that the online tracker missed join it, and the rest of
-  # the gap is interpolated (simulated movies seeds 101-104: occludes F1 0.24 -> 0.42,
-  # passing_behind 0.09 -> 0.38; the IoU is gap_detection_iou's). Off for pedestrians:
-  # MOT15 loses 0.5 MOTA, 1.6 IDF1
+  # the gap is interpolated
   refill_gaps: 0.3
   hits_to_confirm: 3
   max_lost: 30

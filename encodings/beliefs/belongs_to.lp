@@ -39,6 +39,8 @@ fits(F,P) :- face_person_sample(F,P,_), N = #count{ T : face_person_sample(F,P,T
 Belief: face track Face belongs to person track Person. Each face belongs to exactly one
 person object: the person tracks it belongs to are fragments of one object (face evidence
 links fragmented person tracks).
+@kind belief
+@say face track {Face} belongs to {who:Person}
 *%
 { belongs_to(F,P) } :- fits(F,P).
 %*! has_person(F)
@@ -48,6 +50,8 @@ has_person(F) :- belongs_to(F,_).
 
 %*! missing_person(Face)
 Abduced: the person of Face was never detected.
+@kind belief
+@say face track {Face} belongs to a person the detector never saw
 *%
 { missing_person(F) } :- track_class(F,face), not noise(F).
 :- missing_person(F), has_person(F).

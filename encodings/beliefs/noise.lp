@@ -1,6 +1,7 @@
 %*! noise(Trk)
 Belief: track Trk is a faulty detection (a false positive of the detector); it explains its
 own start, end and inner gaps and is dropped from the corrected tracks.
+@kind belief
 *%
 candidate(noise(Trk)) :- track(Trk).
 explains(noise(Trk),start,Trk) :- candidate(noise(Trk)).

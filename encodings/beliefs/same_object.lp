@@ -1,6 +1,7 @@
 %*! same_object(Trk1,Trk2)
 Belief: tracks Trk1 and Trk2 belong to the same object; Trk2 directly continues Trk1, as
 abduced by a linking event (occludes, missing_det, ...).
+@kind belief
 *%
 same_object(Trk1,Trk2) :- happens(E), links(E,Trk1,Trk2).
 

@@ -8,6 +8,8 @@
 Belief: leftover tracklet L shows the object hidden in the gap from Trk1 to Trk2 (a link that
 happens), or in the gap the tracker bridged inside Trk1 = Trk2. L is then neither noise nor
 an object of its own; the corrected track passes through its boxes (or keeps Trk1's own).
+@kind belief
+@say track {L} (weak detections) shows {who:Trk1} while it is hidden
 *%
 candidate(seen_in_gap(L,A,B)) :- gap_detection(A,B,L).
 explains(seen_in_gap(L,A,B),start,L) :- candidate(seen_in_gap(L,A,B)).

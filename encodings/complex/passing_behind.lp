@@ -5,6 +5,9 @@
 Object O1 passes behind object O2 between frames T1 and T2: O1 is occluded by O2 from T1 to T2
 (occludes(Trk1,Trk2,Trk3,T1,T2) with Trk1, Trk2 of O1 and Trk3 of O2) and the two change
 sides: O1 disappears on one side of O2 and reappears on the other.
+@kind event
+@say {obj:O1} passes behind {obj:O2} from frame {T1} to {T2}
+@label passes behind {O2}
 *%
 % the occluder at T2 is where the tracker follows it then (occluder_at/3: C or a later piece)
 orient_query(at(A,T1),at(C,T1)) :- candidate(occludes(A,B,C,T1,T2)).

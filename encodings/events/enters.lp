@@ -1,6 +1,9 @@
 %*! enters(Border,Trk,T)
 The object of track Trk enters the scene through Border at frame T: Trk starts at T with its
 box overlapping that border region.
+@kind event
+@say {who:Trk} enters from the {Border} at frame {T}
+@label enters {Border}
 *%
 border_query(Trk,T) :- needs(Trk,start), track_start(Trk,T).
 candidate(enters(B,Trk,T)) :- needs(Trk,start), track_start(Trk,T), at_border(Trk,T,B).

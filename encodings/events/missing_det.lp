@@ -2,6 +2,9 @@
 The detector missed the object between frames T1 and T2. Either Trk2 continues Trk1 after the
 gap (T1 the last frame of Trk1, T2 the first of Trk2), or Trk1 = Trk2 and the gap lies inside
 the track, bridged by the tracker (inner_gap/3).
+@kind event
+@say {who:Trk1} is missed by the detector from frame {T1} to {T2}
+@label missed by detector
 *%
 candidate(missing_det(Trk1,Trk2,T1,T2)) :- link_candidate(Trk1,Trk2),
     track_end(Trk1,T1), track_start(Trk2,T2), T1+1 < T2.

@@ -5,6 +5,9 @@ the tracker follows from T1 to T2 (in Trk3 and the pieces it continued Trk3 by: 
 and which covers at least occlusion_cover per cent of the hidden box at some frame between.
 Trk2 continues Trk1; or Trk1 = Trk2 and the gap lies inside the track, bridged by the
 tracker (inner_gap/3).
+@kind event
+@say {who:Trk1} is occluded by {who:Trk3} from frame {T1} to {T2}
+@label occluded by {who:Trk3}
 *%
 #const occlusion_cover = 0.  % per cent; 0: overlapping at the gap's ends is enough
 

@@ -13,6 +13,8 @@ The object of Trk1 (ending at T1) and Trk2 (starting at T2) is occluded by the o
 tracker followed as Trk3 at T1 and Trk4 at T2 across a swap of the two (occluder_crossed/7);
 occludes(Trk1,Trk2,Trk3,T1,T2) holds too (the hypothesis occludes_crossed/6, of the same
 arguments, derives both).
+@kind event
+@say {who:Trk2} comes out from behind {who:Trk3} (seen as track {Trk4}) at frame {T2}, where the tracker had swapped the two
 *%
 rcc_query(at(A,T1),at(C,T1)) :- occluder_crossed(A,B,C,D,_,_,_), track_end(A,T1).
 rcc_query(at(B,T2),at(D,T2)) :- occluder_crossed(A,B,C,D,_,_,_), track_start(B,T2).

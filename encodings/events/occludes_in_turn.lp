@@ -16,6 +16,9 @@ object's track), the tracker follows both over the gap, the hidden box meets one
 every frame between, and together they cover at least occlusion_cover per cent of it at some
 frame. occludes(Trk1,Trk2,Trk3,T1,T2) holds too. Trk2 continues Trk1; or Trk1 = Trk2 and the
 gap lies inside the track (inner_gap/3).
+@kind event
+@say {who:Trk2} comes out from behind {who:Trk4} at frame {T2} (it went behind {who:Trk3} at frame {T1})
+@label then by {who:Trk4}
 *%
 rcc_query(at(A,T1),at(C,T1)) :- occluder_pair(A,B,C,D,_), track_end(A,T1).
 rcc_query(at(B,T2),at(D,T2)) :- occluder_pair(A,B,C,D,_), track_start(B,T2).

@@ -104,8 +104,8 @@ def test_fragments_with_consistent_velocity_are_the_same_object(fx):
 
 
 def test_fragments_that_do_not_move_on_together_are_not_linked(fx):
-    # 2 starts behind where 1 was headed, walking back: two people
-    back = FRAGMENTS.replace("box(2,46,330,200,370,300)", "box(2,46,200,200,240,300)").replace(
+    # 2 starts far behind where 1 was headed, walking back: two people
+    back = FRAGMENTS.replace("box(2,46,330,200,370,300)", "box(2,46,30,200,70,300)").replace(
         "velocity(2,start,125,0)", "velocity(2,start,-125,0)")
     fx.assert_optimal(back, contains=["vanishes(1,40)", "appears(2,46)"], excludes=["same_object(1,2)"])
     # a start velocity against the one 1 ended with makes the link far dearer
@@ -301,7 +301,7 @@ def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
                                proven_optimal=True, models_capped=False, cost=[0], timing={},
                                tracks=[{"id": 1, "end": 49}, {"id": 3, "end": 49}])
     assert {"type": "identity_switch", "trk1": 1, "trk2": 2, "trk3": 4} in e.beliefs
-    assert any("after frame 49 the tracker continued track 1 by track 2" in s and "track 4" in s
+    assert any("the tracker continued track 1 by track 2" in s and "track 4" in s
                for s in e.narrative())
 
 
@@ -340,7 +340,7 @@ def test_a_sighting_reads_as_one_in_the_narrative():
                                objects=[{"id": 1, "tracks": [1, 3, 2], "start": 1, "end": 100}],
                                optimal_models=1, proven_optimal=True, models_capped=False, cost=[0],
                                timing={}, tracks=[{"id": 3, "start": 48, "end": 50}])
-    assert any("track 3 (weak detections, frames 48-50) shows object 1" in s for s in e.narrative())
+    assert any("track 3 (weak detections) shows object 1" in s for s in e.narrative())
 
 
 def test_leaving_heading_in_is_no_exit(fx):

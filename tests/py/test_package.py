@@ -43,3 +43,14 @@ def test_installed_wheel_runs_from_another_folder(wheel, tmp_path):
                        text=True, cwd=work, env=env)
     assert r.returncode == 0, r.stderr
     assert (work / "r.txt").read_text().strip()
+
+
+def test_docs_are_generated_from_their_sources():
+    # docs/encodings.md from the encodings' %*! blocks, docs/figures.md and the README's
+    # table from benchmarks/results: a change to either without `python docs/make.py` fails
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, str(ROOT / "docs" / "make.py"), "--check"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr

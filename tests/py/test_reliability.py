@@ -165,3 +165,62 @@ def test_staged_core_search_reaches_the_same_optimum(tmp_path):
         assert res.proven_optimal and res.stopped_by in ("exhausted", "models")
         costs.add(tuple(res.best.cost))
     assert len(costs) == 1
+
+
+def _children(pid: int) -> list[int]:
+    import os
+
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as fh:
+                    if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        out.append(int(d))
+            except (OSError, ValueError, IndexError):
+                pass
+    return out
+
+
+def test_ctrl_c_stops_a_solve_cleanly(tmp_path):
+    import signal
+    import time
+
+    cfg = SimConfig(seed=5, frames=600, objects=60)
+    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    p = subprocess.Popen([sys.executable, "-m", "vxp", "solve", str(tmp_path / "s"), "--window", "0",
+                          "--conflicts", "100000000", "--out", str(tmp_path / "r.txt")],
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(4)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err, err
+    assert not (tmp_path / "r.txt").exists()
+
+
+def test_batch_workers_end_with_their_parent_even_when_it_is_killed(tmp_path):
+    import os
+    import signal
+    import time
+
+    for k in range(4):
+        cfg = SimConfig(seed=40 + k, frames=400, objects=30)
+        write_scene(simulate(cfg), cfg, tmp_path / "data" / f"s{k}")
+    p = subprocess.Popen([sys.executable, "-m", "vxp", "batch", str(tmp_path / "data"), "--out",
+                          str(tmp_path / "out"), "--jobs", "2"], stderr=subprocess.DEVNULL)
+    workers: list[int] = []
+    for _ in range(300):  # until the pool's workers run (the pool spawns them at once)
+        time.sleep(0.1)
+        workers = [c for c in _children(p.pid) if c != p.pid]
+        if len(workers) >= 2:
+            break
+    assert workers, "the batch started no workers"
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    for _ in range(200):
+        alive = [w for w in workers if os.path.exists(f"/proc/{w}") and
+                 open(f"/proc/{w}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
+        if not alive:
+            break
+        time.sleep(0.1)
+    assert not alive, f"workers {alive} outlived their killed parent"

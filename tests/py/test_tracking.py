@@ -106,13 +106,14 @@ def test_leftover_detections_become_unsure_tracklets_without_changing_the_tracks
     assert np.allclose(low.boxes[:, 1], 300)
 
 
-def test_uncertain_detections_may_continue_a_lost_track_when_asked():
+def test_uncertain_detections_continue_only_a_track_seen_the_frame_before():
     # the walker is detected only with low confidence in frames 12..16 after a miss at 11
     rows = [r if not 12 <= r[0] <= 16 else (*r[:5], 0.2) for r in walker(10, 5, range(1, 31), skip=[11])]
     byte = TrackerConfig(**{**CFG.__dict__, "low_conf": 0.0})
     [t] = Tracker(byte).run(boxes(rows))
     assert not t.observed[(t.frames >= 11) & (t.frames <= 16)].any()  # lost: low ones unused
-    [t] = Tracker(TrackerConfig(**{**byte.__dict__, "low_lost": 3})).run(boxes(rows))
+    seen = [r if not 12 <= r[0] <= 16 else (*r[:5], 0.2) for r in walker(10, 5, range(1, 31))]
+    [t] = Tracker(byte).run(boxes(seen))
     assert t.observed[(t.frames >= 12) & (t.frames <= 16)].all()
 
 
@@ -161,7 +162,7 @@ def test_mixture_thresholds_track_and_stream():
 
 def test_refill_gaps_gives_a_bridged_gap_the_detection_the_online_tracker_missed():
     # the walker is unseen in 12..24 but for one weak detection at 18 on its path, which the
-    # online tracker cannot use (a lost track takes weak detections only with low_lost)
+    # online tracker cannot use (a lost track takes no weak detections)
     rows = walker(10, 5, range(1, 31), skip=range(12, 25)) + [(18, 10 + 5 * 17, 100, 40, 100, 0.3)]
     cfg = TrackerConfig(**{**CFG.__dict__, "low_conf": 0.2, "max_lost": 20})
     [t] = Tracker(cfg).run(boxes(sorted(rows)))

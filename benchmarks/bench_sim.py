@@ -1,0 +1,81 @@
+"""Explanations of simulated scenes never used for tuning: `vxp solve` on ten seeds of the
+default pedestrian scene (600 frames, 20 people, 10 % misses, 5 % false responses), then
+`vxp bench events`: precision, recall and F1 of enters, exits, occludes, missing_det and
+noise per seed and on average, beside MOTA / IDF1 with and without abduction. No parameter
+of vxp was chosen on simulated scenes.
+
+    python benchmarks/bench_sim.py [--seeds 301-310] [--jobs 2]   # writes results/sim.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from common import RESULTS
+
+TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
+
+
+def one(args) -> dict:
+    seed, tmp = args
+    import logging
+
+    logging.disable(logging.WARNING)
+    from vxp.api import solve_sequence, track_only, tracker_config
+    from vxp.benchmarking import score_events
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence
+    from vxp.scoring import evaluate
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(seed=seed, frames=600, objects=20)
+    p = Path(tmp) / f"s{seed}"
+    write_scene(simulate(cfg), cfg, p)
+    seq = read_sequence(p)
+    d = get_domain("pedestrians")
+    run = solve_sequence(seq, d)
+    (p / "expl.json").write_text(run.explanation.to_json())
+    ev = score_events(p, p / "expl.json")
+    _, s = evaluate([("s", seq.gt, run.corrected, seq.info.length)])
+    _, t = evaluate([("t", seq.gt, track_only(seq, tracker_config(d)), seq.info.length)])
+    return {"seed": seed, "solve": {"MOTA": round(s["MOTA"], 2), "IDF1": round(s["IDF1"], 2)},
+            "track": {"MOTA": round(t["MOTA"], 2), "IDF1": round(t["IDF1"], 2)},
+            "events": {k: {m: round(float(v[m]), 3) for m in ("precision", "recall", "f1")}
+                       for k, v in ev.items() if k in TYPES},
+            "seconds": round(run.timing["total"], 2)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", default="301-310", help="a range a-b or a comma list")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default=str(RESULTS / "sim.json"))
+    args = ap.parse_args()
+    if "-" in args.seeds:
+        a, b = map(int, args.seeds.split("-"))
+        seeds = list(range(a, b + 1))
+    else:
+        seeds = [int(x) for x in args.seeds.split(",")]
+    with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(args.jobs) as pool:
+        rows = list(pool.map(one, [(s, tmp) for s in seeds]))
+    mean = {k: round(sum(r["events"][k]["f1"] for r in rows if k in r["events"]) /
+                     max(sum(k in r["events"] for r in rows), 1), 3) for k in TYPES}
+    report = {"seeds": seeds, "mean_f1": mean,
+              "mean": {w: {m: round(sum(r[w][m] for r in rows) / len(rows), 2) for m in ("MOTA", "IDF1")}
+                       for w in ("solve", "track")},
+              "scenes": rows}
+    tmp = args.out + ".tmp"
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(tmp, "w") as fh:
+        json.dump(report, fh, indent=1)
+    os.replace(tmp, args.out)
+    print(json.dumps({"mean_f1": mean, "mean": report["mean"]}))
+
+
+if __name__ == "__main__":
+    main()
