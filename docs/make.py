@@ -19,6 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
 BLOCK = re.compile(r"%\*!\s*(.*?)\n(.*?)\*%", re.S)
+TAG = re.compile(r"^\s*@(kind|say|label)\s+(.*?)\s*$", re.M)
 START, END = "<!-- figures:start -->", "<!-- figures:end -->"
 
 
@@ -37,7 +38,11 @@ def encodings() -> str:
         if any(lead):
             out += [" ".join(x for x in lead if x), ""]
         for sig, doc in BLOCK.findall(text):
-            out.append(f"* `{sig.strip()}`: {' '.join(doc.split())}")
+            tags = dict(TAG.findall(doc))
+            line = f"* `{sig.strip()}`: {' '.join(TAG.sub('', doc).split())}"
+            if tags:
+                line += " (" + "; ".join(f"{k}: {v}" for k, v in tags.items()) + ")"
+            out.append(line)
         out.append("")
     return "\n".join(out)
 

@@ -50,13 +50,13 @@ abduction_tracker:
   # noise or as sightings of hidden objects (beliefs/seen_in_gap)
   leftovers: true
 evidence:
-  detection_weight: 0.5
-  tracker_weight: 2.0
+  detection_weight: 0.3
+  tracker_weight: 4.0
 facts:
   max_gap: 60
   split_gaps: 3
   split_encounters: 0.3
-  split_jumps: 0.25
+  split_jumps: 0.0
   max_links_per_track: 4
   min_velocity_frames: 6
   occluder_gaps: 10
