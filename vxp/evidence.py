@@ -357,11 +357,13 @@ def estimate_priors(tracks: list[Tracklet], side: str, first: int, last: int, w:
     # those at the border head either way alike; an entry (exit) heads in (out)
     expected = {"in": inner * share * known / 2, "out": inner * share * known / 2,
                 "unknown": inner * share * (1 - known)}
-    border = {}
-    for c in ("in", "out", "unknown"):
-        entries = max(n[c] - expected[c], 0.0)
-        border[c] = float(np.clip((entries + PSEUDO * d.border[c]) / (dets_band + PSEUDO),
-                                  1e-4, 0.5))
+    entries = {c: max(n[c] - expected[c], 0.0) for c in ("in", "out", "unknown")}
+    # per detection of the band heading that way (half of them each), or, with no heading
+    # known, per detection of the band whatever the heading: all the entries
+    border = {c: float(np.clip((entries[c] + PSEUDO * d.border[c]) / (dets_band / 2 + PSEUDO),
+                               1e-4, 0.5)) for c in ("in", "out")}
+    border["unknown"] = float(np.clip((sum(entries.values()) + PSEUDO * d.border["unknown"])
+                                      / (dets_band + PSEUDO), 1e-4, 0.5))
     new = fresh * n["mid"]
     return Priors(border=border,
                   fresh=float(np.clip((new + PSEUDO * d.fresh) / (dets_mid + PSEUDO), 1e-4, 0.5)))
