@@ -16,7 +16,6 @@ import statistics
 import sys
 
 from common import MOT15, RESULTS, ROOT
-
 from vxp.abduction import SolverConfig, solve
 from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import get_domain

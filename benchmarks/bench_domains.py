@@ -9,7 +9,6 @@ import json
 import statistics
 
 from common import RESULTS
-
 from vxp.api import default_example, solve_sequence
 from vxp.domains import get_domain
 from vxp.observations import read_sequence

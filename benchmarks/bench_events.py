@@ -14,7 +14,6 @@ import tempfile
 from pathlib import Path
 
 from common import RESULTS, domain_variant
-
 from vxp.api import solve_sequence, track_only, tracker_config, with_tracks
 from vxp.benchmarking import FALSE, MISSED, scene_truth, score_events_and_errors, truth_tracks
 from vxp.observations import read_sequence
@@ -83,19 +82,6 @@ def main() -> None:
         rows.append(one(tmp, sim, {"leftovers": False}, f" (seed {seed}, no leftovers)"))
         rows.append(one(tmp, sim, {"min_conf": 0.0, "leftovers": False},
                         f" (seed {seed}, abduction min_conf 0)"))
-        # the optional module for leftovers at an object's ends (not in the domain: MOT15)
-        rows.append(one(tmp, sim, None, f" (seed {seed}, + beliefs/seen_at_end)",
-                        modules=("beliefs/seen_at_end",)))
-        rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.sighting_links)",
-                        facts={"sighting_links": True}))
-        rows.append(one(tmp, sim, None, f" (seed {seed}, without costs/heading)",
-                        without=("costs/heading",)))
-        # the cuts where a track's boxes jump to another person (README, "Tuning" item 12)
-        rows.append(one(tmp, sim, None, f" (seed {seed}, without facts.split_jumps)",
-                        facts={"split_jumps": 0.0}))
-        # an option the tuner left off (README, "Tuning" item 11)
-        rows.append(one(tmp, sim, None, f" (seed {seed}, + facts.occluder_handover 3)",
-                        facts={"occluder_handover": 3}))
         # the explanations apart from the tracker's association errors: abduction over
         # tracklets that give every detection to the object it shows (an upper bound of what
         # the encodings make of these detections)
@@ -104,12 +90,12 @@ def main() -> None:
         # occluders the tracker swapped with the hidden person (the truth's association never
         # swaps, so only the tracker's)
         rows.append(one(tmp, sim, None, f" (seed {seed}, without events/occludes_crossed)",
-                        without=("events/occludes_crossed",), facts={"crossed_occluders": False}))
+                        without=("events/occludes_crossed",)))
         # occlusions by two people in turn, with the tracker's association and with the truth's
         for truth in (False, True):
             rows.append(one(tmp, sim, None, f" (seed {seed}, {'association from the truth, ' if truth else ''}"
                             "without events/occludes_in_turn)", without=("events/occludes_in_turn",),
-                            facts={"occluder_pairs": False}, truth_association=truth))
+                            truth_association=truth))
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "events.json").write_text(json.dumps(rows, indent=1))
     head = "| domain | objects | miss | FP | MOTA | IDF1 | " + " | ".join(TYPES) + " | vxp track MOTA / IDF1 |"

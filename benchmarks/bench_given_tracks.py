@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 
 from common import MOT15, RESULTS, SEQS, need
-
 from vxp.api import solve_sequence, track_only, tracker_config, with_tracks
 from vxp.domains import get_domain
 from vxp.observations import read_sequence

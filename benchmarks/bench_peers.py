@@ -24,6 +24,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+
 from common import DATA, RESULTS, RUNS, need, run_key
 
 #: gaps (frames) in a peer's tracks filled linearly, as is usual for MOTChallenge entries

@@ -17,8 +17,8 @@ global, batch speed-up. Run on an otherwise idle machine.
 from __future__ import annotations
 
 import json
-import statistics
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -26,7 +26,6 @@ import time
 from pathlib import Path
 
 from common import MOT15, RESULTS, SEQS, need
-
 from vxp.api import solve_sequence
 from vxp.domains import get_domain
 from vxp.observations import read_sequence, write_results

@@ -12,7 +12,6 @@ import sys
 import time
 
 from common import MOT15, RESULTS, SEQS, need
-
 from vxp.api import track_only, tracker_config
 from vxp.domains import get_domain
 from vxp.observations import read_sequence

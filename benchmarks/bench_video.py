@@ -21,14 +21,13 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from common import DATA, MOT15, RESULTS, need
-
 from vxp.api import sequence_from_video, solve_sequence, track_only, tracker_config
 from vxp.detection import HogPeople, detect_video, frames
 from vxp.domains import get_domain
+from vxp.geometry import iou_matrix
 from vxp.observations import Sequence, read_detections, read_groundtruth, read_seqinfo
 from vxp.render import render
 from vxp.scoring import evaluate
-from vxp.tracking import iou_matrix
 
 
 def calibrate(video: Path, gt, n: int = 150) -> dict:

@@ -23,7 +23,8 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need, run_key as key
+from common import DATA, RESULTS, RUNS, need
+from common import run_key as key
 
 #: abduction's free parameters (domain YAML section.key) and the values tried
 GRID = {

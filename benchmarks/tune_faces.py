@@ -21,7 +21,6 @@ import tempfile
 from pathlib import Path
 
 from common import RESULTS
-
 from vxp.api import solve_sequence
 from vxp.benchmarking import score_events
 from vxp.domains import get_domain

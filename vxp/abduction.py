@@ -13,6 +13,7 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import clingo
 
@@ -64,7 +65,7 @@ class SolveResult:
     proven_optimal: bool
     capped: bool
     satisfiable: bool
-    timing: dict[str, float]
+    timing: dict[str, float | None]
     stats: dict = field(default_factory=dict)
     unexplained: list[tuple[int, str]] = field(default_factory=list)
     #: why the search ended: "exhausted" (all optimal models found), "models" (the cap),
@@ -186,7 +187,8 @@ def _run(ctl: clingo.Control, on_model, budget: int, deadline: float):
     """One solve call within ``budget`` conflicts, polled so that Ctrl-C and the wall-clock
     guard (``deadline``, a perf_counter time) are honoured within ``POLL`` seconds; returns
     (clingo's result, whether the guard fired)."""
-    ctl.configuration.solve.solve_limit = str(max(budget, 1))
+    solve_conf: Any = ctl.configuration.solve  # clingo's stubs: str | Configuration | None
+    solve_conf.solve_limit = str(max(budget, 1))
     timed_out = False
     with ctl.solve(on_model=on_model, async_=True) as handle:
         while not handle.wait(POLL):
@@ -228,7 +230,7 @@ def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) 
             best_so_far[:] = [model]
         return True
 
-    conf = ctl.configuration
+    conf: Any = ctl.configuration  # clingo's stubs type its groups as str | Configuration | None
     user_shrink = str(conf.solver.opt_usc_shrink) not in ("", "no", "0")
     core = str(conf.solver.opt_strategy).startswith("usc")
     plain = min(cfg.plain_conflicts, cfg.conflicts)

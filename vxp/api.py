@@ -8,31 +8,28 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Set
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from clorm import unify
 
 from vxp import schema
 from vxp.abduction import SolverConfig, require_model, solve
+from vxp.confidence import p_true
 from vxp.correction import correct, weave_sightings
+from vxp.cuts import split_tracklets
 from vxp.domains import Domain
 from vxp.errors import VxpError, warn
-from vxp.explanation import Explanation
-from vxp.vocabulary import of_modules
-from vxp.confidence import p_true
 from vxp.evidence import EvidenceConfig, SequenceModel, estimate, true_share
+from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
-from vxp.tracking import (
-    Tracker,
-    TrackerConfig,
-    Tracklet,
-    split_tracklets,
-    tracklets_from_ids,
-    tracklets_to_boxes,
-)
+from vxp.schema import signatures_used
+from vxp.tracking import Tracker, TrackerConfig, Tracklet, tracklets_from_ids, tracklets_to_boxes
+from vxp.vocabulary import of_modules
 
 
 def tracker_config(domain: Domain | None, overrides: dict | None = None) -> TrackerConfig:
@@ -64,7 +61,7 @@ class Run:
 
 
 def _accounting(seq: Sequence, tracklets: list[Tracklet], noise: set[int], cfg: TrackerConfig,
-                score: np.ndarray, classes, covered: set[int] = frozenset()) -> dict:
+                score: np.ndarray, classes, covered: Set[int] = frozenset()) -> dict:
     """Where every input detection went: kept, noise, seen in a gap the corrected track
     covers with its own boxes (``covered``), filtered or unmatched (``score``: what the
     tracker's thresholds saw)."""
@@ -133,10 +130,10 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     else:
         t1 = time.perf_counter()
         facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids, prior=prior,
-                           model=model)
+                           model=model, uses=signatures_used(tuple(domain.modules)))
         timing["facts"] = time.perf_counter() - t1
         result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
-        timing["solve"] = result.timing["total"]
+        timing["solve"] = result.timing["total"] or 0.0
         best = require_model(result)
         symbols, others, cost = best.symbols, [m.atoms for m in result.models[1:]], best.cost
         info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
@@ -155,7 +152,8 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     accounting of every detection)."""
     t2 = time.perf_counter()
     # the beliefs that shape the corrected tracks, read through the schema's classes
-    fb = unify([schema.SameObject, schema.Noise, schema.SeenInGap], symbols)
+    # Any: clorm's stubs type a field of an instance as its field class, not its value
+    fb: Any = unify([schema.SameObject, schema.Noise, schema.SeenInGap], symbols)
     links = sorted((a.trk1, a.trk2) for a in fb.query(schema.SameObject).all())
     noise = {a.trk for a in fb.query(schema.Noise).all()}
     seen = sorted((a.trk, a.trk1, a.trk2) for a in fb.query(schema.SeenInGap).all())
@@ -244,7 +242,8 @@ def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict |
 
 
 def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
-    """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools)."""
+    """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools), but
+    all of them: a question may read input facts the domain's modules do not."""
     fcfg = FactConfig.from_dict(domain.facts)
     tracked = track_for_abduction(seq, domain, tracker_overrides)
     model = sequence_model(seq, domain, tracked, fcfg)

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import time
-import traceback
 import os
 import signal
 import threading
+import time
+import traceback
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
@@ -45,7 +45,8 @@ def fingerprint(seq_dir: Path, det: str, domain) -> str:
     return h.hexdigest()
 
 
-def explain_one(seq_dir: str, domain_name: str, domain_paths: list[str], det: str, out: str) -> dict:
+def explain_one(seq_dir: str | Path, domain_name: str, domain_paths: list[str], det: str,
+                out: str | Path) -> dict:
     """Solve one sequence and write its outputs (runs in a worker process or on a Dask worker)."""
     from vxp.api import solve_sequence
     from vxp.domains import get_domain
@@ -132,8 +133,8 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
         except OSError as e:
             raise VxpError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
         with client:
-            futures = [client.submit(explain_one, *a, pure=False) for a in args]
-            for f in futures:
+            submitted = [client.submit(explain_one, *a, pure=False) for a in args]
+            for f in submitted:
                 results.append(f.result())
                 if progress:
                     progress(len(results), len(args))
@@ -150,8 +151,8 @@ def run_batch(root: str | Path, domain_name: str, out: str | Path, jobs: int = 1
                                      initargs=(os.getpid(),)) as pool:
                 futures = {pool.submit(explain_one, *a): k for k, a in enumerate(args)}
                 got = {}
-                for f in as_completed(futures):  # shown as each finishes, kept in order
-                    got[futures[f]] = f.result()
+                for done in as_completed(futures):  # shown as each finishes, kept in order
+                    got[futures[done]] = done.result()
                     if progress:
                         progress(len(got), len(args))
                 results = [got[k] for k in range(len(args))]

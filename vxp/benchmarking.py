@@ -21,9 +21,10 @@ from vxp.api import solve_sequence, track_only, tracker_config
 from vxp.domains import Domain
 from vxp.errors import VxpError
 from vxp.files import atomic_write
+from vxp.geometry import iou_matrix
 from vxp.observations import Boxes, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
-from vxp.tracking import Tracklet, iou_matrix
+from vxp.tracking import Tracklet
 
 COLUMNS = [("MOTA", "MOTA"), ("MOTP", "MOTP"), ("FP", "FP"), ("FN", "misses"),
            ("mismatches", "mismatches"), ("nonrecoverable", "non-rec."), ("recoverable", "rec."),
@@ -103,7 +104,7 @@ def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
     names = sequences or sorted(p.name for p in root.iterdir() if (p / "gt" / "gt.txt").is_file())
     if not names:
         raise VxpError("no sequence folders with gt/gt.txt", root)
-    raws = {"without": {}, "with": {}}
+    raws: dict[str, dict] = {"without": {}, "with": {}}
     report: dict = {"det": det, "domain": domain.name, "sequences": {}}
     tcfg = tracker_config(domain)
     for name in names:
@@ -114,6 +115,7 @@ def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
         base = track_only(seq, tcfg)
         t_track = time.perf_counter() - t1
         run = solve_sequence(seq, domain)
+        assert seq.gt is not None  # names are the sequences with gt/gt.txt
         entry = {"frames": seq.info.length, "timing": {"read": t_read, "track_only": t_track,
                                                       **run.timing}}
         for key, rows in (("without", base), ("with", run.corrected)):
@@ -264,7 +266,7 @@ def _owners(tracks: list[dict], gt, min_iou: float = 0.5) -> dict[int, int]:
             if g is not None:
                 votes[g] = votes.get(g, 0) + 1
         if votes and 2 * max(votes.values()) >= len(t.get("boxes", [])):
-            out[t["id"]] = max(votes, key=votes.get)
+            out[t["id"]] = max(votes, key=lambda g: votes[g])
     return out
 
 
@@ -282,7 +284,7 @@ def _object_owner(objects: dict[int, list[int]], by_id: dict[int, dict], owner: 
             continue
         n = sum(1 for b in t.get("boxes", []) if t1 <= b[0] <= t2)
         votes[owner[tid]] = votes.get(owner[tid], 0) + max(n, 1)
-    return max(votes, key=votes.get) if votes else owner.get(obj)
+    return max(votes, key=lambda g: votes[g]) if votes else owner.get(obj)
 
 
 def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
@@ -354,10 +356,12 @@ def _pairs(pred: list[dict], true: list[dict], tol: int) -> list[tuple[int, int]
     for j, p in enumerate(pred):
         if _unnamed(p):
             continue
-        best, gap = None, None
+        best: int | None = None
+        gap = 0.0
         for i, t in enumerate(true):
             if used[i] or not _same_objects(p, t):
                 continue
+            d: float
             if p["frames"] is None or t.get("frames") is None:
                 d = 0
             elif p["type"] in DURATIVE:
@@ -517,8 +521,8 @@ def _scores(j: _Judged, tol: int) -> dict:
         for f in judged:
             pers = by_face.get(f["id"])
             for b in f.get("boxes", []):
-                pb = person_boxes.get(pers, {}).get(b[0])
-                who = index.at(b[0], pb) if pb is not None else owner.get(pers)
+                pb = person_boxes.get(pers, {}).get(b[0]) if pers is not None else None
+                who = index.at(b[0], pb) if pb is not None else owner.get(pers) if pers is not None else None
                 right += who is not None and who == face_owner[f["id"]]
         acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]
@@ -541,6 +545,55 @@ FALSE = ("a track of no person", "joins two people", "occluder of no person", "h
          "no gap in the truth")
 
 
+def _near(x: int, y: int, a: int, b: int, tol: int) -> bool:
+    return abs(x - a) <= tol and abs(y - b) <= tol
+
+
+def _why_missed(t: dict, occ: list, expl: dict, g, span: dict, tol: int) -> str:
+    """Why a true occlusion t has no occlusion of the explanation: the first that applies."""
+    (h, o), (a, b) = t["objects"], t["frames"]
+    mine = [r for r in occ if h in (g(r["trk1"]), g(r["trk2"]))]
+    if any(g(r["trk1"]) == g(r["trk2"]) and g(r["trk3"]) not in t.get("occluders", [o])
+           and _near(r["t1"], r["t2"], a, b, tol) for r in mine):
+        return "another occluder"
+    if any(g(r["trk1"]) != g(r["trk2"]) and _near(r["t1"], r["t2"], a, b, tol) for r in mine):
+        return "joins two people"
+    if any(r["t1"] <= b and r["t2"] >= a for r in mine):
+        return "frames off"
+    if any(r["type"] == "missing_det" and h in (g(r["trk1"]), g(r["trk2"]))
+           and _near(r["t1"], r["t2"], a, b, tol) for r in expl["events"]):
+        return "a detector miss"
+    if any(r["type"] == "noise" and g(r["trk"]) == h and r["trk"] in span
+           and span[r["trk"]][0] <= b + tol and span[r["trk"]][1] >= a - tol
+           for r in expl["beliefs"]):
+        return "noise"
+    if any(r["type"] in ("enters", "exits", "appears", "vanishes") and g(r["trk"]) == h
+           and a - tol <= r["t"] <= b + tol for r in expl["events"]):
+        return "a track ends or starts"
+    return "other"
+
+
+def _why_false(r: dict, true: list, g, tol: int) -> str:
+    """Why an occlusion r of the explanation matches no true one: the first that applies."""
+    h1, h2, o = g(r["trk1"]), g(r["trk2"]), g(r["trk3"])
+    here = [t for t in true if t["objects"][0] == h1 and t["type"] in ("occludes", "missing_det")]
+    if h1 is None or h2 is None:
+        return "a track of no person"
+    if h1 != h2:
+        return "joins two people"
+    if o is None:
+        return "occluder of no person"
+    if o == h1:
+        return "hidden by itself"
+    if any(t["type"] == "missing_det" and _near(t["frames"][0], t["frames"][1], r["t1"], r["t2"], tol) for t in here):
+        return "a detector miss in the truth"
+    if any(t["type"] == "occludes" and _near(t["frames"][0], t["frames"][1], r["t1"], r["t2"], tol) for t in here):
+        return "another occluder in the truth"
+    if any(t["frames"][0] <= r["t2"] and t["frames"][1] >= r["t1"] for t in here):
+        return "frames off"
+    return "no gap in the truth"
+
+
 def _occlusion_errors(j: _Judged, tol: int) -> dict:
     # the reasons, first that applies: see occlusion_errors
     true, expl, g = j.true, j.expl, j.owner.get
@@ -551,59 +604,21 @@ def _occlusion_errors(j: _Judged, tol: int) -> dict:
     hit_p, hit_t = {k for k, _ in pairs}, {i for _, i in pairs}
     span = {t["id"]: (t["boxes"][0][0], t["boxes"][-1][0]) for t in expl["tracks"] if t.get("boxes")}
 
-    def near(x: int, y: int, a: int, b: int) -> bool:
-        return abs(x - a) <= tol and abs(y - b) <= tol
-
     missed = dict.fromkeys(MISSED, 0)
     cases: list[dict] = []
     for i, t in enumerate(t_occ):
         if i in hit_t:
             continue
-        (h, o), (a, b) = t["objects"], t["frames"]
-        mine = [r for r in occ if h in (g(r["trk1"]), g(r["trk2"]))]
-        if any(g(r["trk1"]) == g(r["trk2"]) and g(r["trk3"]) not in t.get("occluders", [o])
-               and near(r["t1"], r["t2"], a, b) for r in mine):
-            why = "another occluder"
-        elif any(g(r["trk1"]) != g(r["trk2"]) and near(r["t1"], r["t2"], a, b) for r in mine):
-            why = "joins two people"
-        elif any(r["t1"] <= b and r["t2"] >= a for r in mine):
-            why = "frames off"
-        elif any(r["type"] == "missing_det" and h in (g(r["trk1"]), g(r["trk2"]))
-                 and near(r["t1"], r["t2"], a, b) for r in expl["events"]):
-            why = "a detector miss"
-        elif any(r["type"] == "noise" and g(r["trk"]) == h and r["trk"] in span
-                 and span[r["trk"]][0] <= b + tol and span[r["trk"]][1] >= a - tol for r in expl["beliefs"]):
-            why = "noise"
-        elif any(r["type"] in ("enters", "exits", "appears", "vanishes") and g(r["trk"]) == h
-                 and a - tol <= r["t"] <= b + tol for r in expl["events"]):
-            why = "a track ends or starts"
-        else:
-            why = "other"
+        why = _why_missed(t, occ, expl, g, span, tol)
         missed[why] += 1
-        cases.append({"side": "missed", "reason": why, "person": h,
-                      "occluders": t.get("occluders", [o]), "frames": [a, b]})
+        cases.append({"side": "missed", "reason": why, "person": t["objects"][0],
+                      "occluders": t.get("occluders", [t["objects"][1]]), "frames": t["frames"]})
     false = dict.fromkeys(FALSE, 0)
     for k, r in enumerate(occ):
         if k in hit_p:
             continue
+        why = _why_false(r, true, g, tol)
         h1, h2, o = g(r["trk1"]), g(r["trk2"]), g(r["trk3"])
-        here = [t for t in true if t["objects"][0] == h1 and t["type"] in ("occludes", "missing_det")]
-        if h1 is None or h2 is None:
-            why = "a track of no person"
-        elif h1 != h2:
-            why = "joins two people"
-        elif o is None:
-            why = "occluder of no person"
-        elif o == h1:
-            why = "hidden by itself"
-        elif any(t["type"] == "missing_det" and near(*t["frames"], r["t1"], r["t2"]) for t in here):
-            why = "a detector miss in the truth"
-        elif any(t["type"] == "occludes" and near(*t["frames"], r["t1"], r["t2"]) for t in here):
-            why = "another occluder in the truth"
-        elif any(t["frames"][0] <= r["t2"] and t["frames"][1] >= r["t1"] for t in here):
-            why = "frames off"
-        else:
-            why = "no gap in the truth"
         false[why] += 1
         cases.append({"side": "false", "reason": why, "person": h1 if h1 == h2 else [h1, h2],
                       "occluders": pred[k].get("occluders", [o]), "frames": [r["t1"], r["t2"]],

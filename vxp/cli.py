@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -161,7 +162,7 @@ def cmd_solve(args) -> int:
         why = ("the wall-clock guard (--time-limit) fired: on another machine the result may "
                "differ" if expl.search.get("time_guard") else "at its conflict budget (--conflicts)")
         log.warning("solver stopped %s; the explanation is the best found, not proven optimal", why)
-    parts = {}
+    parts: dict[str | os.PathLike, str | bytes] = {}
     if args.out:
         parts[args.out] = format_results(run.corrected)
     if args.explanation:
@@ -252,10 +253,21 @@ def cmd_query(args) -> int:
     from vxp.domains import get_domain
     from vxp.observations import read_sequence
 
-    domain = get_domain(args.domain, args.domain_path)
-    seq = read_sequence(Path(args.seq) if args.seq else default_example(domain), args.det,
-                        with_gt=False)
-    ans = query_sequence(seq, domain, args.question, _tracker_overrides(args))
+    if args.explanation:
+        from vxp.query import ask_explanation
+
+        if args.seq:
+            raise VxpError("give a sequence or --explanation, not both")
+        expl = _load_json(args.explanation)
+        if not isinstance(expl, dict) or not isinstance(expl.get("atoms"), list):
+            raise VxpError("not an explanation (vxp solve --explanation writes one): no list "
+                           "of atoms", args.explanation)
+        ans = ask_explanation(expl, args.question)
+    else:
+        domain = get_domain(args.domain, args.domain_path)
+        seq = read_sequence(Path(args.seq) if args.seq else default_example(domain), args.det,
+                            with_gt=False)
+        ans = query_sequence(seq, domain, args.question, _tracker_overrides(args))
     if args.json:
         print(json.dumps({"columns": ans.columns, "models": ans.models,
                           "answers": [{"values": v, "holds_in": n} for v, n in ans.rows]}, indent=1))
@@ -309,7 +321,7 @@ def cmd_simulate(args) -> int:
                     miss_rate=args.miss_rate, fp_rate=args.fp_rate, jitter=args.jitter)
     scene = simulate(cfg)
     out = write_scene(scene, cfg, args.out)
-    n = {}
+    n: dict[str, int] = {}
     for e in scene["events"]:
         n[e["type"]] = n.get(e["type"], 0) + 1
     print(f"{out}: {len(scene['det'])} detections, {len({r[1] for r in scene['gt']})} people; "
@@ -334,8 +346,9 @@ def cmd_bench_events(args) -> int:
         print(f"{k:16s} {v['precision']:9.3f} {v['recall']:7.3f} {v['f1']:6.3f} "
               f"{v.get('predicted', ''):>5} {v.get('true', ''):>5}{extra}")
     for side in ("missed", "false") if errors else ():
-        print(f"occludes {side}: " + (", ".join(f"{k} {n}" for k, n in errors[side].items() if n) or "none"))
-    for c in errors["cases"] if errors else ():
+        print(f"occludes {side}: "
+              + (", ".join(f"{k} {n}" for k, n in (errors or {})[side].items() if n) or "none"))
+    for c in (errors or {}).get("cases", ()):
         who = c["person"] if not isinstance(c["person"], list) else "->".join(map(str, c["person"]))
         by = " or ".join(str(o) for o in c["occluders"])
         trk = f" (tracks {c['tracks'][0]}, {c['tracks'][1]} by {c['tracks'][2]})" if "tracks" in c else ""
@@ -428,6 +441,11 @@ def _frame_progress(args):
     return lambda i: bar(i, total) if i % 10 == 0 or i == total else None
 
 
+def _help(p: argparse.ArgumentParser) -> int:
+    p.print_help()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="vxp", description="Explainable visual perception: tracking "
                                 "by detection, then abduction of events and beliefs with ASP.")
@@ -492,6 +510,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("seq", metavar="SEQ_DIR", nargs="?", help="sequence (default: the domain's example)")
     q.add_argument("question", help="atom pattern, conjunction or rule, e.g. 'occludes(A,B,C,T1,T2)'")
     q.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
+    q.add_argument("--explanation", metavar="E.json",
+                   help="answer over a saved explanation (vxp solve --explanation): the one solve "
+                   "chose, windows and all, and its optimal alternatives; no solving")
     q.add_argument("--json", action="store_true")
     _add_domain_flags(q)
     _add_tracker_flags(q)
@@ -521,7 +542,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "counted by reason and listed one by one "
                          "(with --json: key occludes_errors)")
     be.set_defaults(func=cmd_bench_events)
-    b.set_defaults(func=lambda a: (b.print_help(), 0)[1])
+    b.set_defaults(func=lambda a: _help(b))
 
     de = sub.add_parser("detect", help="detect people (HOG) and faces (Haar) in a video")
     de.add_argument("video", metavar="VIDEO")
@@ -546,7 +567,7 @@ def build_parser() -> argparse.ArgumentParser:
     pt.add_argument("explanation", metavar="EXPL.json")
     pt.add_argument("--out", required=True, metavar="timeline.png")
     pt.set_defaults(func=cmd_plot)
-    pl.set_defaults(func=lambda a: (pl.print_help(), 0)[1])
+    pl.set_defaults(func=lambda a: _help(pl))
 
     rp = sub.add_parser("report", help="one self-contained HTML page: scores, narrative, timeline, frames")
     g = rp.add_mutually_exclusive_group(required=True)

@@ -7,12 +7,14 @@ tracks believed to be ``noise`` are dropped.
 
 from __future__ import annotations
 
+from collections.abc import Set
 from dataclasses import dataclass
 
 import numpy as np
 
+from vxp.geometry import interpolate_boxes
 from vxp.observations import Boxes
-from vxp.tracking import Tracklet, chains, interpolate_boxes
+from vxp.tracking import Tracklet, chains
 
 
 @dataclass
@@ -27,7 +29,7 @@ class CorrectedObject:
 
 def objects_from_links(track_ids: list[int], links: list[tuple[int, int]],
                        noise: set[int], starts: dict[int, int],
-                       sightings: set[int] = frozenset()) -> list[CorrectedObject]:
+                       sightings: Set[int] = frozenset()) -> list[CorrectedObject]:
     """Maximal same_object chains over non-noise tracks, in order of their first frame.
 
     An object's id is the id of its first track that is not a sighting (a leftover tracklet
@@ -54,7 +56,7 @@ def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
             hidden.add(u)
         else:
             inside.setdefault((a, b), []).append(u)
-    out = []
+    out: list = []
     for a, b in links:
         chain = [a]
         for u in sorted(inside.get((a, b), []), key=lambda u: by_id[u].start):
@@ -68,7 +70,7 @@ def weave_sightings(tracklets: list[Tracklet], links: list[tuple[int, int]],
 
 
 def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[int],
-            sightings: set[int] = frozenset()) -> tuple[Boxes, list[CorrectedObject]]:
+            sightings: Set[int] = frozenset()) -> tuple[Boxes, list[CorrectedObject]]:
     """Corrected result rows (ids = object ids) and the objects.
 
     ``Boxes.extra['interpolated']`` marks boxes that no detection supports (filled gaps and
@@ -79,7 +81,7 @@ def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[
                                  {t.id: t.start for t in tracklets}, sightings)
     frames, ids, boxes, conf, interp, src, cls = [], [], [], [], [], [], []
     for obj in objects:
-        prev = None
+        prev: Tracklet | None = None
         for tid in obj.tracks:
             t = by_id[tid]
             if prev is not None:
@@ -100,7 +102,8 @@ def correct(tracklets: list[Tracklet], links: list[tuple[int, int]], noise: set[
             ids.append(np.full(len(t), obj.id))
             cls.append(np.full(len(t), t.cls))
             prev = t
-        obj.end = prev.end
+        if prev is not None:  # an object has at least one track
+            obj.end = prev.end
     if not frames:
         b = Boxes.empty()
         b.extra = {"interpolated": np.zeros(0, bool), "track": np.zeros(0, np.int64)}

@@ -35,7 +35,7 @@ def nms(boxes: list[Detection], iou: float = 0.4) -> list[Detection]:
     """Non-maximum suppression per class (OpenCV's ``dnn.NMSBoxes``)."""
     import cv2
 
-    out = []
+    out: list = []
     for c in sorted({b[5] for b in boxes}):
         sel = [b for b in boxes if b[5] == c]
         scores = np.array([b[4] for b in sel], float)

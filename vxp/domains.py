@@ -22,8 +22,8 @@ folder holds domain folders, or a ``module:attribute`` that gives such a folder)
 
 from __future__ import annotations
 
-import os
 import math
+import os
 import re
 import typing
 from dataclasses import dataclass, field
@@ -147,16 +147,22 @@ def check_constant(name: str, value: int, where=None) -> None:
         raise VxpError(f"constant {name}={value} is beyond clingo's 32-bit integers", where)
 
 
-def load_domain(folder: str | Path, origin: str = "path") -> Domain:
-    """Load and validate ``folder/domain.yaml``."""
+def _sections() -> dict[str, type]:
+    """The settings class each section of domain.yaml is checked against (imported here, not
+    at the top: the stages' modules pull in numpy, scipy and clingo, which listing domains
+    does not need)."""
     from vxp.abduction import SolverConfig
     from vxp.evidence import EvidenceConfig
     from vxp.facts import FactConfig
     from vxp.tracking import TrackerConfig
     from vxp.windowing import WindowConfig
 
-    folder = Path(folder)
-    path = folder / "domain.yaml"
+    return {"tracker": TrackerConfig, "abduction_tracker": TrackerConfig,
+            "evidence": EvidenceConfig, "facts": FactConfig, "solver": SolverConfig,
+            "window": WindowConfig}
+
+
+def _read_yaml(path: Path) -> dict:
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -181,6 +187,10 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
             raise VxpError(f"missing key '{k}'", path)
     if not data["classes"] or not all(isinstance(c, str) for c in data["classes"]):
         raise VxpError("key 'classes': expected a non-empty list of class names", path)
+    return data
+
+
+def _modules(folder: Path, data: dict, path: Path) -> list[Path]:
     modules = []
     for m in data["modules"]:
         if not isinstance(m, str):
@@ -189,17 +199,23 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
         if not p.is_file():
             raise VxpError(f"key 'modules': module '{m}' not found (looked for {p})", path)
         modules.append(p)
+    return modules
+
+
+def load_domain(folder: str | Path, origin: str = "path") -> Domain:
+    """Load and validate ``folder/domain.yaml``."""
+    folder = Path(folder)
+    path = folder / "domain.yaml"
+    data = _read_yaml(path)
+    modules = _modules(folder, data, path)
     constants = data.get("constants", {})
     for k, v in constants.items():
         if not isinstance(v, int) or isinstance(v, bool):
             raise VxpError(f"key 'constants.{k}': {v!r} is not an integer", path)
         check_constant(str(k), v, path)
-    _check_fields(path, "tracker", data.get("tracker", {}), TrackerConfig)
-    _check_fields(path, "abduction_tracker", data.get("abduction_tracker", {}), TrackerConfig)
-    _check_fields(path, "evidence", data.get("evidence", {}), EvidenceConfig)
-    _check_fields(path, "facts", data.get("facts", {}), FactConfig)
-    _check_fields(path, "solver", data.get("solver", {}), SolverConfig)
-    _check_fields(path, "window", data.get("window", {}), WindowConfig)
+    sections = {name: dict(data.get(name, {})) for name in _sections()}
+    for name, cls in _sections().items():
+        _check_fields(path, name, sections[name], cls)
     example = None
     if "example" in data:
         example = (folder / data["example"]).resolve()
@@ -207,10 +223,7 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
             raise VxpError(f"key 'example': {data['example']} not found", path)
     return Domain(name=folder.name, folder=folder, origin=origin,
                   description=data["description"].strip(), classes=list(data["classes"]),
-                  modules=modules, constants=dict(constants), tracker=dict(data.get("tracker", {})),
-                  abduction_tracker=dict(data.get("abduction_tracker", {})),
-                  evidence=dict(data.get("evidence", {})), facts=dict(data.get("facts", {})), solver=dict(data.get("solver", {})),
-                  window=dict(data.get("window", {})), example=example)
+                  modules=modules, constants=dict(constants), example=example, **sections)
 
 
 def _entry_point_folders() -> list[tuple[Path, str]]:

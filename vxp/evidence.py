@@ -29,8 +29,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from vxp.geometry import box_intersection
 from vxp.settings import Settings
-from vxp.tracking import Tracklet, box_intersection
+from vxp.tracking import Tracklet
 
 #: cost units per nat
 SCALE = 10
@@ -222,14 +223,16 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
     if got:
         lags = tuple(got)
         # no spread below a box's resolution: 1 % of its height
-        table = {w: [max(_spread([e[col] for e in errs[k]]), 0.01) for k in got]
-                 for w, col in (("x", 0), ("y", 1), ("h", 2))}
+        table: dict[str, list[float]] = {
+            w: [max(_spread([e[col] for e in errs[k]]), 0.01) for k in got]
+            for w, col in (("x", 0), ("y", 1), ("h", 2))}
         # a spread never shrinks with the lag (few long-lag samples must not say otherwise)
         for w, col in (("vx", 0), ("vy", 1)):
             table[w] = [max(_spread([e[col] for e in dvs[k]]), 0.001) if len(dvs[k]) >= 20
                         else float(getattr(Motion(), w)[LAGS.index(k)]) for k in got]
-        table = {w: tuple(np.maximum.accumulate(v)) for w, v in table.items()}
-        m = Motion(lags=lags, **table)
+        grown = {w: tuple(float(x) for x in np.maximum.accumulate(v)) for w, v in table.items()}
+        m = Motion(lags=lags, x=grown["x"], y=grown["y"], h=grown["h"], vx=grown["vx"],
+                   vy=grown["vy"])
     if len(speeds) >= 20:
         m.speed = max(_spread(speeds), 0.005)
     if len(heights) >= 20:
@@ -258,7 +261,8 @@ def estimate_rates(tracks: list[Tracklet]) -> Rates:
     def others(k: int, f: int) -> np.ndarray:
         return np.array([b for u, b in by_frame.get(f, []) if u != k]).reshape(-1, 4)
 
-    det_runs, occ_runs = [], []
+    det_runs: list = []
+    occ_runs: list = []
     frames_alone = frames_behind = 0
     for k, t in enumerate(tracks):
         obs = np.flatnonzero(t.observed)

@@ -7,18 +7,31 @@ its start and end, and each candidate occluder's box at the two ends of the gap 
 
 from __future__ import annotations
 
+from collections.abc import Callable, Set
 from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
 
 from vxp import schema
+from vxp.evidence import (
+    PSEUDO,
+    Motion,
+    Rates,
+    SequenceModel,
+    _at_border,
+    gap_costs,
+    gap_rates,
+    link_motion,
+    nats,
+    prior_costs,
+    sighting_fit,
+    track_evidence,
+)
+from vxp.geometry import box_intersection, box_iou, interpolate_boxes
 from vxp.observations import SeqInfo
 from vxp.settings import Settings
-from vxp.evidence import (PSEUDO, Motion, _at_border, Rates, SequenceModel, gap_costs, gap_rates,
-                          link_motion, nats,
-                          prior_costs, sighting_fit, track_evidence)
-from vxp.tracking import Tracklet, box_intersection, box_iou, chains, interpolate_boxes
+from vxp.tracking import Tracklet, chains
 
 
 @dataclass
@@ -36,14 +49,13 @@ class FactConfig(Settings):
     #: keep only the best candidates per track end and start: on KITTI-13 (216 tracklets in a
     #: window) 4 gave the same optimum as 8 in 0.16 s, where 8 found none in 10 s
     max_links_per_track: int = 4
-    co_visibility: bool = False  #: emit co_visible pairs with sampled boxes (complex events)
     sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
     #: cut a track where its observed box meets what its motion predicts by less than this
     #: IoU, the boxes after stay with the jump and another track is seen on the path it
-    #: left: the tracker took another object's detections (tracking.jump_cuts; 0: never)
+    #: left: the tracker took another object's detections (cuts.jump_cuts; 0: never)
     split_jumps: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
@@ -57,15 +69,6 @@ class FactConfig(Settings):
     #: (a tracker_link across a gap), standing linearly between its pieces; 0: only the pieces
     #: the tracker ran on without a gap
     occluder_gaps: int = 0
-    #: pairs of occluders of a gap (occluder_pair/5, gap_occluder_pair/5) for
-    #: events/occludes_in_turn: the object went behind one person and came out from behind
-    #: another, or two hid it together where neither covers enough alone
-    occluder_pairs: bool = False
-    #: occluders whose tracker track ran into the hidden object's later track where they
-    #: crossed (the tracker swapped the two): the occluder's pieces up to the swap, then the
-    #: piece the tracker continued the hidden object by (occluder_crossed/7, for
-    #: events/occludes_crossed)
-    crossed_occluders: bool = False
     #: link candidates across gaps longer than max_gap, up to this many frames, where an
     #: occluder's box meets the hidden object's path at every frame of the gap (a long
     #: occlusion: someone standing in front of it); 0: none
@@ -382,7 +385,7 @@ class _Occluders:
 
     def _spanning(self, t1: int, t2: int, cls: int, skip: set) -> list[int]:
         """The chains of class ``cls`` tracked from t1 to t2 that hold no piece of ``skip``."""
-        return [k for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
+        return [int(k) for k in np.flatnonzero((self.start <= t1) & (self.end >= t2) & (self.cls == cls))
                 if not skip.intersection(self.chains[k])]
 
     def throughout(self, before: np.ndarray, after: np.ndarray, hidden: np.ndarray, t1: int,
@@ -476,9 +479,9 @@ def tracker_continuations(tracklets: list[Tracklet], prior: list[tuple[int, int]
             [(a, b) for a, b in pairs if tracklets[index[b]].jumped])
 
 
-def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list[tuple[int, int]],
-                      index: dict[int, int], occluders: _Occluders, cfg: FactConfig,
-                      out: list[str], boxes: set) -> None:
+def crossed_occluders(o: "_Out", tracklets: list[Tracklet], links, paths: dict,
+                      prior: list[tuple[int, int]], index: dict[int, int], occluders: _Occluders,
+                      cfg: FactConfig) -> None:
     """occluder_crossed/7 for the links A -> B where the tracker swapped identities in the gap:
     it continued A by X and the occluder's piece P by B, so that its chains cross; the
     occluder is P's chain, then X's. Only where P -> X is a link candidate too, so that the
@@ -500,9 +503,9 @@ def crossed_occluders(tracklets: list[Tracklet], links, paths: dict, prior: list
         c, d, c1, c2, cov = found
         if box_iou(a.boxes[-1:], c1[None])[0] >= SAME_BOX_IOU:
             continue  # A's last box is the occluder's own: a duplicate of it, not hidden by it
-        out.append(f"occluder_crossed({a.id},{b.id},{c.id},{d.id},{p},{x},{cov}).")
-        boxes.add((c.id, a.end, *_ibox(c1)))
-        boxes.add((d.id, b.start, *_ibox(c2)))
+        o.add(schema.OccluderCrossed, a.id, b.id, c.id, d.id, p, x, cov)
+        o.box(c.id, a.end, c1)
+        o.box(d.id, b.start, c2)
 
 
 def _intersection_box(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -530,71 +533,121 @@ class Facts:
     n_pairs: int = 0
 
 
-def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
-               p_true: np.ndarray | None = None, class_names: dict[int, str] | None = None,
-               first_frame: int = 1, last_frame: int | None = None,
-               window: tuple[int, int] | None = None, extra: str = "",
-               prior: list[tuple[int, int]] | None = None,
-               decided_gaps: set[tuple[int, int]] = frozenset(),
-               model: SequenceModel | None = None) -> Facts:
-    """Observation facts for the encodings; ``p_true`` maps detection rows to P(true | score)
-    (``vxp.confidence.p_true``), ``model`` is the sequence's estimates (``vxp.evidence``) the
-    costs are made of (None: the defaults, no evidence from scores without ``p_true``).
+#: Blocks of facts worth computing only for the encodings that read them (vxp.schema's
+#: signatures_used decides, as clinguin computes a block only if its predicate is used):
+#: pairs of occluders for events/occludes_in_turn, crossed occluders for
+#: events/occludes_crossed, co-visible pairs with sampled boxes for complex events and faces.
+OCCLUDER_PAIRS = (schema.OccluderPair, schema.GapOccluderPair)
+CROSSED_OCCLUDERS = (schema.OccluderCrossed,)
+CO_VISIBILITY = (schema.CoVisible, schema.Sample, schema.SampleVelocity, schema.SampleStep)
 
-    ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
-    appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
-    continuations of split tracklets (``tracker_link/2``, always link candidates; into a
-    piece that began at a jump, ``tracker_jump/2``, see ``tracker_continuations``);
-    ``decided_gaps`` are inner gaps (track, first frame) outside ``window`` that committed
-    hypotheses explain: they are described too, so that what rests on those hypotheses (a
-    complex event over a committed occlusion) is derived again."""
-    class_names = class_names or {1: "person", 2: "face"}
-    last_frame = info.length if last_frame is None else last_frame
-    window = window or (first_frame, last_frame)
-    fps = max(int(round(info.fps)), 1)
-    model = model or SequenceModel(info.width, info.height)
-    if p_true is None:
-        p_true = np.full(max([int(t.det_index.max()) + 1 for t in tracklets if len(t)] + [0]), 0.5)
-    band = model.band()
-    out: list[str] = [f"{schema.FrameSize.meta.name}({info.width},{info.height}).",
-                      f"{schema.Video.meta.name}({first_frame},{last_frame}).",
-                      f"{schema.Window.meta.name}({window[0]},{window[1]}).",
-                      f"{schema.FrameRate.meta.name}({fps}).",
-                      f"border_band({band[0]},{band[1]})."]
-    for c in sorted({t.cls for t in tracklets}):
-        name = class_names.get(c, "c" + str(c))
+
+class _Out:
+    """The facts being written, through the schema's writers; ``uses`` (None: everything)
+    drops those of predicates no loaded module reads. Boxes and occluder pieces that several
+    blocks name are kept as sets and written once, at the end."""
+
+    def __init__(self, uses: frozenset[tuple[str, int]] | None):
+        self.uses = uses
+        self.lines: list[str] = []
+        self.boxes: set[tuple] = set()
+        self.seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3
+        self.n_occ = 0
+        self.n_pairs = 0
+        self._write: dict[type, Callable[..., str] | None] = {}
+
+    def wants(self, preds) -> bool:
+        return self.uses is None or bool(schema.signatures(preds) & self.uses)
+
+    def add(self, p, *args) -> None:
+        if p not in self._write:
+            self._write[p] = schema.writer(p) if self.wants((p,)) else None
+        w = self._write[p]
+        if w is not None:
+            self.lines.append(w(*args))
+
+    def box(self, trk: int, t: int, b: np.ndarray) -> None:
+        self.boxes.add((trk, t, *_ibox(b)))
+
+    def occluder(self, c: Tracklet, d: Tracklet, t1: int, t2: int, c1, c2) -> None:
+        """An occluder whose piece c hides at t1 and piece d at t2."""
+        self.box(c.id, t1, c1)
+        self.box(d.id, t2, c2)
+
+    def text(self) -> str:
+        for x in sorted(self.seen_at):
+            self.add(schema.OccluderAt, *x)
+        for b in sorted(self.boxes):
+            self.add(schema.Box, *b)
+        return "\n".join(self.lines) + "\n"
+
+
+def _scene_facts(o: _Out, info: SeqInfo, first: int, last: int, window: tuple[int, int],
+                 fps: int, model: SequenceModel, classes: list[tuple[int, str]]) -> None:
+    o.add(schema.FrameSize, info.width, info.height)
+    o.add(schema.Video, first, last)
+    o.add(schema.Window, *window)
+    o.add(schema.FrameRate, fps)
+    o.add(schema.BorderBand, *model.band())
+    for c, name in classes:
         for cause, (onset, per) in gap_rates(model.rates.get(c, Rates())).items():
-            out.append(f"gap_rate({name},{cause},{onset},{per}).")
-    s = summarise(tracklets, cfg)
-    boxes: set[tuple] = set()
-    alone: dict[tuple[int, str], int] = {}  # the cheapest cause of a start or end but a link
+            o.add(schema.GapRate, name, cause, onset, per)
+
+
+def _track_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, p_true: np.ndarray,
+                 model: SequenceModel, names: dict[int, str], fps: int) -> dict:
+    """Each track's own facts; returns the cheapest cause of each start and end but a link."""
+    alone: dict[tuple[int, str], int] = {}
     for i, t in enumerate(tracklets):
         obs = t.observed
         n_obs = int(obs.sum())
-        c = int(round(1000 * float(p_true[t.det_index[obs]].mean()))) if n_obs else 500
         tid = t.id
-        out.append(f"track({tid}). track_class({tid},{class_names.get(t.cls, 'c' + str(t.cls))}). "
-                   f"track_start({tid},{t.start}). track_end({tid},{t.end}). "
-                   f"track_len({tid},{n_obs}). track_conf({tid},{c}). "
-                   f"evidence({tid},{nats(track_evidence(t, p_true, model))}).")
-        for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
+        o.add(schema.Track, tid)
+        o.add(schema.TrackClass, tid, names[t.cls])
+        o.add(schema.TrackStart, tid, t.start)
+        o.add(schema.TrackEnd, tid, t.end)
+        o.add(schema.TrackLen, tid, n_obs)
+        o.add(schema.TrackConf, tid,
+              int(round(1000 * float(p_true[t.det_index[obs]].mean()))) if n_obs else 500)
+        o.add(schema.Evidence, tid, nats(track_evidence(t, p_true, model)))
+        for side, v, prior in (("start", s.v_start[i], schema.StartPrior),
+                               ("end", s.v_end[i], schema.EndPrior)):
             costs = prior_costs(t, side, model, v)
             for cause, w in costs.items():
-                out.append(f"{side}_prior({tid},{cause},{w}).")
+                o.add(prior, tid, cause, w)
             alone[i, side] = min(w for cause, w in costs.items() if cause != "link")
         if t.unsure:
-            out.append(f"track_unsure({tid}).")
+            o.add(schema.TrackUnsure, tid)
         elif t.confirmed:
-            out.append(f"track_confirmed({tid}).")
-        out.append(f"height({tid},start,{int(round(t.boxes[0, 3]))}). "
-                   f"height({tid},end,{int(round(t.boxes[-1, 3]))}).")
+            o.add(schema.TrackConfirmed, tid)
+        o.add(schema.Height, tid, "start", int(round(t.boxes[0, 3])))
+        o.add(schema.Height, tid, "end", int(round(t.boxes[-1, 3])))
         for side, v in (("start", s.v_start[i]), ("end", s.v_end[i])):
             if np.isfinite(v).all():
-                out.append(f"velocity({tid},{side},{int(round(fps * v[0]))},{int(round(fps * v[1]))}).")
-        boxes.add((tid, t.start, *_ibox(t.boxes[0])))
-        boxes.add((tid, t.end, *_ibox(t.boxes[-1])))
+                o.add(schema.Velocity, tid, side, int(round(fps * v[0])), int(round(fps * v[1])))
+        o.box(tid, t.start, t.boxes[0])
+        o.box(tid, t.end, t.boxes[-1])
+    return alone
+
+
+@dataclass
+class _Links:
+    """The candidate links (index pairs and score) with what each needs, computed once."""
+
+    links: list
+    paths: dict
+    seen: dict
+    motion: dict
+    continued: list
+    index: dict
+    occluders: _Occluders
+
+
+def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig,
+                p_true: np.ndarray, model: SequenceModel, alone: dict,
+                prior: list[tuple[int, int]]) -> _Links:
     index = {t.id: i for i, t in enumerate(tracklets)}
-    continued, jumps = tracker_continuations(tracklets, prior or [], index)
+    continued, jumps = tracker_continuations(tracklets, prior, index)
     occluders = _Occluders.of(tracklets, continued, index, cfg.occluder_gaps)
 
     def hidden_throughout(i: int, j: int) -> bool:
@@ -607,12 +660,13 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
     have = {(i, j) for i, j, _ in links}
     tracked = set(continued)
     for a, b in continued:
-        out.append(f"tracker_link({a},{b}).")
+        o.add(schema.TrackerLink, a, b)
         if (index[a], index[b]) not in have:
             links.append((index[a], index[b], 0.0))
     # a jump is a link only where the candidates' gates let it through: made one anyway, a
     # piece too short for a velocity fact would bridge two people at no velocity cost
-    out.extend(f"tracker_jump({a},{b})." for a, b in jumps)
+    for a, b in jumps:
+        o.add(schema.TrackerJump, a, b)
     # each candidate link's gap path, the leftovers seen on it and its motion, once
     paths, seen, motion = {}, {}, {}
     for i, j, _ in links:
@@ -624,85 +678,134 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
                                    s.v_start[j])
     links = [(i, j, x) for i, j, x in links if not _dominated(
         tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
-    n_occ = 0
-    seen_at: set[tuple[int, int, int]] = set()  # occluder_at/3: the occluder's piece at a gap's end
-    # gaps the tracker bridged inside a track, and the tracks that may hide it there
+    return _Links(links, paths, seen, motion, continued, index, occluders)
+
+
+def _gap_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig,
+               p_true: np.ndarray, model: SequenceModel, lk: _Links, window: tuple[int, int],
+               decided_gaps: Set[tuple[int, int]]) -> None:
+    """Gaps the tracker bridged inside a track, the leftovers seen in them and the tracks
+    that may hide it there."""
+    pairs = o.wants(OCCLUDER_PAIRS)
     for i, t in enumerate(tracklets):
         for t1, t2 in inner_gaps(t):
             if not window[0] <= t1 <= window[1] and (t.id, t1) not in decided_gaps:
                 continue  # decided by another window (needs/2 asks only for these)
-            out.append(f"inner_gap({t.id},{t1},{t2}).")
+            o.add(schema.InnerGap, t.id, t1, t2)
+            before, after = t.boxes[t1 - t.start], t.boxes[t2 - t.start]
             path = t.boxes[t1 - t.start + 1:t2 - t.start]
             for u in _sightings(tracklets, s, t1, t2, path, t.cls, cfg.gap_detection_iou):
                 fit = sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start), p_true, model)
-                out.append(f"gap_detection({t.id},{t.id},{u.id}). "
-                           f"sighting_fit({t.id},{t.id},{u.id},{fit}).")
-            boxes.add((t.id, t1, *_ibox(t.boxes[t1 - t.start])))
-            boxes.add((t.id, t2, *_ibox(t.boxes[t2 - t.start])))
-            for c, d, c1, c2, p in occluders.find(tracklets, t.boxes[t1 - t.start],
-                                                  t.boxes[t2 - t.start],
-                                                  t.boxes[t1 - t.start + 1:t2 - t.start], t1, t2,
-                                                  t.cls, {i}):
-                out.append(f"gap_occluder({t.id},{t1},{c.id},{p}).")
-                seen_at.add((c.id, t2, d.id))
-                boxes.add((c.id, t1, *_ibox(c1)))
-                boxes.add((d.id, t2, *_ibox(c2)))
-                n_occ += 1
-            if cfg.occluder_pairs and not _seen_on_path(tracklets, s, t1, t2, t.boxes[t1 - t.start + 1:t2 - t.start],
-                                                        t.cls, cfg.gap_detection_iou):
-                for c, d, c1, c2, p in occluders.pairs(tracklets, t.boxes[t1 - t.start],
-                                                       t.boxes[t2 - t.start],
-                                                       t.boxes[t1 - t.start + 1:t2 - t.start],
-                                                       t1, t2, t.cls, {i}):
-                    out.append(f"gap_occluder_pair({t.id},{t1},{c.id},{d.id},{p}).")
-                    boxes.add((c.id, t1, *_ibox(c1)))
-                    boxes.add((d.id, t2, *_ibox(c2)))
-    # occluders of links: tracks that span the gap and meet both ends of it
-    for i, j, _ in links:
+                o.add(schema.GapDetection, t.id, t.id, u.id)
+                o.add(schema.SightingFit, t.id, t.id, u.id, fit)
+            o.box(t.id, t1, before)
+            o.box(t.id, t2, after)
+            for c, d, c1, c2, p in lk.occluders.find(tracklets, before, after, path, t1, t2,
+                                                     t.cls, {i}):
+                o.add(schema.GapOccluder, t.id, t1, c.id, p)
+                o.seen_at.add((c.id, t2, d.id))
+                o.occluder(c, d, t1, t2, c1, c2)
+                o.n_occ += 1
+            if pairs and not _seen_on_path(tracklets, s, t1, t2, path, t.cls,
+                                           cfg.gap_detection_iou):
+                for c, d, c1, c2, p in lk.occluders.pairs(tracklets, before, after, path, t1, t2,
+                                                          t.cls, {i}):
+                    o.add(schema.GapOccluderPair, t.id, t1, c.id, d.id, p)
+                    o.occluder(c, d, t1, t2, c1, c2)
+
+
+def _candidate_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig,
+                     p_true: np.ndarray, model: SequenceModel, lk: _Links) -> None:
+    """Each candidate link, its motion, the leftovers seen on its gap and its occluders:
+    tracks that span the gap and meet both ends of it."""
+    pairs = o.wants(OCCLUDER_PAIRS)
+    for i, j, _ in lk.links:
         a, b = tracklets[i], tracklets[j]
-        out.append(f"link_candidate({a.id},{b.id}). link_motion({a.id},{b.id},{motion[i, j]}).")
+        o.add(schema.LinkCandidate, a.id, b.id)
+        o.add(schema.LinkMotion, a.id, b.id, lk.motion[i, j])
         t1, t2 = a.end, b.start
-        hidden = paths[i, j]
-        for u in seen[i, j]:
+        hidden = lk.paths[i, j]
+        for u in lk.seen[i, j]:
             fit = sighting_fit(u, hidden, t1, min(u.start - t1, t2 - u.start), p_true, model)
-            out.append(f"gap_detection({a.id},{b.id},{u.id}). sighting_fit({a.id},{b.id},{u.id},{fit}).")
-        for c, d, c1, c2, p in occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden, t1, t2,
-                                              a.cls, {i, j}):
-            out.append(f"occluder_candidate({a.id},{b.id},{c.id}). "
-                       f"occluder_cover({a.id},{b.id},{c.id},{p}).")
-            seen_at.add((c.id, t2, d.id))
-            boxes.add((c.id, t1, *_ibox(c1)))
-            boxes.add((d.id, t2, *_ibox(c2)))
-            n_occ += 1
-        if cfg.occluder_pairs and not _seen_on_path(tracklets, s, t1, t2, hidden, a.cls,
-                                                    cfg.gap_detection_iou):
-            for c, d, c1, c2, p in occluders.pairs(tracklets, a.boxes[-1], b.boxes[0], hidden,
-                                                   t1, t2, a.cls, {i, j}):
-                out.append(f"occluder_pair({a.id},{b.id},{c.id},{d.id},{p}).")
-                boxes.add((c.id, t1, *_ibox(c1)))
-                boxes.add((d.id, t2, *_ibox(c2)))
-    if cfg.crossed_occluders:
-        crossed_occluders(tracklets, links, paths, continued, index, occluders, cfg, out, boxes)
-    n_pairs = 0
-    if cfg.co_visibility:
-        k = max(cfg.sample_every, 1)
-        out.append(f"sample_step({k}).")
-        for a, b, frames in co_visible_pairs(tracklets, s, cfg):
-            out.append(f"co_visible({a.id},{b.id}).")
-            n_pairs += 1
-            for t in (a, b):
-                for f in frames:
-                    out.append("sample(%d,%d)." % (t.id, f))
-                    boxes.add((t.id, int(f), *_ibox(t.boxes[f - t.start])))
-                    v = _sample_velocity(t, f, k)
-                    if v is not None:
-                        out.append("sample_velocity(%d,%d,%d,%d)." % (
-                            t.id, f, int(round(fps * v[0])), int(round(fps * v[1]))))
-    out.extend("occluder_at(%d,%d,%d)." % o for o in sorted(seen_at))
-    out.extend("box(%d,%d,%d,%d,%d,%d)." % b for b in sorted(boxes))
+            o.add(schema.GapDetection, a.id, b.id, u.id)
+            o.add(schema.SightingFit, a.id, b.id, u.id, fit)
+        for c, d, c1, c2, p in lk.occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden,
+                                                 t1, t2, a.cls, {i, j}):
+            o.add(schema.OccluderCandidate, a.id, b.id, c.id)
+            o.add(schema.OccluderCover, a.id, b.id, c.id, p)
+            o.seen_at.add((c.id, t2, d.id))
+            o.occluder(c, d, t1, t2, c1, c2)
+            o.n_occ += 1
+        if pairs and not _seen_on_path(tracklets, s, t1, t2, hidden, a.cls,
+                                       cfg.gap_detection_iou):
+            for c, d, c1, c2, p in lk.occluders.pairs(tracklets, a.boxes[-1], b.boxes[0],
+                                                      hidden, t1, t2, a.cls, {i, j}):
+                o.add(schema.OccluderPair, a.id, b.id, c.id, d.id, p)
+                o.occluder(c, d, t1, t2, c1, c2)
+
+
+def _co_visibility_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig,
+                         fps: int) -> None:
+    k = max(cfg.sample_every, 1)
+    o.add(schema.SampleStep, k)
+    for a, b, frames in co_visible_pairs(tracklets, s, cfg):
+        o.add(schema.CoVisible, a.id, b.id)
+        o.n_pairs += 1
+        for t in (a, b):
+            for f in frames:
+                o.add(schema.Sample, t.id, f)
+                o.box(t.id, int(f), t.boxes[f - t.start])
+                v = _sample_velocity(t, f, k)
+                if v is not None:
+                    o.add(schema.SampleVelocity, t.id, f, int(round(fps * v[0])),
+                          int(round(fps * v[1])))
+
+
+def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
+               p_true: np.ndarray | None = None, class_names: dict[int, str] | None = None,
+               first_frame: int = 1, last_frame: int | None = None,
+               window: tuple[int, int] | None = None, extra: str = "",
+               prior: list[tuple[int, int]] | None = None,
+               decided_gaps: Set[tuple[int, int]] = frozenset(),
+               model: SequenceModel | None = None,
+               uses: frozenset[tuple[str, int]] | None = None) -> Facts:
+    """Observation facts for the encodings; ``p_true`` maps detection rows to P(true | score)
+    (``vxp.confidence.p_true``), ``model`` is the sequence's estimates (``vxp.evidence``) the
+    costs are made of (None: the defaults, no evidence from scores without ``p_true``).
+
+    ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
+    appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
+    continuations of split tracklets (``tracker_link/2``, always link candidates; into a
+    piece that began at a jump, ``tracker_jump/2``, see ``tracker_continuations``);
+    ``decided_gaps`` are inner gaps (track, first frame) outside ``window`` that committed
+    hypotheses explain: they are described too, so that what rests on those hypotheses (a
+    complex event over a committed occlusion) is derived again. ``uses``: the (name, arity)
+    the program reads (``vxp.schema.signatures_used``); facts of other predicates are not
+    written and blocks that only they need not computed (None: all of them)."""
+    class_names = class_names or {1: "person", 2: "face"}
+    names = {c: class_names.get(c, "c" + str(c)) for c in sorted({t.cls for t in tracklets})}
+    last_frame = info.length if last_frame is None else last_frame
+    window = window or (first_frame, last_frame)
+    fps = max(int(round(info.fps)), 1)
+    model = model or SequenceModel(info.width, info.height)
+    if p_true is None:
+        p_true = np.full(max([int(t.det_index.max()) + 1 for t in tracklets if len(t)] + [0]), 0.5)
+    o = _Out(uses)
+    _scene_facts(o, info, first_frame, last_frame, window, fps, model, list(names.items()))
+    s = summarise(tracklets, cfg)
+    alone = _track_facts(o, tracklets, s, p_true, model, names, fps)
+    lk = _link_facts(o, tracklets, s, cfg, p_true, model, alone, prior or [])
+    _gap_facts(o, tracklets, s, cfg, p_true, model, lk, window, decided_gaps)
+    _candidate_facts(o, tracklets, s, cfg, p_true, model, lk)
+    if o.wants(CROSSED_OCCLUDERS):
+        crossed_occluders(o, tracklets, lk.links, lk.paths, lk.continued, lk.index, lk.occluders,
+                          cfg)
+    if o.wants(CO_VISIBILITY):
+        _co_visibility_facts(o, tracklets, s, cfg, fps)
+    text = o.text()
     if extra:
-        out.append(extra)
-    return Facts("\n".join(out) + "\n", len(tracklets), len(links), n_occ, n_pairs)
+        text += extra + "\n"
+    return Facts(text, len(tracklets), len(lk.links), o.n_occ, o.n_pairs)
 
 
 def _sample_velocity(t: Tracklet, f: int, k: int) -> np.ndarray | None:

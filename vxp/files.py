@@ -104,11 +104,11 @@ def _temp_file(path: Path, mode: str):
     disk (a full disk shows here, not later) and left in place for the caller to rename."""
     _prepare(path)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=TMP,
-                                   dir=path.parent)
+        fd, name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=TMP,
+                                    dir=path.parent)
     except OSError as e:
         raise cannot_write(path, e) from None
-    tmp = Path(tmp)
+    tmp = Path(name)
     try:
         with os.fdopen(fd, mode, encoding=None if "b" in mode else "utf-8") as fh:
             yield fh, tmp

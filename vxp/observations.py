@@ -325,9 +325,9 @@ def read_groundtruth(path: str | Path) -> Boxes:
     return b
 
 
-def read_seqinfo(path: str | Path) -> SeqInfo:
-    """Read ``seqinfo.ini``; a missing or malformed required field is an error with its line."""
-    path = Path(path)
+def _ini_fields(path: Path) -> dict[str, tuple[str, int]]:
+    """The [Sequence] section's key -> (value, line). configparser would do it but cannot
+    say on which line a value stood, which every error here names."""
     fields: dict[str, tuple[str, int]] = {}
     section = None
     for n, text in _read_lines(path):
@@ -347,25 +347,32 @@ def read_seqinfo(path: str | Path) -> SeqInfo:
             fields[key] = (value, n)
     if section is None and not fields:
         raise VxpError("no [Sequence] section", path)
+    return fields
+
+
+def _ini_number(path: Path, key: str, value: str, n: int) -> float:
+    try:
+        v = float(value)
+    except ValueError:
+        raise VxpError(f"{key}={value!r} is not a number", path, n) from None
+    if not math.isfinite(v) or v <= 0 or (key in SEQINFO_INT and v != int(v)):
+        kind = "positive integer" if key in SEQINFO_INT else "positive number"
+        raise VxpError(f"{key}={value!r} is not a {kind}", path, n)
+    top = {"seqLength": MAX_FRAME, "frameRate": MAX_FPS}.get(key, MAX_PIXELS)
+    if v > top:
+        raise VxpError(f"{key}={value} is beyond the largest vxp takes ({top:g})", path, n)
+    return v
+
+
+def read_seqinfo(path: str | Path) -> SeqInfo:
+    """Read ``seqinfo.ini``; a missing or malformed required field is an error with its line."""
+    path = Path(path)
+    fields = _ini_fields(path)
     for key in SEQINFO_REQUIRED:
         if key not in fields:
             raise VxpError(f"missing field {key} in [Sequence]", path)
-    vals: dict[str, float] = {}
-    for key in SEQINFO_INT + SEQINFO_FLOAT:
-        if key not in fields:
-            continue
-        value, n = fields[key]
-        try:
-            v = float(value)
-        except ValueError:
-            raise VxpError(f"{key}={value!r} is not a number", path, n) from None
-        if not math.isfinite(v) or v <= 0 or (key in SEQINFO_INT and v != int(v)):
-            kind = "positive integer" if key in SEQINFO_INT else "positive number"
-            raise VxpError(f"{key}={value!r} is not a {kind}", path, n)
-        top = {"seqLength": MAX_FRAME, "frameRate": MAX_FPS}.get(key, MAX_PIXELS)
-        if v > top:
-            raise VxpError(f"{key}={value} is beyond the largest vxp takes ({top:g})", path, n)
-        vals[key] = v
+    vals = {key: _ini_number(path, key, *fields[key]) for key in SEQINFO_INT + SEQINFO_FLOAT
+            if key in fields}
     name = fields.get("name", (path.parent.name, 0))[0] or path.parent.name
     return SeqInfo(name=name, width=int(vals["imWidth"]), height=int(vals["imHeight"]),
                    length=int(vals["seqLength"]), fps=float(vals.get("frameRate", 25.0)))

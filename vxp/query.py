@@ -112,28 +112,70 @@ def to_rule(question: str) -> tuple[str, str, list[str]]:
     return f"{head} :- {q}.", "vxp_answer", variables or ["holds"]
 
 
-def ask(modules: list[Path], facts: str, question: str, constants: dict[str, int] | None = None,
-        config: SolverConfig | None = None) -> Answers:
+_MARKER = "% vxp: the question\n"
+
+
+def _program(facts: str, question: str) -> tuple[str, str, list[str]]:
     rule, pred, cols = to_rule(question)
     arity = 0 if cols == ["holds"] else len(cols)
-    marker = "% vxp: the question\n"
-    program = f"{facts}\n{marker}{rule}\n#show {pred}/{arity}.\n"
+    return f"{facts}\n{_MARKER}{rule}\n#show {pred}/{arity}.\n", pred, cols
+
+
+def _warn_undefined(program: str, messages: list[str], what: str) -> None:
+    """clingo's notes on the question itself: predicates nothing defines."""
+    qline = program[:program.index(_MARKER)].count("\n") + 2
+    for msg in messages:
+        if f":{qline}:" in msg and "atom does not occur" in msg:
+            atom = msg.rsplit(":", 1)[-1].strip()
+            warn(f"the question uses {atom}, which {what} (misspelt?)")
+            break
+
+
+def _answers(models: list[list], pred: str, cols: list[str]) -> Answers:
+    counts: dict[tuple, int] = {}
+    for symbols in models:
+        for s in symbols:
+            if s.name == pred:
+                key = tuple(str(a) for a in s.arguments)
+                counts[key] = counts.get(key, 0) + 1
+    rows = sorted(((list(k), n) for k, n in counts.items()),
+                  key=lambda r: [int(x) if x.lstrip("-").isdigit() else x for x in r[0]])
+    return Answers(cols, rows, len(models))
+
+
+def ask(modules: list[Path], facts: str, question: str, constants: dict[str, int] | None = None,
+        config: SolverConfig | None = None) -> Answers:
+    program, pred, cols = _program(facts, question)
     try:
         res = solve(modules, program, constants, config or SolverConfig(max_models=20))
     except VxpError as e:
         raise VxpError(f"cannot use the question {question!r}: {e.message}") from None
-    # clingo's notes on the question itself: predicates no encoding defines
-    qline = program[:program.index(marker)].count("\n") + 2
-    for msg in res.messages:
-        if f":{qline}:" in msg and "atom does not occur" in msg:
-            atom = msg.rsplit(":", 1)[-1].strip()
-            warn(f"the question uses {atom}, which no encoding or fact defines (misspelt?)")
-    counts: dict[tuple, int] = {}
-    for m in res.models:
-        for s in m.symbols:
-            if s.name == pred:
-                key = tuple(str(a) for a in s.arguments)
-                counts[key] = counts.get(key, 0) + 1
-    rows = sorted(([list(k), n] for k, n in counts.items()),
-                  key=lambda r: [int(x) if x.lstrip("-").isdigit() else x for x in r[0]])
-    return Answers(cols, [(r[0], r[1]) for r in rows], len(res.models))
+    _warn_undefined(program, res.messages, "no encoding or fact defines")
+    return _answers([m.symbols for m in res.models], pred, cols)
+
+
+def explained_models(expl: dict) -> list[set[str]]:
+    """The shown atoms of each optimal model a saved explanation holds: the chosen one and
+    its ``alternatives`` (each given by what it adds and removes)."""
+    base = set(expl.get("atoms") or [])
+    return [base] + [(base - set(a.get("removed", []))) | set(a.get("added", []))
+                     for a in expl.get("alternatives") or []]
+
+
+def ask_explanation(expl: dict, question: str) -> Answers:
+    """Answer over a saved explanation (``vxp solve --explanation E.json``): over exactly the
+    explanation ``solve`` chose and the optimal alternatives it kept, windows and all, with
+    no solving; the question sees the shown atoms (events and beliefs), not the input facts."""
+    models = []
+    messages: list[str] = []
+    program = ""
+    for atoms in explained_models(expl):
+        program, pred, cols = _program("".join(f"{a}.\n" for a in sorted(atoms)), question)
+        try:
+            res = solve([], program, None, SolverConfig(max_models=1))
+        except VxpError as e:
+            raise VxpError(f"cannot use the question {question!r}: {e.message}") from None
+        models.append(res.models[0].symbols if res.models else [])
+        messages = res.messages
+    _warn_undefined(program, messages, "the explanation holds no atom of")
+    return _answers(models, pred, cols)

@@ -118,7 +118,6 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
            before: Boxes | None = None, frames_only: list[int] | None = None) -> Path:
     """Draw ``tracks`` (and, side by side, ``before``: the tracker's own) into an MP4 or a
     folder of PNGs (when ``out`` does not end in .mp4)."""
-    import cv2
 
     out = Path(out)
     noise_ids = {r["trk"] for r in (expl or {}).get("beliefs", []) if r["type"] == "noise"}
@@ -175,7 +174,7 @@ def write_video(out: Path, pictures, fps: float, codec: str = "mp4v") -> Path:
     try:
         for _, pic in pictures:
             if writer is None:
-                writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*codec), fps,
+                writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter.fourcc(*codec), fps,
                                          (pic.shape[1], pic.shape[0]))
                 if not writer.isOpened():
                     raise cannot_write(out, f"OpenCV cannot encode {out.suffix} video here")
@@ -280,7 +279,7 @@ def timeline(expl: dict, out: str | Path) -> Path:
         for a, b in zip(ts, ts[1:]):
             ta, tb = tracks.get(a), tracks.get(b)
             if ta and tb:
-                c = {"occludes": "#dd8452", "missing_det": "#c44e52"}.get(cause.get((a, b)), "#999999")
+                c = {"occludes": "#dd8452", "missing_det": "#c44e52"}.get(cause.get((a, b), ""), "#999999")
                 ax.barh(y, tb["start"] - ta["end"] - 1, left=ta["end"] + 1, height=0.6, color=c)
     marks = {"enters": ">", "exits": "|", "appears": "o", "vanishes": "x"}
     obj_of = {t: o["id"] for o in objects for t in o["tracks"]}

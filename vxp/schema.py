@@ -1,13 +1,22 @@
 """The fact schema: clorm ``Predicate`` classes for every input fact and every shown atom.
 
 These classes are the contract between Python and the encodings. Observation facts are
-generated in bulk as text (see :mod:`vxp.facts`; the notes in ``asp-engineering.md`` measured
-clorm object creation as the bottleneck for 100k facts), but the text must unify with these
-classes, which the tests check.
+written through them (:func:`writer`: the name, arity and field types come from here) but as
+text, not as clorm objects: ``asp-engineering.md`` measured object creation as the bottleneck
+for 100k facts. :func:`signatures_used` tells which of them a program reads, so that
+:mod:`vxp.facts` computes a block of facts only for encodings that use it.
 """
 
 from __future__ import annotations
 
+import functools
+import operator
+import re
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+import clingo
+import clingo.ast
 from clorm import ConstantField, IntegerField, Predicate
 
 # ----------------------------------------------------------------------------- inputs
@@ -353,11 +362,98 @@ class BorderBand(Predicate):
         name = "border_band"
 
 
-INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf, TrackConfirmed, TrackUnsure, GapDetection,
-          Evidence, StartPrior, EndPrior, LinkMotion, GapRate, SightingFit, BorderBand, Box, Velocity, Height,
-          LinkCandidate, TrackerLink, TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
-          OccluderPair, GapOccluderPair, OccluderCrossed,
-          CoVisible, Sample, SampleVelocity, SampleStep, FrameSize, Video)
+INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf,
+          TrackConfirmed, TrackUnsure, GapDetection, Evidence, StartPrior, EndPrior, LinkMotion,
+          GapRate, SightingFit, BorderBand, Box, Velocity, Height, LinkCandidate, TrackerLink,
+          TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
+          OccluderPair, GapOccluderPair, OccluderCrossed, CoVisible, Sample, SampleVelocity,
+          SampleStep, FrameSize, Video)
+
+_CONSTANT = re.compile(r"_*[a-z][A-Za-z0-9_']*")
+
+
+@functools.cache
+def _constant(v: str) -> str:
+    if not isinstance(v, str) or not _CONSTANT.fullmatch(v):
+        raise TypeError(f"{v!r} is not an ASP constant")
+    return v
+
+
+@functools.cache
+def writer(p: type[Predicate]) -> Callable[..., str]:
+    """The text of ``p``'s facts: ``writer(Box)(1, 5, 0, 0, 10, 20)`` is
+    ``"box(1,5,0,0,10,20)."``. Integer fields go through ``operator.index`` (a float is a
+    bug, not a fact: ``"%d"`` would truncate it silently), constant fields must be ASP
+    constants, and the arity must match."""
+    name, n = p.meta.name, p.meta.arity
+    const = tuple(isinstance(f.defn, ConstantField) for f in p.meta)
+    if not all(isinstance(f.defn, (ConstantField, IntegerField)) for f in p.meta):
+        raise TypeError(f"{name}/{n}: only integer and constant fields are written as text")
+    fmt = f"{name}({','.join(['%s'] * n)})." if n else f"{name}."
+
+    def write(*args) -> str:
+        if len(args) != n:
+            raise TypeError(f"{name}/{n} given {len(args)} arguments")
+        return fmt % tuple(_constant(a) if c else operator.index(a) for a, c in zip(args, const))
+
+    def write_integers(*args) -> str:  # most facts: no constant to check
+        if len(args) != n:
+            raise TypeError(f"{name}/{n} given {len(args)} arguments")
+        return fmt % tuple(map(operator.index, args))
+
+    if not any(const):
+        write = write_integers
+
+    write.__name__ = f"write_{name}"
+    return write
+
+
+def signatures(preds: Iterable[type[Predicate]]) -> frozenset[tuple[str, int]]:
+    """(name, arity) of each class."""
+    return frozenset((p.meta.name, p.meta.arity) for p in preds)
+
+
+class _Uses(clingo.ast.Transformer):
+    def __init__(self) -> None:
+        self.found: set[tuple[str, int]] = set()
+
+    def visit_SymbolicAtom(self, node):  # noqa: N802 (clingo's visitor naming)
+        t = node.symbol
+        if t.ast_type == clingo.ast.ASTType.Function:
+            self.found.add((t.name, len(t.arguments)))
+        elif t.ast_type == clingo.ast.ASTType.SymbolicTerm and \
+                t.symbol.type == clingo.SymbolType.Function:
+            self.found.add((t.symbol.name, len(t.symbol.arguments)))
+        return node
+
+    def visit_ShowSignature(self, node):  # noqa: N802
+        self.found.add((node.name, node.arity))
+        return node
+
+
+@functools.cache
+def signatures_used(files: tuple[Path, ...] = (), text: str = "") -> frozenset[tuple[str, int]] | None:
+    """Every (name, arity) an atom of the program has (in a head, a body or a condition) or
+    that it shows; ``#defined`` alone is no use. Like clinguin's ``UsesSignatureTransformer``:
+    a block of input facts no module reads need not be computed. None if the program does
+    not parse: then every fact is written, and solving reports the error with its place."""
+    v = _Uses()
+
+    def visit(stm) -> None:
+        v(stm)
+
+    def quiet(code, message) -> None:
+        pass
+
+    try:
+        if files:
+            clingo.ast.parse_files([str(f) for f in files], visit, logger=quiet)
+        if text:
+            clingo.ast.parse_string(text, visit, logger=quiet)
+    except (RuntimeError, OSError):
+        return None
+    return frozenset(v.found)
+
 
 # ---------------------------------------------------------------------------- outputs
 
@@ -524,6 +620,6 @@ class MissingPerson(Predicate):
 
 #: Shown atoms vxp knows the meaning of, by (name, arity).
 OUTPUTS = {(p.meta.name, p.meta.arity): p for p in
-           (Enters, Exits, Occludes, OccludedInTurn, OccludedCrossed, MissingDet, Appears, Vanishes, SameObject, Continues,
-            IdentitySwitch, SeenInGap, Noise,
-            PassingBehind, MovingTogether, BelongsTo, MissingPerson)}
+           (Enters, Exits, Occludes, OccludedInTurn, OccludedCrossed, MissingDet, Appears, Vanishes,
+            SameObject, Continues, IdentitySwitch, SeenInGap, Noise, PassingBehind, MovingTogether,
+            BelongsTo, MissingPerson)}

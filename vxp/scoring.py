@@ -15,12 +15,13 @@ from __future__ import annotations
 import contextlib
 import io
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from vxp.geometry import iou_matrix
 from vxp.observations import Boxes
-from vxp.tracking import iou_matrix
 
 DISTRACTOR_CLASSES = (2, 7, 8, 12)
 
@@ -62,7 +63,7 @@ def build_data(gt: Boxes, pred: Boxes, num_frames: int, name: str = "seq") -> di
     consider = gt.extra.get("consider", np.ones(len(gt)))
     go, gc = _per_frame(gt, n)
     po, pc = _per_frame(pred, n)
-    data = {k: [] for k in ("gt_ids", "tracker_ids", "gt_dets", "tracker_dets", "similarity_scores")}
+    data: dict[str, Any] = {k: [] for k in ("gt_ids", "tracker_ids", "gt_dets", "tracker_dets", "similarity_scores")}
     eps = np.finfo("float").eps
     for t in range(n):
         gi, pi = go[gc[t]:gc[t + 1]], po[pc[t]:pc[t + 1]]

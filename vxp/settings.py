@@ -24,7 +24,7 @@ class Settings:
     def from_dict(cls, d: dict):
         """Build from a YAML section; an unknown key raises ``KeyError`` with its name (the
         domain loader reports it with the file first, see ``vxp.domains``)."""
-        unknown = set(d) - {f.name for f in fields(cls)}
+        unknown = set(d) - {f.name for f in fields(cls)}  # type: ignore[arg-type]  # subclasses are dataclasses
         if unknown:
             raise KeyError(sorted(unknown)[0])
         return cls(**d)

@@ -205,6 +205,51 @@ def _border(b: np.ndarray, W: int, H: int) -> str:
     return "left" if cx < W / 2 else "right"
 
 
+def _gap_events(p, t1: int, t2: int, box_of: dict, occluded_by: dict) -> list[dict]:
+    """The true cause of a gap between two detections of person p: an occlusion if someone
+    hid it in the gap (and a passing behind if it crossed its occluder), else a miss."""
+    occ = [occluded_by.get((p.id, f)) for f in range(t1 + 1, t2)]
+    occ = [o for o in occ if o is not None]
+    if not occ:
+        return [{"atom": f"missing_det({p.id},{p.id},{t1},{t2})", "type": "missing_det",
+                 "objects": [p.id], "frames": [t1, t2]}]
+    # the atom names the person who hid it longest; a gap where it passed from behind one
+    # person to behind another (or two hid it together) lists them all (occluders), and an
+    # explanation naming any of them is right
+    by = sorted(set(occ), key=lambda o: (-occ.count(o), o))
+    o = by[0]
+    ev = [{"atom": f"occludes({p.id},{p.id},{o},{t1},{t2})", "type": "occludes",
+           "objects": [p.id, o], "frames": [t1, t2], "occluders": by}]
+    a, b_ = box_of[p.id][t1], box_of[p.id][t2]
+    oa, ob = box_of[o].get(t1), box_of[o].get(t2)
+    if oa is not None and ob is not None:
+        s1 = np.sign((a[0] + a[2] / 2) - (oa[0] + oa[2] / 2))
+        s2 = np.sign((b_[0] + b_[2] / 2) - (ob[0] + ob[2] / 2))
+        if s1 != s2 and s1 != 0 and s2 != 0:
+            ev.append({"atom": f"passing_behind({p.id},{o},{t1},{t2})",
+                       "type": "passing_behind", "objects": [p.id, o], "frames": [t1, t2]})
+    return ev
+
+
+def _together(cfg, people, vis) -> list[dict]:
+    """Groups of two moving together while both are in view."""
+    groups: dict[int, list] = {}
+    for p in people:
+        if p.group:
+            groups.setdefault(p.group, []).append(p)
+    ev = []
+    for g in groups.values():
+        if len(g) != 2:
+            continue
+        a, b = sorted(g, key=lambda p: p.id)
+        both = sorted(set(vis[a.id]) & set(vis[b.id]))
+        if len(both) >= cfg.fps:
+            ev.append({"atom": f"moving_together({a.id},{b.id},{both[0]},{both[-1]})",
+                       "type": "moving_together", "objects": [a.id, b.id],
+                       "frames": [both[0], both[-1]]})
+    return ev
+
+
 def _events(cfg, people, seen, vis, occluded_by, fp_rows) -> list[dict]:
     """The true events, in the explanation's atom syntax over ground-truth ids."""
     W, H = cfg.width, cfg.height
@@ -223,44 +268,10 @@ def _events(cfg, people, seen, vis, occluded_by, fp_rows) -> list[dict]:
             b = _border(box_of[p.id][last], W, H)
             ev.append({"atom": f"exits({b},{p.id},{last})", "type": "exits", "objects": [p.id],
                        "frames": [last, last], "border": b})
-        # gaps between detections: occlusion if the person was occluded in the gap
         for t1, t2 in zip(s, s[1:]):
-            if t2 - t1 <= 1:
-                continue
-            occ = [occluded_by.get((p.id, f)) for f in range(t1 + 1, t2)]
-            occ = [o for o in occ if o is not None]
-            if occ:
-                # the atom names the person who hid it longest; a gap where it passed from
-                # behind one person to behind another (or two hid it together) lists them all
-                # (occluders), and an explanation naming any of them is right
-                by = sorted(set(occ), key=lambda o: (-occ.count(o), o))
-                o = by[0]
-                ev.append({"atom": f"occludes({p.id},{p.id},{o},{t1},{t2})", "type": "occludes",
-                           "objects": [p.id, o], "frames": [t1, t2], "occluders": by})
-                a, b_ = box_of[p.id][t1], box_of[p.id][t2]
-                oa, ob = box_of[o].get(t1), box_of[o].get(t2)
-                if oa is not None and ob is not None:
-                    s1 = np.sign((a[0] + a[2] / 2) - (oa[0] + oa[2] / 2))
-                    s2 = np.sign((b_[0] + b_[2] / 2) - (ob[0] + ob[2] / 2))
-                    if s1 != s2 and s1 != 0 and s2 != 0:
-                        ev.append({"atom": f"passing_behind({p.id},{o},{t1},{t2})",
-                                   "type": "passing_behind", "objects": [p.id, o], "frames": [t1, t2]})
-            else:
-                ev.append({"atom": f"missing_det({p.id},{p.id},{t1},{t2})", "type": "missing_det",
-                           "objects": [p.id], "frames": [t1, t2]})
-    # groups: moving together while both are in view
-    groups: dict[int, list] = {}
-    for p in people:
-        if p.group:
-            groups.setdefault(p.group, []).append(p)
-    for g in groups.values():
-        if len(g) != 2:
-            continue
-        a, b = sorted(g, key=lambda p: p.id)
-        both = sorted(set(vis[a.id]) & set(vis[b.id]))
-        if len(both) >= cfg.fps:
-            ev.append({"atom": f"moving_together({a.id},{b.id},{both[0]},{both[-1]})",
-                       "type": "moving_together", "objects": [a.id, b.id], "frames": [both[0], both[-1]]})
+            if t2 - t1 > 1:
+                ev.extend(_gap_events(p, t1, t2, box_of, occluded_by))
+    ev.extend(_together(cfg, people, vis))
     for fid in sorted({r[1] for r in fp_rows}):
         fr = [r[0] for r in fp_rows if r[1] == fid]
         ev.append({"atom": f"noise({fid})", "type": "noise", "objects": [fid], "frames": [min(fr), max(fr)]})

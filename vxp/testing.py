@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from vxp import schema
 from vxp.abduction import SolverConfig, solve
 from vxp.domains import ENCODINGS, Domain, get_domain, load_domain
 
@@ -97,20 +98,9 @@ def track_facts(tid: int, start: int, end: int, box_start, box_end, n: int | Non
     return " ".join(out) + "\n"
 
 
-def complete(facts: str, model=None) -> str:
-    """``facts`` with the cost facts that vxp's Python side would give and a fixture leaves
-    out, derived as ``vxp.facts`` derives them but with the default estimates of
-    :class:`vxp.evidence.SequenceModel` (no sequence to estimate from): ``border_band/2``,
-    ``gap_rate/4``, and for each track without them ``evidence/2`` (from ``track_conf`` and
-    ``track_len``), ``start_prior/3``, ``end_prior/3``, and ``link_motion/3`` for each
-    ``link_candidate`` without one. A fixture that states any of these keeps its own."""
+def _atoms(facts: str) -> dict[str, list[list]]:
+    """Each predicate name's argument lists (numbers as ints, the rest as text)."""
     import clingo
-    import numpy as np
-
-    from vxp.evidence import (Rates, SequenceModel, gap_rates, link_motion, nats, prior_costs,
-                              sighting_fit, track_evidence)
-    from vxp.observations import CLASS_IDS
-    from vxp.tracking import Tracklet, interpolate_boxes
 
     ctl = clingo.Control(["--warn=none"])
     ctl.add("base", [], facts)
@@ -121,24 +111,18 @@ def complete(facts: str, model=None) -> str:
         if s.type == clingo.SymbolType.Function and s.name:
             atoms.setdefault(s.name, []).append([x.number if x.type == clingo.SymbolType.Number
                                                  else str(x) for x in s.arguments])
-    have = set(atoms)
-    size = atoms.get("frame_size", [[640, 480]])[0]
-    fps = atoms.get("frame_rate", [[25]])[0][0]
-    model = model or SequenceModel(int(size[0]), int(size[1]))
-    out = [facts]
-    if "border_band" not in have:
-        out.append("border_band(%d,%d)." % model.band())
-    classes = {c for _, c in atoms.get("track_class", [])} or {"person"}
-    if "gap_rate" not in have:
-        for c in sorted(classes):
-            for cause, (on, per) in gap_rates(Rates()).items():
-                out.append(f"gap_rate({c},{cause},{on},{per}).")
-    one = {name: {r[0]: r[1:] for r in atoms.get(name, [])} for name in
-           ("track_start", "track_end", "track_len", "track_conf", "track_class", "evidence")}
+    return atoms
+
+
+def _two_box_tracks(atoms: dict, one: dict) -> dict:
+    """Each track with a start and an end box as a tracklet of those two boxes."""
+    import numpy as np
+
+    from vxp.observations import CLASS_IDS
+    from vxp.tracking import Tracklet
+
     boxes = {(r[0], r[1]): r[2:] for r in atoms.get("box", [])}
-    vel = {(r[0], r[1]): np.array(r[2:], float) / fps for r in atoms.get("velocity", [])}
-    priors = {(r[0], side) for side in ("start", "end") for r in atoms.get(f"{side}_prior", [])}
-    made: dict[int, Tracklet] = {}
+    made = {}
     for (t,) in atoms.get("track", []):
         if t not in one["track_start"] or t not in one["track_end"]:
             continue
@@ -147,27 +131,19 @@ def complete(facts: str, model=None) -> str:
         if b0 is None or b1 is None:
             continue
         ltwh = np.array([[b[0], b[1], b[2] - b[0], b[3] - b[1]] for b in (b0, b1)], float)
-        n = one["track_len"].get(t, [z - a + 1])[0]
         cls = CLASS_IDS.get(one["track_class"].get(t, ["person"])[0], 1)
-        tr = Tracklet(t, np.array([a, z]), ltwh, np.ones(2), np.array([True, True]),
-                      np.array([0, 1]), cls)
-        made[t] = tr
-        if t not in one["evidence"]:
-            p = one["track_conf"].get(t, [700])[0] / 1000
-            full = Tracklet(t, np.arange(n), np.repeat(ltwh[:1], n, 0), np.ones(n),
-                            np.ones(n, bool), np.arange(n), cls)
-            out.append(f"evidence({t},{nats(track_evidence(full, np.full(n, p), model))}).")
-        for side in ("start", "end"):
-            if (t, side) not in priors:
-                for cause, w in prior_costs(tr, side, model, vel.get((t, side))).items():
-                    out.append(f"{side}_prior({t},{cause},{w}).")
-    given = {(r[0], r[1]) for r in atoms.get("link_motion", [])}
-    tracked = {(r[0], r[1]) for r in atoms.get("tracker_link", [])}
-    for i, j in atoms.get("link_candidate", []):
-        if (i, j) not in given and i in made and j in made:
-            w = link_motion(made[i], made[j], vel.get((i, "end")), model,
-                            tracker_link=(i, j) in tracked, vb=vel.get((j, "start")))
-            out.append(f"link_motion({i},{j},{w}).")
+        made[t] = Tracklet(t, np.array([a, z]), ltwh, np.ones(2), np.array([True, True]),
+                           np.array([0, 1]), cls)
+    return made
+
+
+def _sighting_fits(out: list[str], atoms: dict, one: dict, made: dict, model) -> None:
+    import numpy as np
+
+    from vxp.evidence import sighting_fit
+    from vxp.geometry import interpolate_boxes
+    from vxp.tracking import Tracklet
+
     fits = {(r[0], r[1], r[2]) for r in atoms.get("sighting_fit", [])}
     for a, b, u in atoms.get("gap_detection", []):
         if (a, b, u) in fits or not {a, b, u} <= set(made):
@@ -181,5 +157,58 @@ def complete(facts: str, model=None) -> str:
         full = Tracklet(u, np.arange(tu.start, tu.start + n), np.repeat(tu.boxes[:1], n, 0),
                         np.ones(n), np.ones(n, bool), np.arange(n), tu.cls)
         fit = sighting_fit(full, path, t1, min(tu.start - t1, t2 - tu.start), np.full(n, p), model)
-        out.append(f"sighting_fit({a},{b},{u},{fit}).")
+        out.append(schema.writer(schema.SightingFit)(a, b, u, fit))
+
+
+def complete(facts: str, model=None) -> str:
+    """``facts`` with the cost facts that vxp's Python side would give and a fixture leaves
+    out, derived as ``vxp.facts`` derives them but with the default estimates of
+    :class:`vxp.evidence.SequenceModel` (no sequence to estimate from): ``border_band/2``,
+    ``gap_rate/4``, and for each track without them ``evidence/2`` (from ``track_conf`` and
+    ``track_len``), ``start_prior/3``, ``end_prior/3``, ``link_motion/3`` for each
+    ``link_candidate`` and ``sighting_fit/4`` for each ``gap_detection`` without one. A
+    fixture that states any of these keeps its own."""
+    import numpy as np
+
+    from vxp.evidence import Rates, SequenceModel, gap_rates, link_motion, nats, prior_costs, track_evidence
+    from vxp.tracking import Tracklet
+
+    w = schema.writer
+    atoms = _atoms(facts)
+    have = set(atoms)
+    size = atoms.get("frame_size", [[640, 480]])[0]
+    fps = atoms.get("frame_rate", [[25]])[0][0]
+    model = model or SequenceModel(int(size[0]), int(size[1]))
+    out = [facts]
+    if "border_band" not in have:
+        out.append(w(schema.BorderBand)(*model.band()))
+    classes = {c for _, c in atoms.get("track_class", [])} or {"person"}
+    if "gap_rate" not in have:
+        for c in sorted(classes):
+            for cause, (on, per) in gap_rates(Rates()).items():
+                out.append(w(schema.GapRate)(c, cause, on, per))
+    one = {name: {r[0]: r[1:] for r in atoms.get(name, [])} for name in
+           ("track_start", "track_end", "track_len", "track_conf", "track_class", "evidence")}
+    vel = {(r[0], r[1]): np.array(r[2:], float) / fps for r in atoms.get("velocity", [])}
+    priors = {(r[0], side) for side in ("start", "end") for r in atoms.get(f"{side}_prior", [])}
+    made = _two_box_tracks(atoms, one)
+    for t, tr in made.items():
+        if t not in one["evidence"]:
+            n = one["track_len"].get(t, [tr.end - tr.start + 1])[0]
+            p = one["track_conf"].get(t, [700])[0] / 1000
+            full = Tracklet(t, np.arange(n), np.repeat(tr.boxes[:1], n, 0), np.ones(n),
+                            np.ones(n, bool), np.arange(n), tr.cls)
+            out.append(w(schema.Evidence)(t, nats(track_evidence(full, np.full(n, p), model))))
+        for side, pred in (("start", schema.StartPrior), ("end", schema.EndPrior)):
+            if (t, side) not in priors:
+                for cause, c in prior_costs(tr, side, model, vel.get((t, side))).items():
+                    out.append(w(pred)(t, cause, c))
+    given = {(r[0], r[1]) for r in atoms.get("link_motion", [])}
+    tracked = {(r[0], r[1]) for r in atoms.get("tracker_link", [])}
+    for i, j in atoms.get("link_candidate", []):
+        if (i, j) not in given and i in made and j in made:
+            c = link_motion(made[i], made[j], vel.get((i, "end")), model,
+                            tracker_link=(i, j) in tracked, vb=vel.get((j, "start")))
+            out.append(w(schema.LinkMotion)(i, j, c))
+    _sighting_fits(out, atoms, one, made, model)
     return "\n".join(out) + "\n"

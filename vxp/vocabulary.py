@@ -116,10 +116,11 @@ def fill(template: str, word: Word, record: dict, who, obj) -> str:
 def frames(word: Word, record: dict) -> tuple[int, int] | None:
     """The frames an atom speaks of: (T1, T2), or (T, T)."""
     named = values(word, record)
-    if isinstance(named.get("T1"), int) and isinstance(named.get("T2"), int):
-        return int(named["T1"]), int(named["T2"])
-    if isinstance(named.get("T"), int):
-        return int(named["T"]), int(named["T"])
+    t1, t2, t = named.get("T1"), named.get("T2"), named.get("T")
+    if isinstance(t1, int) and isinstance(t2, int):
+        return t1, t2
+    if isinstance(t, int):
+        return t, t
     return None
 
 

@@ -23,13 +23,16 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import clingo
 import numpy as np
 
 from vxp.abduction import SolverConfig, SolveResult, require_model, solve
+from vxp.evidence import SequenceModel
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
+from vxp.schema import signatures_used
 from vxp.settings import Settings
 from vxp.tracking import Tracklet
 
@@ -140,15 +143,18 @@ class Committer:
 
     def __init__(self, info: SeqInfo, modules, constants: dict, fcfg: FactConfig,
                  scfg: SolverConfig, conf_rank=None, class_names=None, clingo_args=None,
-                 prior: list[tuple[int, int]] | None = None, first: int = 1, model=None):
+                 prior: list[tuple[int, int]] | None = None, first: int = 1,
+                 model: SequenceModel | None = None):
         self.info, self.modules, self.constants, self.model = info, modules, constants, model
         self.fcfg, self.scfg, self.conf_rank, self.class_names = fcfg, scfg, conf_rank, class_names
         self.clingo_args, self.prior, self.first = clingo_args, prior, first
+        self.uses = signatures_used(tuple(modules), TRACE)
         self.committed: list[Hypothesis] = []
         self.done_terms: set[str] = set()
         self.pending: dict[str, tuple[clingo.Symbol, set[int]]] = {}
         self.infos: list[dict] = []
-        self.proven, self.n_models, self.capped, self.cost = True, None, False, 0
+        self.proven, self.capped, self.cost = True, False, 0
+        self.n_models: int | None = None
 
     def window(self, tracklets: list[Tracklet], a: int, b: int, last: int, nxt: int,
                by_id: dict[int, Tracklet]) -> list[Hypothesis]:
@@ -164,7 +170,7 @@ class Committer:
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
                            window=(a, horizon), extra=_committed_facts(self.committed, ids),
                            prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids),
-                           model=self.model)
+                           model=self.model, uses=self.uses)
         res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
                                  self.clingo_args)
         best = require_model(res, f" for frames {a}-{b}")
@@ -279,9 +285,10 @@ class OnlineExplainer:
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
         self.ranks: list[float] = []  # P(true | score) of each detection when it arrived
-        self.model, self.modelled = None, 0  # the sequence's estimates, from how many tracks
+        self.model: SequenceModel | None = None  # the sequence's estimates
+        self.modelled = 0  # from how many tracks
         self.scores: list[float] = []  # what the tracker's thresholds saw
-        self.mixture: dict[int, tuple[int, object]] = {}  # class -> (scores fitted on, model)
+        self.mixture: dict[int, tuple[int, Any]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
         self.done = False  # the stream has ended (finish): every encounter is over
         self.boundary = 1
@@ -347,7 +354,7 @@ class OnlineExplainer:
     def _tracklets(self) -> list[Tracklet]:
         """The tracker's tracklets so far, cut as the offline pipeline cuts them (with ids that
         stay stable as the stream grows); the tracker's own links become the prior."""
-        from vxp.tracking import split_tracklets
+        from vxp.cuts import split_tracklets
 
         tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
         tl, self.committer.prior = split_tracklets(tl, **self.fcfg.cuts, stable_ids=True,

@@ -39,7 +39,6 @@ abduction_tracker:  # benchmarks/tune_faces.py
   min_conf: 0.1
 facts:
   max_gap: 90
-  co_visibility: true
   sample_every: 5
 solver:
   max_models: 20

@@ -45,7 +45,6 @@ tracker:
   max_lost: 30
 facts:
   max_gap: 150
-  co_visibility: true
   sample_every: 5
 solver:
   max_models: 20

@@ -61,8 +61,6 @@ facts:
   min_velocity_frames: 6
   occluder_gaps: 10
   occluded_max_gap: 120
-  occluder_pairs: true  # events/occludes_in_turn
-  crossed_occluders: true  # events/occludes_crossed
   leftover_links: false  # beliefs/leftovers forbids them
 solver:
   max_models: 20

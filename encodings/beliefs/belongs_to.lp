@@ -1,5 +1,5 @@
 % Part-whole belief: faces belong to persons (the paper's "Linkage" phenomenon).
-% Needs co-visibility facts (facts: co_visibility: true), beliefs/objects and space/rcc8.
+% Needs co-visibility facts (co_visible/2, sample/2), beliefs/objects and space/rcc8.
 
 #const upper_part = 50.           % a face lies in the upper upper_part % of its person's box
 #const upper_margin = 10.         % or up to this % of its height above it (boxes cut heads)

@@ -1,5 +1,5 @@
 % Complex event: two objects move together (close, with similar velocity) over an interval.
-% Needs co-visibility facts (facts: co_visibility: true), beliefs/objects, space/orientation.
+% Needs co-visibility facts (co_visible/2, sample/2), beliefs/objects, space/orientation.
 
 #const together_min_samples = 3.  % at least this many consecutive sampled frames
 #const together_speed = 35.       % velocities differ by at most this % of box height per second

@@ -3,7 +3,7 @@
 % the hidden one's track A by the occluder's piece X and the occluder's piece P by the hidden
 % one's later track B. events/occludes follows the tracker's chains, so the occluder of the
 % link A -> B would be a chain that runs into B itself, and none is proposed. The facts
-% (facts.crossed_occluders: occluder_crossed/7) give the occluder as the explanation must then
+% (occluder_crossed/7, computed since this module reads it) give the occluder as the explanation must then
 % see it: P's chain up to the swap, X's after. Such an occlusion holds only if the explanation
 % also makes P and X one object. Needs events/occludes (occlusion_cover, occludes/5,
 % occluder_ends/7) and beliefs/same_object.

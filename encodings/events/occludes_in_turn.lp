@@ -5,7 +5,7 @@
 % occludes/5 with the one the object went behind (so that what reads occlusions reads this
 % one too) and names the other in occluded_in_turn/6. Needs events/occludes (its
 % occlusion_cover, occludes/5, occluder_ends/7) and the facts' occluder pairs
-% (facts.occluder_pairs: occluder_pair/5, gap_occluder_pair/5).
+% (occluder_pair/5, gap_occluder_pair/5, computed since this module reads them).
 
 #const cost_in_turn = 1.  % over an occlusion by one occluder: where one explains a gap, it does
 

@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from helpers import ROOT, vxp
+from helpers import EXAMPLE, ROOT, vxp
 from vxp.domains import discover, get_domain, load_domain
 from vxp.errors import VxpError
 
@@ -70,14 +70,17 @@ def test_entry_point_domains(tmp_path):
 
 @pytest.mark.parametrize("edit,message", [
     (lambda y: y + "colour: red\n", "unknown key 'colour'"),
-    (lambda y: y.replace("  - events/exits\n", "  - events/exits_nowhere\n"), "module 'events/exits_nowhere' not found"),
+    (lambda y: y.replace("  - events/exits\n", "  - events/exits_nowhere\n"),
+     "module 'events/exits_nowhere' not found"),
     (lambda y: re.sub(r"occlusion_cover: \d+", "occlusion_cover: half", y), "'constants.occlusion_cover'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lost: lots", y), "'tracker.max_lost'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
     (lambda y: re.sub(r"max_models: \d+", "max_models: [1]", y), "'solver.max_models'"),
-    (lambda y: re.sub(r"detection_weight: [\d.]+", "detection_weight: .nan", y), "'evidence.detection_weight': nan is not a finite number"),
+    (lambda y: re.sub(r"detection_weight: [\d.]+", "detection_weight: .nan", y),
+     "'evidence.detection_weight': nan is not a finite number"),
     (lambda y: re.sub(r"length: \d+", "length: long", y), "'window.length'"),
-    (lambda y: y.replace("confidence: mixture", "confidence: ranked", 1), "'tracker.confidence: 'ranked', expected one of"),
+    (lambda y: y.replace("confidence: mixture", "confidence: ranked", 1),
+     "'tracker.confidence: 'ranked', expected one of"),
     (lambda y: y.replace("classes: [person]", "classes: person"), "key 'classes'"),
     (lambda y: y + "  bad: [\n", "invalid YAML"),
 ])
@@ -149,6 +152,30 @@ def test_query_answers_over_optimal_models():
     assert r.returncode == 0 and "holds in" in r.stdout
     r = vxp("query", "occludes(A,B")
     assert r.returncode == 2 and "question" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_query_over_a_saved_explanation_answers_over_what_solve_chose(tmp_path):
+    e = tmp_path / "e.json"
+    assert vxp("solve", "--explanation", e, "--out", tmp_path / "r.txt").returncode == 0
+    expl = json.loads(e.read_text())
+    r = vxp("query", "--explanation", e, "noise(T)", "--json")
+    assert r.returncode == 0, r.stderr
+    a = json.loads(r.stdout)
+    assert a["models"] == 1 + len(expl["alternatives"])
+    chosen = sorted(int(x[6:-1]) for x in expl["atoms"] if x.startswith("noise("))
+    assert chosen and set(chosen) <= {int(v["values"][0]) for v in a["answers"]}
+    assert all(0 < v["holds_in"] <= a["models"] for v in a["answers"])
+    # a rule over the shown atoms; a predicate the explanation does not hold is said so
+    r = vxp("query", "--explanation", e, "many :- 3 < #count{T: noise(T)}.")
+    assert r.returncode == 0 and r.stdout.startswith("yes" if len(chosen) > 3 else "no")
+    r = vxp("query", "--explanation", e, "track_len(T,N)")
+    assert r.returncode == 0 and "no answers" in r.stdout and "holds no atom of" in r.stderr
+    # not an explanation, or a sequence as well: clear errors
+    (tmp_path / "x.json").write_text("[1, 2]")
+    r = vxp("query", "--explanation", tmp_path / "x.json", "noise(T)")
+    assert r.returncode == 2 and "x.json" in r.stderr and "not an explanation" in r.stderr
+    r = vxp("query", str(EXAMPLE), "noise(T)", "--explanation", e)
+    assert r.returncode == 2 and "not both" in r.stderr
 
 
 def test_domains_show_lists_modules_and_the_constants_a_domain_solves_with(tmp_path):

@@ -5,8 +5,10 @@ import re
 
 import numpy as np
 
+from vxp.domains import ENCODINGS, get_domain
 from vxp.facts import FactConfig, inner_gaps, make_facts
 from vxp.observations import SeqInfo
+from vxp.schema import signatures_used
 from vxp.tracking import Tracklet
 
 
@@ -74,7 +76,7 @@ def test_ground_plane_fit_flags_boxes_of_the_wrong_size():
 
 
 def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
-    from vxp.tracking import PIECES, encounter_cuts, split_tracklets
+    from vxp.cuts import PIECES, encounter_cuts, split_tracklets
 
     # 1 walks right, 2 walks left; they overlap most at frame 21 (same x)
     a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
@@ -102,7 +104,7 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
 
 
 def test_tracks_are_cut_where_their_boxes_jump_to_another_object_for_good():
-    from vxp.tracking import PIECES, jump_cuts, split_tracklets
+    from vxp.cuts import PIECES, jump_cuts, split_tracklets
 
     # a person walks right 5 px a frame (boxes 40 wide); from frame 21 the tracker's track 1
     # holds another person's detections, 60 px ahead, and the first person goes on in a
@@ -211,8 +213,8 @@ def test_leftovers_on_a_gap_path_are_sightings_and_the_corrected_track_passes_th
 
 
 def test_leftover_tracklets_change_no_cut_fit_or_candidate_of_the_confident_tracks():
+    from vxp.cuts import encounter_cuts
     from vxp.facts import TrackSummary, link_candidates
-    from vxp.tracking import encounter_cuts
 
     a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
     b = _track(2, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
@@ -315,30 +317,34 @@ def test_a_gap_behind_one_person_then_another_names_the_pair_of_occluders():
     # 2 (120..170) meets the walker at 10 only, 3 (185..235) at 15 only; between, the walker's
     # box always meets one of them
     tracks = _pair_scene(120, 185)
-    text = make_facts(tracks, info, FactConfig(occluder_pairs=True)).text
+    text = make_facts(tracks, info, FactConfig()).text
     [p] = re.findall(r"gap_occluder_pair\(1,10,2,3,(\d+)\)\.", text)
     assert 0 < int(p) <= 100
     assert "gap_occluder_pair(1,10,3,2," not in text  # 3 does not meet the walker at 10
     assert "box(2,10," in text and "box(3,15," in text  # what the preconditions compare
     assert "gap_occluder(" not in text  # neither hides it alone at both ends
-    assert "gap_occluder_pair" not in make_facts(tracks, info, FactConfig()).text  # asked for only
+    # computed only for encodings that read it: the pedestrian modules but occludes_in_turn
+    mods = tuple(m for m in get_domain("pedestrians").modules if "occludes_in_turn" not in str(m))
+    without = make_facts(tracks, info, FactConfig(), uses=signatures_used(mods)).text
+    assert "gap_occluder_pair" not in without and "gap_occluder_pair" in make_facts(
+        tracks, info, FactConfig(), uses=signatures_used(mods + (ENCODINGS / "events" / "occludes_in_turn.lp",))).text
     # the hidden one seen on its path in the gap (any track): it came out between the two
     seen = _track(4, 12, [[155, 200, 40, 100], [160, 200, 40, 100]], [True, True])
-    assert "gap_occluder_pair" not in make_facts(tracks + [seen], info, FactConfig(occluder_pairs=True)).text
+    assert "gap_occluder_pair" not in make_facts(tracks + [seen], info, FactConfig()).text
     # 3 at 200..250 meets the walker at 15, but 2 hides more of it at every frame between
     # (they tie at 14): 3 only stands by, and 2 alone is no occluder at 15
-    assert "gap_occluder_pair" not in make_facts(_pair_scene(120, 200), info, FactConfig(occluder_pairs=True)).text
+    assert "gap_occluder_pair" not in make_facts(_pair_scene(120, 200), info, FactConfig()).text
     # a stretch of the gap behind nobody: 2 at 100..150 and 3 at 200..250 meet its ends, but
     # at frame 11 it is at 150..190, clear of both
     far = _pair_scene(100, 200)
-    assert "gap_occluder_pair" not in make_facts(far, info, FactConfig(occluder_pairs=True)).text
+    assert "gap_occluder_pair" not in make_facts(far, info, FactConfig()).text
 
 
 def test_two_people_who_hide_a_gap_together_are_named_in_one_order():
     info = SeqInfo("s", 640, 480, 20)
     # both meet the walker at both ends; 2 (140..190) overlaps its box at 10 more than 3
     # (160..210) does, so 2 is the one it went behind
-    text = make_facts(_pair_scene(140, 160), info, FactConfig(occluder_pairs=True)).text
+    text = make_facts(_pair_scene(140, 160), info, FactConfig()).text
     assert re.search(r"gap_occluder_pair\(1,10,2,3,\d+\)\.", text)
     assert "gap_occluder_pair(1,10,3,2," not in text
 
@@ -358,7 +364,7 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
     tracks = [walker, before_swap, after_swap, after]
 
     def facts(prior, **kw):
-        return make_facts(tracks, info, FactConfig(crossed_occluders=True, **kw), prior=prior).text
+        return make_facts(tracks, info, FactConfig(**kw), prior=prior).text
 
     text = facts([(1, 3), (2, 4)])
     [cov] = re.findall(r"occluder_crossed\(1,4,2,3,2,3,(\d+)\)\.", text)
@@ -369,8 +375,10 @@ def test_an_occluder_the_tracker_swapped_with_the_hidden_walker_is_given_across_
     # the tracker did not swap them: an ordinary occluder, nothing crossed
     plain = facts([(2, 3)])
     assert "occluder_crossed" not in plain and re.search(r"occluder_candidate\(1,4,2\)\.", plain)
-    # asked for only
-    assert "occluder_crossed" not in make_facts(tracks, info, FactConfig(), prior=[(1, 3), (2, 4)]).text
+    # computed only for encodings that read it (events/occludes_crossed)
+    uses = signatures_used((ENCODINGS / "events" / "occludes.lp",))
+    assert "occluder_crossed" not in make_facts(tracks, info, FactConfig(), prior=[(1, 3), (2, 4)],
+                                                uses=uses).text
     # where the walker's last box is the occluder's own (IoU 0.58), it is a duplicate of it
     walker.boxes[:, 0] += 20
     assert "occluder_crossed" not in facts([(1, 3), (2, 4)])

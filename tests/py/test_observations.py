@@ -5,8 +5,14 @@ import pytest
 
 from helpers import EXAMPLE, make_seq, vxp
 from vxp.errors import VxpError
-from vxp.observations import (read_detections, read_groundtruth, read_seqinfo, read_sequence,
-                              write_results, Boxes)
+from vxp.observations import (
+    Boxes,
+    read_detections,
+    read_groundtruth,
+    read_seqinfo,
+    read_sequence,
+    write_results,
+)
 
 GOOD = ["1,-1,10,20,30,60,0.9,-1,-1,-1", "2,-1,12,20,30,60,0.8,-1,-1,-1"]
 

@@ -137,8 +137,9 @@ def test_values_beyond_clingos_integers_are_rejected(tmp_path):
 
 
 def test_video_that_cannot_be_opened(tmp_path):
-    from vxp.detection import frames
     import pytest
+
+    from vxp.detection import frames
     from vxp.errors import VxpError
 
     p = tmp_path / "v.mp4"
@@ -183,15 +184,35 @@ def _children(pid: int) -> list[int]:
 
 
 def test_ctrl_c_stops_a_solve_cleanly(tmp_path):
+    import os
+    import shutil
     import signal
     import time
 
-    cfg = SimConfig(seed=5, frames=600, objects=60)
-    write_scene(simulate(cfg), cfg, tmp_path / "s")
+    # a scene far too big to explain in one window soon, on any machine; interrupted once the
+    # child has spent 3 s of CPU (past its imports: reading, tracking, facts or solving, all
+    # of which must stop alike). SIGINT back to its default in the child: a shell that ran
+    # the tests in the background may have it ignored, and Python then keeps it ignored
+    cfg = SimConfig(seed=5, frames=300, objects=40)
+    s = write_scene(simulate(cfg), cfg, tmp_path / "s")
+    rows = (s / "det" / "det.txt").read_text().splitlines()
+    tiles = 10  # the scene ten times over, 3000 frames, one window
+    (s / "det" / "det.txt").write_text("".join(
+        f"{int(r.split(',')[0]) + k * cfg.frames},{r.split(',', 1)[1]}\n" for k in range(tiles) for r in rows))
+    ini = (s / "seqinfo.ini").read_text().replace(f"seqLength={cfg.frames}", f"seqLength={tiles * cfg.frames}")
+    (s / "seqinfo.ini").write_text(ini)
+    shutil.rmtree(s / "gt", ignore_errors=True)  # its truth is of one tile
     p = subprocess.Popen([sys.executable, "-m", "vxp", "solve", str(tmp_path / "s"), "--window", "0",
                           "--conflicts", "100000000", "--out", str(tmp_path / "r.txt")],
-                         stderr=subprocess.PIPE, text=True)
-    time.sleep(4)
+                         stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    tick = os.sysconf("SC_CLK_TCK")
+    while p.poll() is None:
+        with open(f"/proc/{p.pid}/stat") as fh:
+            utime, stime = (int(x) for x in fh.read().rsplit(")", 1)[1].split()[11:13])
+        if (utime + stime) / tick >= 3.0:
+            break
+        time.sleep(0.05)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=120)
     assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err, err

@@ -119,9 +119,10 @@ def test_detect_cli_and_unreadable_video(scene, tmp_path):
 
 
 def test_text_detector_reads_yolo_style_files(tmp_path):
+    import cv2
+
     from vxp.detection import TextDetector, detect_video
     from vxp.errors import VxpError
-    import cv2
 
     video = tmp_path / "v.mp4"
     w = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), 10, (200, 100))

@@ -234,9 +234,10 @@ def test_truth_tracks_follow_one_object_each_and_abduction_starts_from_them(tmp_
     from vxp.api import solve_sequence, with_tracks
     from vxp.benchmarking import scene_truth, truth_tracks
     from vxp.domains import get_domain
+    from vxp.geometry import iou_matrix
     from vxp.observations import read_sequence
     from vxp.simulation import write_scene
-    from vxp.tracking import iou_matrix, tracklets_from_ids
+    from vxp.tracking import tracklets_from_ids
 
     cfg = SimConfig(seed=4, frames=150, objects=6)
     path = write_scene(simulate(cfg), cfg, tmp_path / "s")

@@ -2,11 +2,10 @@
 
 import numpy as np
 
-from vxp.observations import Boxes, read_sequence
-from vxp.confidence import rank_confidence
-from vxp.tracking import Tracker, TrackerConfig
-
 from helpers import EXAMPLE
+from vxp.confidence import rank_confidence
+from vxp.observations import Boxes, read_sequence
+from vxp.tracking import Tracker, TrackerConfig
 
 
 def boxes(rows):

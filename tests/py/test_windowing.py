@@ -1,17 +1,16 @@
 """Windowed abduction: one covering window is the global program; windows agree closely."""
 
-import re
 
 import numpy as np
 
 from helpers import EXAMPLE
 from vxp.abduction import SolverConfig, solve
 from vxp.api import solve_sequence, track_for_abduction
+from vxp.confidence import rank_confidence
 from vxp.domains import get_domain
 from vxp.facts import FactConfig, make_facts
 from vxp.observations import read_sequence
 from vxp.scoring import evaluate
-from vxp.confidence import rank_confidence
 from vxp.windowing import WindowConfig, solve_windowed, windows
 
 
@@ -151,11 +150,17 @@ def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
 def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
     # seed 11's person 17 passes behind person 7 at frames 559-571, where the tracker swaps the
     # two (events/occludes_crossed); it lies in the overlap of two 100-frame windows
+    from dataclasses import replace
+
     from vxp.simulation import SimConfig, simulate, write_scene
 
     cfg = SimConfig(seed=11, frames=600, objects=20)
     write_scene(simulate(cfg), cfg, tmp_path / "s")
     seq, d = read_sequence(tmp_path / "s"), get_domain("pedestrians")
+    # weights under which this scene's best explanation holds the crossed occlusion (the
+    # test is of windowing, not of the domain's weights, which choose otherwise here)
+    d = replace(d, evidence={**d.evidence, "detection_weight": 0.5, "tracker_weight": 2.0},
+                facts={**d.facts, "split_jumps": 0.25})
 
     def crossed(window: dict) -> list:
         ev = solve_sequence(seq, d, window_overrides=window).explanation.events
