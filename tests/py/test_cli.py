@@ -3,6 +3,8 @@
 import json
 import shutil
 
+import pytest
+
 from helpers import EXAMPLE, make_seq, vxp
 from vxp import __version__
 
@@ -57,6 +59,7 @@ def test_solve_json_format_and_clingo_passthrough():
     assert r.returncode == 2 and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_solve_explains_another_trackers_output(tmp_path):
     # vxp's own online tracker stands in for another one: its result file is the input
     tracks, out, expl = tmp_path / "t.txt", tmp_path / "r.txt", tmp_path / "e.json"

@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from helpers import EXAMPLE, make_seq, vxp
 from vxp.api import solve_sequence
 from vxp.domains import get_domain
@@ -44,6 +46,7 @@ def test_nothing_lost_on_simulated_data(tmp_path):
     accounted(solve_sequence(seq, get_domain("faces")), seq, 0.6)
 
 
+@pytest.mark.slow
 def test_conflict_budget_gives_best_model_marked_unproven(tmp_path):
     # a deterministic budget (not the clock) stops the search: the same on any machine
     cfg = SimConfig(seed=1, frames=300, objects=60)
@@ -71,6 +74,7 @@ def _without_timing(e: dict) -> dict:
     return e
 
 
+@pytest.mark.slow
 def test_results_are_identical_on_a_busy_machine(tmp_path):
     # the crowded scene whose windows need the second search stage: the stages are decided
     # by conflict counts, so the cores' load cannot change what is found
@@ -219,6 +223,7 @@ def test_ctrl_c_stops_a_solve_cleanly(tmp_path):
     assert not (tmp_path / "r.txt").exists()
 
 
+@pytest.mark.slow
 def test_batch_workers_end_with_their_parent_even_when_it_is_killed(tmp_path):
     import os
     import signal

@@ -96,6 +96,7 @@ def test_report_in_headless_chromium(scene, tmp_path):
     assert shot.is_file() and shot.stat().st_size > 10_000, r.stderr[-2000:]
 
 
+@pytest.mark.slow
 def test_solve_from_video_caches_detections(scene, tmp_path):
     d, video, _ = scene
     r = vxp("solve", "--video", video, "--out", tmp_path / "r.txt", "--format", "json")

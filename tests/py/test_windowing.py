@@ -2,6 +2,7 @@
 
 
 import numpy as np
+import pytest
 
 from helpers import EXAMPLE
 from vxp.abduction import SolverConfig, solve
@@ -120,6 +121,7 @@ def test_complex_events_over_committed_hypotheses_survive_later_windows(tmp_path
     assert n > 2 and windowed == glob
 
 
+@pytest.mark.slow
 def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
     # a simulated crowd given the truth's association: its occlusion in turn (67-78) lies in
     # the overlap of the first two 100-frame windows (1-100, 51-150); one window commits it
@@ -147,6 +149,7 @@ def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
     assert all((e["trk1"], e["trk2"], e["trk3"], e["t1"], e["t2"]) in occ for e in windowed)
 
 
+@pytest.mark.slow
 def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
     # seed 11's person 17 passes behind person 7 at frames 559-571, where the tracker swaps the
     # two (events/occludes_crossed); it lies in the overlap of two 100-frame windows
