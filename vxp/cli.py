@@ -181,24 +181,30 @@ def cmd_solve(args) -> int:
 
 
 def _bar(args, what: str, extra=lambda *rest: ""):
-    """A progress line on stderr (done/total, elapsed, ETA) when stderr is a terminal, else None.
-
-    ``what`` names the units; ``extra`` turns what the caller passes after (done, total) into
-    more of the line."""
+    """A tqdm bar on stderr (done/total, rate, ETA) when stderr is a terminal and not -q, else
+    None; the callback takes (done, total, *rest), ``extra`` turns ``rest`` into the bar's
+    postfix. Never on stdout, so that --json output stays clean."""
     if args.quiet or not sys.stderr.isatty():
         return None
     import time
 
-    t0 = time.perf_counter()
+    from tqdm import tqdm
+
+    bars: list = []
+    t0 = time.time()
 
     def show(done: int, total: int, *rest) -> None:
-        el = time.perf_counter() - t0
-        eta = el / max(done, 1) * (total - done)
-        sys.stderr.write(f"\rvxp: {what} {done}/{total}{extra(*rest)}, {el:.1f}s elapsed, "
-                         f"ETA {eta:.1f}s ")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        if not bars:  # made at the first report, when the total is known
+            bars.append(tqdm(total=total, unit=what, file=sys.stderr, dynamic_ncols=True))
+            bars[0].start_t = t0  # rates and ETA from when the work began
+        bar = bars[0]
+        bar.total = total
+        text = extra(*rest).strip(" ()")
+        if text:
+            bar.set_postfix_str(text, refresh=False)
+        bar.update(done - bar.n)
+        if done >= total:
+            bar.close()
 
     return show
 
@@ -291,7 +297,8 @@ def cmd_bench_mot(args) -> int:
     from vxp.domains import get_domain
 
     domain = get_domain(args.domain, args.domain_path)
-    report = run_mot(args.data_root, domain, args.det, args.seqs or None)
+    report = run_mot(args.data_root, domain, args.det, args.seqs or None,
+                     progress=_bar(args, "sequence", lambda name="": f" ({name})"))
     paths = write_report(report, args.out)
     c = report["combined"]
     print(f"combined without: MOTA {c['without']['MOTA']:.1f} IDF1 {c['without']['IDF1']:.1f} "

@@ -23,7 +23,6 @@ import enum
 from dataclasses import dataclass, replace
 
 import numpy as np
-from filterpy.kalman import KalmanFilter
 from scipy.optimize import linear_sum_assignment
 
 from vxp.confidence import detections_scale
@@ -145,6 +144,11 @@ class _Track:
 
     def __init__(self, tid: int, frame: int, box: np.ndarray, conf: float, det: int, cls: int,
                  cfg: TrackerConfig):
+        # imported here, not at the top: filterpy's package pulls in scipy.stats (about 1 s),
+        # which the commands that do not track (eval, render, query over a saved explanation)
+        # need not pay; after the first track it is a dictionary lookup
+        from filterpy.kalman import KalmanFilter
+
         self.id, self.cfg, self.cls = tid, cfg, cls
         kf = KalmanFilter(dim_x=8, dim_z=4)
         kf.F = np.eye(8)

@@ -2,6 +2,7 @@
 
 import json
 import shutil
+import sys
 
 import pytest
 
@@ -121,3 +122,24 @@ def test_runs_from_another_folder(tmp_path):
     shutil.copytree(EXAMPLE, tmp_path / "seq")
     r = vxp("solve", "seq", "--out", "r.txt", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
+
+
+def test_progress_goes_to_a_terminals_stderr_only_and_not_under_quiet(monkeypatch):
+    import argparse
+    import io
+
+    from vxp.cli import _bar
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    err = Tty()
+    monkeypatch.setattr(sys, "stderr", err)
+    show = _bar(argparse.Namespace(quiet=False), "window", lambda f: f" (frame {f}/90)")
+    for k in (1, 2, 3):
+        show(k, 3, 30 * k)
+    assert "3/3" in err.getvalue() and "frame 90/90" in err.getvalue()
+    assert _bar(argparse.Namespace(quiet=True), "window") is None
+    monkeypatch.setattr(sys, "stderr", io.StringIO())  # not a terminal: no bar at all
+    assert _bar(argparse.Namespace(quiet=False), "window") is None
