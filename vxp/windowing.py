@@ -269,11 +269,12 @@ class OnlineExplainer:
 
     def __init__(self, domain, info: SeqInfo, delay: int | None = None, step: int = 10,
                  clingo_args=None):
-        from vxp.api import tracker_config
-        from vxp.tracking import ClassState, Tracker
+        from vxp.tracking import ClassState, Tracker, TrackerConfig
 
         self.domain, self.info, self.step = domain, info, max(step, 1)
-        tcfg = tracker_config(domain, domain.abduction_tracker)
+        # the abduction tracker, as vxp.api's track_for_abduction makes it (checked on load)
+        tcfg = TrackerConfig.from_dict({**domain.tracker, **{k: v for k, v in domain.abduction_tracker.items()
+                                                             if v is not None}})
         tcfg.keep_tentative = True
         self.tracker = Tracker(tcfg)
         self.fcfg = FactConfig.from_dict(domain.facts)

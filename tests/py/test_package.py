@@ -54,3 +54,31 @@ def test_docs_are_generated_from_their_sources():
     r = subprocess.run([sys.executable, str(ROOT / "docs" / "make.py"), "--check"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_the_stages_import_one_way_with_no_cycle_even_through_lazy_imports():
+    import ast
+
+    graph: dict[str, set[str]] = {}
+    for f in (ROOT / "vxp").glob("*.py"):
+        deps = set()
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("vxp."):
+                deps.add(node.module.split(".")[1])
+            elif isinstance(node, ast.ImportFrom) and node.module == "vxp":
+                deps.update(a.name for a in node.names if (ROOT / "vxp" / f"{a.name}.py").is_file())
+            elif isinstance(node, ast.Import):
+                deps.update(a.name.split(".")[1] for a in node.names if a.name.startswith("vxp."))
+        graph[f.stem] = deps - {f.stem, "__main__"}
+    done: set[str] = set()
+
+    def visit(m: str, path: tuple) -> None:
+        assert m not in path, "import cycle: " + " -> ".join(path[path.index(m):] + (m,))
+        if m in done:
+            return
+        for n in graph.get(m, ()):
+            visit(n, path + (m,))
+        done.add(m)
+
+    for m in graph:
+        visit(m, ())
