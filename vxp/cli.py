@@ -82,7 +82,8 @@ def cmd_track(args) -> int:
     cfg = tracker_config(domain, _tracker_overrides(args))
     rows = track_only(seq, cfg)
     write_results(args.out, rows)
-    log.info("%s: %d boxes in %d tracks -> %s", seq.name, len(rows), len(set(rows.ids.tolist())), args.out)
+    if not args.quiet:
+        print(f"{seq.name}: {len(rows)} boxes in {len(set(rows.ids.tolist()))} tracks; wrote {args.out}")
     return 0
 
 
@@ -136,8 +137,9 @@ def cmd_solve(args) -> int:
         solver["conflicts"] = args.conflicts
     if args.max_models is not None:
         solver["max_models"] = args.max_models
-    consts = dict(_const(c) for c in args.const)
+    consts = _known_constants(domain, dict(_const(c) for c in args.const))
     window = {k: v for k, v in (("length", args.window), ("overlap", args.overlap)) if v is not None}
+    _check_window(domain, window)
     given = None
     if args.tracks:
         if args.online or args.video:
@@ -212,6 +214,29 @@ def _bar(args, what: str, extra=lambda *rest: ""):
 def _progress(args, frames: int):
     """Windowed runs: windows done, and the frame reached."""
     return _bar(args, "window", lambda frame: f" (frame {frame}/{frames})")
+
+
+def _known_constants(domain, consts: dict[str, int]) -> dict[str, int]:
+    """--const settings, each of a constant some loaded module declares (a misspelt one would
+    otherwise change nothing, silently)."""
+    if consts:
+        known = domain.effective_constants()
+        for name in consts:
+            if name not in known:
+                raise VxpError(f"--const {name}: no module of domain '{domain.name}' declares "
+                               f"#const {name} (vxp domains --show {domain.name} lists them)")
+    return consts
+
+
+def _check_window(domain, window: dict) -> None:
+    """Windows that overlap by their whole length never move on: refused."""
+    from vxp.windowing import WindowConfig
+
+    w = WindowConfig.from_dict({**domain.window, **window})
+    length, overlap = w.length, w.overlap
+    if length and overlap >= length:
+        raise VxpError(f"window overlap {overlap} must be shorter than the window length {length} "
+                       "(--overlap, --window; --window 0: one window)")
 
 
 def _const(text: str) -> tuple[str, int]:
@@ -638,6 +663,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     args.clingo_args = clingo_args
+    if clingo_args and args.command != "solve":
+        print(f"vxp: error: options after -- go to clingo, which 'vxp {args.command}' does not "
+              f"run with them: {' '.join(clingo_args)}", file=sys.stderr)
+        return 2
     logging.basicConfig(format="vxp: %(levelname)s: %(message)s", stream=sys.stderr, force=True,
                         level=logging.ERROR if args.quiet else
                         logging.DEBUG if args.verbose else logging.WARNING)

@@ -143,3 +143,17 @@ def test_progress_goes_to_a_terminals_stderr_only_and_not_under_quiet(monkeypatc
     assert _bar(argparse.Namespace(quiet=True), "window") is None
     monkeypatch.setattr(sys, "stderr", io.StringIO())  # not a terminal: no bar at all
     assert _bar(argparse.Namespace(quiet=False), "window") is None
+
+
+def test_settings_that_cannot_be_right_are_refused_and_track_says_what_it_wrote(tmp_path):
+    r = vxp("solve", "--window", "60", "--overlap", "70", "--out", tmp_path / "a.txt")
+    assert r.returncode == 2 and "overlap 70 must be shorter than the window length 60" in r.stderr
+    r = vxp("solve", "--const", "ocluson_cover=40", "--out", tmp_path / "a.txt")
+    assert r.returncode == 2 and "#const ocluson_cover" in r.stderr
+    assert vxp("solve", "--const", "occlusion_cover=40", "--out", tmp_path / "a.txt").returncode == 0
+    r = vxp("query", "noise(T)", "--", "--bogus")
+    assert r.returncode == 2 and "--bogus" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "b.txt").exists()
+    r = vxp("track", EXAMPLE, "--out", tmp_path / "t.txt")
+    assert r.returncode == 0 and f"wrote {tmp_path / 't.txt'}" in r.stdout and "tracks" in r.stdout
+    assert vxp("-q", "track", EXAMPLE, "--out", tmp_path / "t.txt").stdout == ""
