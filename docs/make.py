@@ -149,7 +149,26 @@ def figures() -> str:
                        f"{f('missing_det')} | {f('noise')} | {r['solve']['MOTA']:.1f} / "
                        f"{r['solve']['IDF1']:.1f} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} |")
         out.append("")
+    out += online()
     return "\n".join(out)
+
+
+def online() -> list[str]:
+    on = _load("online.json")
+    if not on:
+        return []
+    out = ["## Online (`benchmarks/bench_online.py`)", "",
+           "`vxp solve --online` (decisions final after the default delay) beside `vxp solve` "
+           "and `vxp track`, the domain as it is (in-sample), TrackEval, combined:", "", *HEAD]
+    for m, label in (("track", "`vxp track`"), ("solve", "`vxp solve`"), ("online", "`vxp solve --online`")):
+        out.append(_row(label, on["combined"][m]))
+    out += ["", "| run | track MOTA / IDF1 | solve MOTA / IDF1 | online MOTA / IDF1 | online ms/frame |",
+            "|---|---|---|---|---|"]
+    for k, r in on["runs"].items():
+        out.append(f"| {k} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} | "
+                   f"{r['solve']['MOTA']:.1f} / {r['solve']['IDF1']:.1f} | "
+                   f"{r['online']['MOTA']:.1f} / {r['online']['IDF1']:.1f} | {r['online_ms_per_frame']} |")
+    return out + [""]
 
 
 def readme(text: str) -> str:
