@@ -150,6 +150,15 @@ def figures() -> str:
                        f"{r['solve']['IDF1']:.1f} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} |")
         out.append("")
     out += online()
+    det = _load("detect.json")
+    if det:
+        r = det["runs"]
+        out += ["## Detection speed (`benchmarks/bench_detect.py`)", "",
+                f"HOG people (upscale 2) on the first {det['frames']} frames of {det['video']} "
+                f"(768x576), {det['cpus']} cores: one process {r['1']['frames_per_s']} frames/s, "
+                f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
+                f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
+                "HOG over the cores, so a second process gains nothing on two of them.", ""]
     return "\n".join(out)
 
 

@@ -288,7 +288,7 @@ def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
 
 
 def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,
-                        progress=None) -> Sequence:
+                        progress=None, jobs: int = 1) -> Sequence:
     """Detections for a video (the built-in detectors for the domain's classes), cached in
     ``cache``: an existing cache newer than the video is reused."""
     from vxp.detection import detect_video, detectors_for, video_info
@@ -297,7 +297,7 @@ def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,
     video, cache = Path(video), Path(cache)
     w, h, n, fps = video_info(video)
     if not (cache.is_file() and cache.stat().st_mtime >= video.stat().st_mtime):
-        detect_video(video, detectors_for(domain.classes), cache, progress=progress)
+        detect_video(video, detectors_for(domain.classes), cache, progress=progress, jobs=jobs)
     dets = read_detections(cache)
     info = SeqInfo(name=video.stem, width=w, height=h, length=max(n, int(dets.frame.max()) if len(dets) else n),
                    fps=fps)

@@ -125,7 +125,7 @@ def cmd_solve(args) -> int:
 
         base = Path(args.out) if args.out else Path(Path(args.video).name)
         cache = base.with_name(base.name + ".det.txt")
-        seq = sequence_from_video(args.video, domain, cache)
+        seq = sequence_from_video(args.video, domain, cache, jobs=args.jobs)
         log.info("detections cached in %s", cache)
     else:
         seq_dir = Path(args.seq) if args.seq else default_example(domain)
@@ -457,7 +457,7 @@ def cmd_detect(args) -> int:
     from vxp.detection import detect_video, detectors_for
 
     n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale), args.out,
-                     progress=_frame_progress(args))
+                     progress=_frame_progress(args), jobs=args.jobs)
     print(f"wrote {n} detections to {args.out}")
     return 0
 
@@ -501,6 +501,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--det", default="det/det.txt", metavar="REL_PATH")
     s.add_argument("--video", metavar="VIDEO", help="detect in a video first (detections cached "
                    "next to --out as RESULT.txt.det.txt)")
+    s.add_argument("--jobs", type=_positive_int, default=1,
+                   help="with --video: processes detecting in parallel (default 1)")
     s.add_argument("--tracks", metavar="TRACKS.txt",
                    help="explain and correct another tracker's output (MOTChallenge results: "
                    "frame,id,left,top,width,height,conf,...) instead of tracking the detections")
@@ -580,6 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("video", metavar="VIDEO")
     de.add_argument("--classes", default="person", help="person, face or person,face")
     de.add_argument("--upscale", type=_positive_float, default=2.0, help="enlarge frames for HOG (default 2)")
+    de.add_argument("--jobs", type=_positive_int, default=1, help="processes detecting in parallel (default 1)")
     de.add_argument("--out", required=True, metavar="det.txt")
     de.set_defaults(func=cmd_detect)
 

@@ -73,6 +73,14 @@ class HogPeople:
         self._hog = cv2.HOGDescriptor()
         self._hog.setSVMDetector(cv2.HOGDescriptor_getDefaultPeopleDetector())
 
+    # sent to detection workers as settings; OpenCV's objects are made again there
+    def __getstate__(self):
+        return {k: v for k, v in self.__dict__.items() if k != "_hog"}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.__post_init__()
+
     #: HOG's detection window (width, height): a smaller image crashes OpenCV's detector
     WINDOW = (64, 128)
 
@@ -114,6 +122,13 @@ class HaarFaces:
         self._cascade = cv2.CascadeClassifier(str(path))
         if self._cascade.empty():
             raise VxpError("cannot load OpenCV's face cascade", path)
+
+    def __getstate__(self):
+        return {k: v for k, v in self.__dict__.items() if k != "_cascade"}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.__post_init__()
 
     def detect(self, frame: np.ndarray, index: int) -> list[Detection]:
         import cv2
@@ -208,18 +223,77 @@ def video_info(video: str | Path) -> tuple[int, int, int, float]:
         cap.release()
 
 
-def detect_video(video: str | Path, detectors: list[Detector], out: str | Path,
-                 nms_iou: float = 0.4, progress=None, max_frames: int | None = None) -> int:
-    """Run the detectors on every frame and write a MOTChallenge det file (class in column 8)."""
-    rows = []
+_WORKER: dict = {}
+
+
+def _start_worker(detectors: list[Detector], nms_iou: float) -> None:
+    import cv2
+
+    cv2.setNumThreads(1)  # one process a core: OpenCV's own threads would only compete
+    _WORKER.update(detectors=detectors, nms_iou=nms_iou)
+
+
+def _detect(detectors: list[Detector], nms_iou: float, i: int, frame: np.ndarray) -> list[Detection]:
+    return nms([d for det in detectors for d in det.detect(frame, i)], nms_iou)
+
+
+def _detect_in_worker(i: int, frame: np.ndarray) -> tuple[int, list[Detection]]:
+    return i, _detect(_WORKER["detectors"], _WORKER["nms_iou"], i, frame)
+
+
+def _numbered(video, max_frames):
     for i, frame in frames(video):
         if max_frames and i > max_frames:
-            break
-        dets = [d for det in detectors for d in det.detect(frame, i)]
-        for x, y, w, h, conf, c in nms(dets, nms_iou):
-            rows.append(f"{i},-1,{x:.1f},{y:.1f},{w:.1f},{h:.1f},{conf:.4f},{c},-1,-1\n")
-        if progress:
-            progress(i)
+            return
+        yield i, frame
+
+
+def detect_video(video: str | Path, detectors: list[Detector], out: str | Path,
+                 nms_iou: float = 0.4, progress=None, max_frames: int | None = None,
+                 jobs: int = 1) -> int:
+    """Run the detectors on every frame and write a MOTChallenge det file (class in column 8);
+    ``jobs`` processes detect frames in parallel (the frames are read here, in order, and at
+    most a few per process are in flight), with the same detections as one."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    found: dict[int, list[Detection]] = {}
+    if jobs <= 1:
+        for i, frame in _numbered(video, max_frames):
+            found[i] = _detect(detectors, nms_iou, i, frame)
+            if progress:
+                progress(i)
+    else:
+        try:
+            _detect_parallel(video, max_frames, jobs, detectors, nms_iou, found, progress)
+        except BrokenProcessPool:
+            raise VxpError("a detection worker died (out of memory?); try --jobs 1", video) from None
+    rows = [f"{i},-1,{x:.1f},{y:.1f},{w:.1f},{h:.1f},{conf:.4f},{c},-1,-1\n"
+            for i in sorted(found) for x, y, w, h, conf, c in found[i]]
     with atomic_write(out) as fh:
         fh.writelines(rows)
     return len(rows)
+
+
+def _detect_parallel(video, max_frames, jobs, detectors, nms_iou, found, progress) -> None:
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    # spawned, not forked: a child forked after OpenCV started its threads can wait for a
+    # lock no thread of its own will release (measured: both workers idle for good)
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_start_worker, initargs=(detectors, nms_iou)) as pool:
+        pending: set = set()
+        for i, frame in _numbered(video, max_frames):
+            pending.add(pool.submit(_detect_in_worker, i, frame))
+            if len(pending) >= 3 * jobs:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    k, dets = f.result()
+                    found[k] = dets
+                if progress:
+                    progress(len(found))
+        for f in pending:
+            k, dets = f.result()
+            found[k] = dets
+        if progress:
+            progress(len(found))

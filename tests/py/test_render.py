@@ -152,3 +152,32 @@ def test_an_occlusion_in_turn_is_labelled_with_both_occluders():
                        {"type": "occluded_in_turn", "trk1": 7, "trk2": 8, "trk3": 9, "trk4": 12,
                         "t1": 10, "t2": 20}]}
     assert labels(expl, 25)[15] == [(1, "occluded by 2"), (1, "then by 3")]
+
+
+def test_detection_in_parallel_gives_what_one_process_gives(tmp_path, scene):
+    import cv2
+
+    from vxp.detection import TextDetector, detect_video
+    from vxp.errors import VxpError
+
+    video = tmp_path / "v.mp4"
+    w = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), 10, (200, 100))
+    for _ in range(25):
+        w.write(np.zeros((100, 200, 3), np.uint8))
+    w.release()
+    labels = tmp_path / "labels"
+    labels.mkdir()
+    for f in range(1, 26, 2):
+        (labels / f"v_{f:06d}.txt").write_text(f"0 0.5 0.5 0.2 0.4 0.{f % 9 + 1}\n1 0.25 0.25 0.1 0.1\n")
+    one, two = tmp_path / "one.txt", tmp_path / "two.txt"
+    assert detect_video(video, [TextDetector(labels, stem="v_")], one) == 26
+    assert detect_video(video, [TextDetector(labels, stem="v_")], two, jobs=2) == 26
+    assert one.read_text() == two.read_text()
+    # an error in a worker is the same clear error, with its file and line
+    (labels / "v_000004.txt").write_text("0 0.5 x\n")
+    with pytest.raises(VxpError) as e:
+        detect_video(video, [TextDetector(labels, stem="v_")], two, jobs=2)
+    assert e.value.line == 1 and "v_000004.txt" in str(e.value)
+    # the CLI with --jobs (its workers are spawned and must not run the CLI again)
+    r = vxp("detect", scene[1], "--upscale", "1", "--jobs", "2", "--out", tmp_path / "cli.txt")
+    assert r.returncode == 0 and "wrote" in r.stdout, r.stderr
