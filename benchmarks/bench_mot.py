@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need, run_key
+from common import DATA, RESULTS, RUNS, need, run_key, write_json
 
 
 def one(run):
@@ -71,11 +70,7 @@ def main() -> None:
         "runs": {k: {"track": scores({k: track[k]}), "solve": scores({k: solve[k]}), **info}
                  for k, _, _, info in res},
     }
-    tmp = args.out + ".tmp"
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps(report["combined"]))
 
 

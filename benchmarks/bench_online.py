@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 from bench_mot import scores
-from common import DATA, RESULTS, RUNS, need, run_key
+from common import DATA, RESULTS, RUNS, need, run_key, write_json
 
 
 def one(run):
@@ -59,11 +58,7 @@ def main() -> None:
         "combined": {m: scores({k: raw[m] for k, raw, _ in res}) for m in names},
         "runs": {k: {**{m: scores({k: raw[m]}) for m in names}, **info} for k, raw, info in res},
     }
-    tmp = args.out + ".tmp"
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps(report["combined"]))
 
 

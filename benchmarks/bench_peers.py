@@ -18,14 +18,13 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from common import DATA, RESULTS, RUNS, need, run_key
+from common import DATA, RESULTS, RUNS, need, run_key, write_json
 
 #: gaps (frames) in a peer's tracks filled linearly, as is usual for MOTChallenge entries
 INTERPOLATE = 20
@@ -179,11 +178,7 @@ def main() -> None:
             if name == "bytetrack" and args.over_bytetrack:
                 report["vxp_over_bytetrack"] = over_bytetrack(best)
     report["seconds"] = round(time.time() - t0)
-    tmp = args.out + ".tmp"
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps({k: v["cross_validated"]["combined"] for k, v in report["peers"].items()}))
 
 

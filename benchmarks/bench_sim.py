@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from common import RESULTS
+from common import RESULTS, write_json
 
 TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
 
@@ -69,11 +68,7 @@ def main() -> None:
               "mean": {w: {m: round(sum(r[w][m] for r in rows) / len(rows), 2) for m in ("MOTA", "IDF1")}
                        for w in ("solve", "track")},
               "scenes": rows}
-    tmp = args.out + ".tmp"
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps({"mean_f1": mean, "mean": report["mean"]}))
 
 

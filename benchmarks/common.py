@@ -17,6 +17,17 @@ RUNS = ([(f"mot15/{s}", d) for s in SEQS for d in ("det/det.txt", "det_frcnn/det
         + [(f"mot17/{s}", "det/det.txt") for s in ("MOT17-02", "MOT17-04", "MOT17-11", "MOT17-13")])
 
 
+def write_json(path: str | Path, report: dict) -> None:
+    """A results file, replaced whole or not at all (vxp's own atomic write)."""
+    import json
+
+    from vxp.files import atomic_write
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with atomic_write(path) as fh:
+        json.dump(report, fh, indent=1)
+
+
 def run_key(run) -> str:
     return f"{run[0]}:{run[1]}"
 

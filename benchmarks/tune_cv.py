@@ -23,7 +23,7 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need
+from common import DATA, RESULTS, RUNS, need, write_json
 from common import run_key as key
 
 #: abduction's free parameters (domain YAML section.key) and the values tried
@@ -135,10 +135,7 @@ def main() -> None:
                    for p, r in table],
     }
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    tmp = args.out + ".tmp"
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps({k: report[k]["combined"] for k in ("track", "cross_validated", "in_sample")}))
     print("chosen on all nine:", best)
 

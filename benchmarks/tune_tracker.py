@@ -16,12 +16,11 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need, run_key
+from common import DATA, RESULTS, RUNS, need, run_key, write_json
 
 GRID = {
     "min_conf": [0.5, 0.6, 0.7, 0.8, 0.9],
@@ -88,11 +87,7 @@ def main() -> None:
                                   "runs": {k: scores({k: v}) for k, v in held.items()}},
               "in_sample": {"params": best, "combined": scores(raws),
                             "runs": {k: scores({k: v}) for k, v in raws.items()}}}
-    tmp = args.out + ".tmp"
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(tmp, "w") as fh:
-        json.dump(report, fh, indent=1)
-    os.replace(tmp, args.out)
+    write_json(args.out, report)
     print(json.dumps({k: report[k]["combined"] for k in ("cross_validated", "in_sample")}))
     print("chosen on all nine:", best)
 
