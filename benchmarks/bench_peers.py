@@ -24,7 +24,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from common import DATA, RESULTS, RUNS, need, run_key, write_json
+from common import DATA, RESULTS, RUNS, cross_validate, need, run_key, write_json
 
 #: gaps (frames) in a peer's tracks filled linearly, as is usual for MOTChallenge entries
 INTERPOLATE = 20
@@ -160,13 +160,8 @@ def main() -> None:
             raws = list(pool.map(evaluate_point, jobs))
             table = [(p, {k: raws[n * len(RUNS) + m] for m, k in enumerate(keys)})
                      for n, p in enumerate(points)]
-            held, chosen = {}, {}
-            for s in sorted({r[0] for r in RUNS}):
-                train = [run_key(r) for r in RUNS if r[0] != s]
-                best, rr = max(table, key=lambda pr: objective({k: pr[1][k] for k in train}))
-                chosen[s] = best
-                held.update({run_key(r): rr[run_key(r)] for r in RUNS if r[0] == s})
-            best, rr = max(table, key=lambda pr: objective(pr[1]))
+            chosen, held, best, rr = cross_validate(
+                table, lambda r, keys: objective({k: r[k] for k in keys}))
             report["peers"][name] = {
                 "cross_validated": {"combined": summary(held), "chosen": chosen,
                                     "groups": {g: summary({k: held[k] for k in ks})

@@ -32,6 +32,22 @@ def run_key(run) -> str:
     return f"{run[0]}:{run[1]}"
 
 
+def cross_validate(table: list, score) -> tuple[dict, dict, object, dict]:
+    """The tuning protocol, once for every tuner: leave one sequence out (both detector runs
+    of a sequence together). ``table``: [(point, {run key: raw})]; ``score(raws, keys)``: the
+    objective of a point's raws over those runs. Returns the point chosen for each held-out
+    sequence, the held-out runs' raws under it, and the point best on all runs with its raws."""
+    folds, held = {}, {}
+    for s in sorted({r[0] for r in RUNS}):
+        train = [run_key(r) for r in RUNS if r[0] != s]
+        best, raws = max(table, key=lambda pr: score(pr[1], train))
+        folds[s] = best
+        held.update({run_key(r): raws[run_key(r)] for r in RUNS if r[0] == s})
+    every = [run_key(r) for r in RUNS]
+    best, raws = max(table, key=lambda pr: score(pr[1], every))
+    return folds, held, best, raws
+
+
 def need(path: Path) -> None:
     """Exit 0 with a note when a data folder is absent (benchmarks skip cleanly)."""
     if not path.exists():

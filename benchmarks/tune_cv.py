@@ -23,7 +23,7 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need, write_json
+from common import DATA, RESULTS, RUNS, cross_validate, need, write_json
 from common import run_key as key
 
 #: abduction's free parameters (domain YAML section.key) and the values tried
@@ -113,17 +113,8 @@ def main() -> None:
             table.append((p, cached(pool, p)))
             print(f"[{n}/{len(points)}] {p}: {scores(table[-1][1])} ({time.time() - t0:.0f} s)",
                   file=sys.stderr, flush=True)
-    seqs = sorted({r[0] for r in RUNS})
-    folds, held = {}, {}
-    for s in seqs:
-        train = [key(r) for r in RUNS if r[0] != s]
-        test = [key(r) for r in RUNS if r[0] == s]
-        best, raws = max(table, key=lambda pr: objective({k: pr[1][k] for k in train},
-                                                          {k: track[k] for k in train}))
-        folds[s] = best
-        for k in test:
-            held[k] = raws[k]
-    best, raws = max(table, key=lambda pr: objective(pr[1], track))
+    folds, held, best, raws = cross_validate(
+        table, lambda r, keys: objective({k: r[k] for k in keys}, {k: track[k] for k in keys}))
     report = {
         "grid": GRID, "runs": [key(r) for r in RUNS], "seconds": round(time.time() - t0),
         "track": {"combined": scores(track), "runs": {k: scores({k: v}) for k, v in track.items()}},

@@ -20,7 +20,7 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import DATA, RESULTS, RUNS, need, run_key, write_json
+from common import DATA, RESULTS, RUNS, cross_validate, need, run_key, write_json
 
 GRID = {
     "min_conf": [0.5, 0.6, 0.7, 0.8, 0.9],
@@ -74,13 +74,7 @@ def main() -> None:
         v = combine(raws).values
         return {k: round(float(v[k]), 2) for k in ("MOTA", "IDF1", "HOTA", "FP", "FN", "IDSW")}
 
-    folds, held = {}, {}
-    for s in sorted({r[0] for r in RUNS}):
-        train = [run_key(r) for r in RUNS if r[0] != s]
-        best, raws = max(table, key=lambda pr: objective({k: pr[1][k] for k in train}))
-        folds[s] = best
-        held.update({run_key(r): raws[run_key(r)] for r in RUNS if r[0] == s})
-    best, raws = max(table, key=lambda pr: objective(pr[1]))
+    folds, held, best, raws = cross_validate(table, lambda r, keys: objective({k: r[k] for k in keys}))
     report = {"grid": GRID, "objective": "MOTA + IDF1 + HOTA, combined",
               "seconds": round(time.time() - t0),
               "cross_validated": {"combined": scores(held), "chosen": folds,
