@@ -173,13 +173,21 @@ def cmd_solve(args) -> int:
     if args.format == "json":
         print(expl.to_json())
     else:
-        print(f"{seq.name}: domain {domain.name}, {len(run.tracklets)} tracklets, "
-              f"{len(expl.objects)} objects")
-        for line in expl.narrative():
-            print("  " + line)
-        print()
-        print(expl.summary())
+        _print_explanation(f"{seq.name}: domain {domain.name}, {len(run.tracklets)} tracklets, "
+                           f"{len(expl.objects)} objects", expl)
     return 0
+
+
+def _print_explanation(title: str, expl) -> None:
+    print(title)
+    for line in expl.narrative():
+        print("  " + line)
+    if expl.object_lines():
+        print()
+        for line in expl.object_lines():
+            print("  " + line)
+    print()
+    print(expl.summary())
 
 
 def _bar(args, what: str, extra=lambda *rest: ""):
@@ -436,12 +444,16 @@ def cmd_plot(args) -> int:
 
 
 def cmd_report(args) -> int:
-    from vxp.observations import read_detections, read_groundtruth
-    from vxp.render import report
+    from vxp.observations import read_detections, read_groundtruth, read_seqinfo
+    from vxp.report import check_inputs, report
 
     size, n, fps = _canvas(args)
     tracks = read_detections(args.tracks)
     expl = _load_json(args.explanation)
+    name = None
+    if args.seq and (Path(args.seq) / "seqinfo.ini").is_file():
+        name = read_seqinfo(Path(args.seq) / "seqinfo.ini").name
+    check_inputs(expl, tracks, n, name, args.explanation)
     scores = None
     gt = Path(args.seq) / "gt" / "gt.txt" if args.seq else None
     if gt is not None and gt.is_file():
@@ -449,7 +461,9 @@ def cmd_report(args) -> int:
 
         _, c = evaluate([("s", read_groundtruth(gt), tracks, n)])
         scores = {k: c[k] for k in ("HOTA", "MOTA", "MOTP", "IDF1", "IDSW", "FP", "FN")}
-    print(f"wrote {report(expl, tracks, args.out, size, n, args.video, scores, fps)}")
+    out = report(expl, tracks, args.out, size, n, args.video, scores, fps)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB"
+          f"{', with scores' if scores else ''})")
     return 0
 
 
@@ -604,10 +618,11 @@ def build_parser() -> argparse.ArgumentParser:
     pt.set_defaults(func=cmd_plot)
     pl.set_defaults(func=lambda a: _help(pl))
 
-    rp = sub.add_parser("report", help="one self-contained HTML page: scores, narrative, timeline, frames")
-    g = rp.add_mutually_exclusive_group(required=True)
-    g.add_argument("--video", metavar="VIDEO")
-    g.add_argument("--seq", metavar="SEQ_DIR")
+    rp = sub.add_parser("report", help="one self-contained HTML page: scores, key frames, timeline, "
+                        "each object's story")
+    rp.add_argument("--video", metavar="VIDEO", help="the frames (else a blank canvas of --seq's size)")
+    rp.add_argument("--seq", metavar="SEQ_DIR", help="the sequence folder: its ground truth, when it "
+                    "has one, scores the tracks (with or without --video)")
     rp.add_argument("--tracks", required=True, metavar="RESULT.txt")
     rp.add_argument("--explanation", required=True, metavar="EXPL.json")
     rp.add_argument("--out", required=True, metavar="report.html")

@@ -1,4 +1,5 @@
-"""Stage 8: pictures: tracks and explanations drawn on frames, timelines, an HTML report.
+"""Stage 8: pictures: tracks and explanations drawn on frames, timelines (the report,
+``vxp.report``, puts them on one page).
 
 Boxes carry their identity in a stable colour (from the id, not the drawing order);
 interpolated boxes (confidence 0 in the result file: gap frames that no detection supports)
@@ -9,11 +10,9 @@ Without video frames (the MOT15 folders here have none), boxes go on a blank can
 
 from __future__ import annotations
 
-import base64
 import colorsys
-import html
 import io
-import json
+import logging
 import os
 from pathlib import Path
 
@@ -21,8 +20,10 @@ import numpy as np
 
 from vxp import vocabulary
 from vxp.errors import VxpError
-from vxp.files import atomic_write, write_bytes
+from vxp.files import write_bytes
 from vxp.observations import Boxes
+
+log = logging.getLogger("vxp")
 
 
 def colour(i: int) -> tuple[int, int, int]:
@@ -74,10 +75,73 @@ def labels(expl: dict | None, fps: float) -> dict[int, list[tuple[int, str]]]:
     return out
 
 
-def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, str]],
-         noise: dict[int, list] | None = None, frame: int = 0, title: str = "") -> np.ndarray:
+#: label text: OpenCV's plain font, its scale and stroke
+FONT, SCALE, STROKE = 0, 0.45, 1  # 0: cv2.FONT_HERSHEY_SIMPLEX (cv2 is imported lazily)
+
+
+class _Placer:
+    """Places text blocks inside the frame without overlap: each block goes at the first of
+    its preferred spots (under the box, over it, then further down or up, then beside) that
+    is inside the image and clear of the blocks placed before; else where it overlaps least.
+    OpenCV draws text but does not lay it out, so this does, in a few lines."""
+
+    def __init__(self, width: int, height: int) -> None:
+        self.w, self.h = width, height
+        self.taken: list[tuple[int, int, int, int]] = []
+
+    def _clash(self, r: tuple[int, int, int, int]) -> int:
+        x1, y1, x2, y2 = r
+        return sum(max(0, min(x2, a2) - max(x1, a1)) * max(0, min(y2, b2) - max(y1, b1))
+                   for a1, b1, a2, b2 in self.taken)
+
+    def place(self, bw: int, bh: int, box: tuple[int, int, int, int]) -> tuple[int, int]:
+        x1, y1, x2, y2 = box
+        spots = []
+        for k in range(6):
+            spots.append((x1, y2 + 2 + k * bh))  # under the box, then further down
+            spots.append((x1, y1 - bh - 2 - k * bh))  # over it, then further up
+        spots += [(x2 + 2, y1), (x1 - bw - 2, y1)]
+        best, best_clash = None, None
+        for sx, sy in spots:
+            sx = min(max(sx, 0), max(self.w - bw, 0))  # kept inside the frame
+            sy = min(max(sy, 0), max(self.h - bh, 0))
+            r = (sx, sy, sx + bw, sy + bh)
+            c = self._clash(r)
+            if best_clash is None or c < best_clash:
+                best, best_clash = r, c
+            if c == 0:
+                break
+        assert best is not None
+        self.taken.append(best)
+        return best[0], best[1]
+
+
+def _text_block(img: np.ndarray, lines: list[str], col, placer: _Placer,
+                box: tuple[int, int, int, int]) -> None:
     import cv2
 
+    sizes = [cv2.getTextSize(t, FONT, SCALE, STROKE)[0] for t in lines]
+    lh = max(h for _, h in sizes) + 6
+    bw, bh = max(w for w, _ in sizes) + 6, lh * len(lines)
+    x, y = placer.place(bw, bh, box)
+    sub = img[y:y + bh, x:x + bw]
+    sub[:] = (sub * 0.35).astype(img.dtype)  # a dark backing: legible on any frame
+    for k, t in enumerate(lines):
+        cv2.putText(img, t, (x + 3, y + lh * (k + 1) - 4), FONT, SCALE, col, STROKE, cv2.LINE_AA)
+
+
+def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, str]],
+         noise: dict[int, list] | None = None, frame: int = 0, title: str = "") -> np.ndarray:
+    """Draw boxes ``idx`` of ``boxes`` on ``img``: each in its identity's colour (dashed where
+    interpolated), its id and its labels (``lab``: (id, text)) in one block placed inside
+    the frame and clear of the other blocks; noise boxes grey."""
+    import cv2
+
+    placer = _Placer(img.shape[1], img.shape[0])
+    if title:
+        cv2.putText(img, title, (8, 22), FONT, 0.6, (255, 255, 255), 2, cv2.LINE_AA)
+        placer.taken.append((0, 0, 8 + 12 * len(title), 30))
+    blocks = []
     for i in idx:
         x, y, w, h = boxes.box[i]
         oid = int(boxes.ids[i])
@@ -87,22 +151,20 @@ def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, st
             _dashed(img, p1, p2, col)
         else:
             cv2.rectangle(img, p1, p2, col, 2)
-        cv2.putText(img, str(oid), (p1[0] + 2, p1[1] + 16), cv2.FONT_HERSHEY_SIMPLEX, 0.55, col, 2)
         mine = list(dict.fromkeys(text for who, text in lab if who == oid))
-        for k, text in enumerate(mine):  # stacked under the box
-            cv2.putText(img, text, (p1[0], p2[1] + 16 + 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.5, col, 2)
+        blocks.append(([f"{oid}" + (f": {mine[0]}" if mine else ""), *mine[1:]], col,
+                       (*p1, *p2)))
     for tid, bs in (noise or {}).items():
         for f, x, y, w, h in bs:
             if f == frame:
                 cv2.rectangle(img, (int(x), int(y)), (int(x + w), int(y + h)), (150, 150, 150), 1)
-                cv2.putText(img, "noise", (int(x), int(y) - 3), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
-                            (150, 150, 150), 1)
-    if title:
-        cv2.putText(img, title, (8, 22), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (255, 255, 255), 2)
+                blocks.append((["noise"], (150, 150, 150), (int(x), int(y), int(x + w), int(y + h))))
+    for lines, col, box in blocks:
+        _text_block(img, lines, col, placer, box)
     return img
 
 
-def _frame_source(video: str | Path | None, size: tuple[int, int], n: int):
+def frame_source(video: str | Path | None, size: tuple[int, int], n: int):
     if video is not None:
         from vxp.detection import frames
 
@@ -116,8 +178,9 @@ def _frame_source(video: str | Path | None, size: tuple[int, int], n: int):
 def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
            video: str | Path | None = None, expl: dict | None = None, fps: float = 25.0,
            before: Boxes | None = None, frames_only: list[int] | None = None) -> Path:
-    """Draw ``tracks`` (and, side by side, ``before``: the tracker's own) into an MP4 or a
-    folder of PNGs (when ``out`` does not end in .mp4)."""
+    """Draw ``tracks`` (and, side by side, ``before``: the tracker's own) into a video whose
+    format the suffix of ``out`` names (``VIDEO_CODECS``), or, with no suffix, a folder of
+    PNGs."""
 
     out = Path(out)
     noise_ids = {r["trk"] for r in (expl or {}).get("beliefs", []) if r["type"] == "noise"}
@@ -134,7 +197,7 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
     wanted = set(frames_only) if frames_only else None
 
     def drawn():
-        for i, img in _frame_source(video, size, n_frames):
+        for i, img in frame_source(video, size, n_frames):
             if i > n_frames and video is None:
                 break
             if wanted is not None and i not in wanted:
@@ -156,40 +219,88 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
     return out
 
 
-#: video suffixes vxp renders to, and OpenCV's codec for each
-VIDEO_CODECS = {".mp4": "mp4v", ".avi": "MJPG"}
+#: video suffixes vxp renders to, and OpenCV's codec for each: .webm (VP8) and, with PyAV,
+#: .mp4 (H.264) play in every browser; OpenCV's own .mp4 codec (MPEG-4 part 2) plays in
+#: players, not in browsers
+VIDEO_CODECS = {".mp4": "mp4v", ".webm": "VP80", ".avi": "MJPG"}
+
+
+def _h264_writer(path: Path, fps: float, size: tuple[int, int]):
+    """A ``write(picture)`` / ``close()`` pair that encodes H.264 with PyAV (the ``video``
+    extra), or None where PyAV is not installed."""
+    try:
+        import av
+    except ImportError:
+        return None
+    from fractions import Fraction
+
+    box = av.open(str(path), "w")
+    stream = box.add_stream("libx264" if "libx264" in av.codecs_available else "h264",
+                            rate=Fraction(fps).limit_denominator(1001))
+    # yuv420p (what browsers decode) needs even sides: the last odd row or column is cut
+    stream.width, stream.height = size[0] - size[0] % 2, size[1] - size[1] % 2
+    stream.pix_fmt = "yuv420p"
+
+    def write(pic: np.ndarray) -> None:
+        frame = av.VideoFrame.from_ndarray(
+            np.ascontiguousarray(pic[:stream.height, :stream.width]), format="bgr24")
+        for packet in stream.encode(frame):
+            box.mux(packet)
+
+    def close() -> None:
+        for packet in stream.encode():
+            box.mux(packet)
+        box.close()
+    return write, close
+
+
+def _opencv_writer(path: Path, fps: float, size: tuple[int, int], codec: str, out: Path):
+    import cv2
+
+    from vxp.files import cannot_write
+
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*codec), fps, size)
+    if not writer.isOpened():
+        raise cannot_write(out, f"OpenCV cannot encode {out.suffix} video here")
+    return writer.write, writer.release
 
 
 def write_video(out: Path, pictures, fps: float, codec: str = "mp4v") -> Path:
-    """Encode ``(frame, picture)`` pairs as an MP4 through a temporary beside ``out``, check
-    that the file holds every frame (a full disk truncates it without an error from OpenCV),
-    then rename it into place."""
-    import cv2
-
-    from vxp.files import _prepare, _replace, _unlink, cannot_write, temp_path
+    """Encode ``(frame, picture)`` pairs as a video through a temporary beside ``out`` (an
+    .mp4 as H.264 with PyAV where it is installed, else with OpenCV's ``codec``), check that
+    the file holds every frame (a full disk truncates it without an error), then rename it
+    into place."""
+    from vxp.files import _mode_bits, _prepare, _replace, _unlink, cannot_write, temp_path
 
     _prepare(out)
     tmp = temp_path(out, out.suffix)
-    writer, n = None, 0
+    close = None
+    n = 0
     try:
         for _, pic in pictures:
-            if writer is None:
-                writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter.fourcc(*codec), fps,
-                                         (pic.shape[1], pic.shape[0]))
-                if not writer.isOpened():
-                    raise cannot_write(out, f"OpenCV cannot encode {out.suffix} video here")
-            writer.write(pic)
+            if close is None:
+                size = (pic.shape[1], pic.shape[0])
+                pair = _h264_writer(tmp, fps, size) if out.suffix.lower() == ".mp4" else None
+                if pair is None and out.suffix.lower() == ".mp4":
+                    log.warning("%s: OpenCV's MPEG-4 part 2, which browsers do not play; "
+                                "pip install 'vxp[video]' for H.264, or render to .webm", out)
+                write, close = pair or _opencv_writer(tmp, fps, size, codec, out)
+            write(pic)
             n += 1
-        if writer is None:
+        if close is None:
             raise VxpError("no frames to render", out)
-        writer.release()
-        writer = None
+        close()
+        close = None
         got = _count_frames(tmp)
         if got != n:
             raise cannot_write(out, f"the video holds {got} of its {n} frames (is the disk full?)")
+        _mode_bits(tmp)
     except BaseException:
-        if writer is not None:
-            writer.release()
+        if close is not None:
+            try:
+                close()
+            except Exception:  # the error that stopped the writing is the one to report
+                pass
         _unlink(tmp)
         raise
     _replace(tmp, out)
@@ -255,6 +366,112 @@ def write_pictures(out: Path, pictures) -> Path:
 
 
 def timeline(expl: dict, out: str | Path) -> Path:
+    """The timeline (:func:`timeline_bytes`) written to ``out``, in the format its suffix names
+    (.png, .svg or .pdf)."""
+    out = Path(out)
+    fmt = out.suffix.lower().lstrip(".") or "png"
+    if fmt not in ("png", "svg", "pdf"):
+        raise VxpError(f"cannot write a timeline as .{fmt} (use .png, .svg or .pdf)", out)
+    write_bytes(out, timeline_bytes(expl, fmt))  # made in memory: a failed write leaves no file
+    return out
+
+
+#: timeline colours: track, unseen by cause, complex events
+TRACK, UNSEEN = "#4c72b0", "#999999"
+GAP_CAUSE = {"missing_det": ("#c44e52", "missed by the detector"), "occlude": ("#dd8452", "occluded")}
+MARKS = {"enters": ">", "exits": "|", "appears": "o", "vanishes": "x"}
+SPANS = {"passing_behind": "#8172b2", "moving_together": "#55a868"}
+PALETTE = ["#937860", "#da8bc3", "#8c8c8c", "#ccb974", "#64b5cd"]
+
+
+def _gap_cause(kind: str) -> tuple[str, str] | None:
+    return GAP_CAUSE.get(kind) or (GAP_CAUSE["occlude"] if kind.startswith("occlude") else None)
+
+
+class _Timeline:
+    """The timeline's layers, drawn on one matplotlib axis; each mark used gets one legend
+    entry, in order of first use."""
+
+    def __init__(self, expl: dict, ax) -> None:
+        self.ax, self.expl = ax, expl
+        self.tracks = {t["id"]: t for t in expl.get("tracks", [])}
+        self.objects = expl.get("objects", [])
+        self.row = {o["id"]: k for k, o in enumerate(self.objects)}
+        self.obj_of = {t: o["id"] for o in self.objects for t in o["tracks"]}
+        self.vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
+        self.legend: dict[str, object] = {}
+
+    def _bar(self, y: int, a: int, b: int, colour: str, label: str) -> None:
+        from matplotlib.patches import Patch
+
+        if b >= a:
+            self.ax.barh(y, b - a + 1, left=a, height=0.6, color=colour)
+            self.legend.setdefault(label, Patch(color=colour, label=label))
+
+    def _placed(self):
+        """(record, row, (first, last)) of every event on an object's row."""
+        for r in self.expl.get("events", []):
+            w = self.vocab.get(f"{r['type']}/{len(r) - 1}")
+            if w is None:
+                continue
+            who, span = vocabulary.subject(w, r, self.obj_of), vocabulary.frames(w, r)
+            if who in self.row and span is not None:
+                yield r, self.row[who], span
+
+    def tracks_and_gaps(self) -> None:
+        """Tracks as bars; the frames between them coloured by the gap's abduced cause, grey
+        where none is."""
+        causes: dict[int, list[tuple[int, int, str, str]]] = {}
+        for r, y, (t1, t2) in self._placed():
+            if (c := _gap_cause(r["type"])) is not None:
+                causes.setdefault(y, []).append((t1 + 1, t2 - 1, *c))
+        for o in self.objects:
+            y = self.row[o["id"]]
+            spans = sorted((self.tracks[t]["start"], self.tracks[t]["end"]) if t in self.tracks
+                           else (o["start"], o["end"]) for t in o["tracks"])
+            for a, b in spans:
+                self._bar(y, a, b, TRACK, "track")
+            reach = spans[0][1]
+            for a, b in spans[1:]:
+                if a - 1 > reach:
+                    free = np.ones(a - 1 - reach, bool)
+                    for c1, c2, _, _ in causes.get(y, []):
+                        free[max(c1 - reach - 1, 0):max(c2 - reach, 0)] = False
+                    edges = np.flatnonzero(np.diff(np.r_[0, free.astype(int), 0]))
+                    for i, j in zip(edges[::2], edges[1::2]):
+                        self._bar(y, reach + 1 + i, reach + j, UNSEEN, "unseen, no cause abduced")
+                reach = max(reach, b)
+        for y, spans_ in causes.items():
+            for c1, c2, colour, label in spans_:
+                self._bar(y, c1, c2, colour, label)
+
+    def events(self) -> None:
+        """Starts and ends as marks, complex events as lines over the row; any other event
+        a module declares (vxp.vocabulary) as a star at its frame or a line over its frames,
+        one colour a type."""
+        from matplotlib.lines import Line2D
+
+        extra: dict[str, str] = {}
+        for r, y, (t1, t2) in self._placed():
+            k = r["type"]
+            if k in MARKS:
+                self.ax.plot(t1, y, MARKS[k], color="black", ms=6)
+                self.legend.setdefault(k, Line2D([], [], ls="", marker=MARKS[k], color="black", label=k))
+            elif k in SPANS:
+                self.ax.plot([t1, t2], [y + 0.35] * 2, lw=3, color=SPANS[k])
+                self.legend.setdefault(k, Line2D([], [], color=SPANS[k], lw=3, label=k.replace("_", " ")))
+            elif _gap_cause(k) is None:
+                c = extra.setdefault(k, PALETTE[len(extra) % len(PALETTE)])
+                one = t1 == t2
+                if one:
+                    self.ax.plot(t1, y, "*", color=c, ms=9)
+                else:
+                    self.ax.plot([t1, t2], [y - 0.35] * 2, lw=3, color=c)
+                self.legend.setdefault(k, Line2D([], [], color=c, lw=0 if one else 3,
+                                                 marker="*" if one else "", label=k))
+
+
+def timeline_bytes(expl: dict, fmt: str = "png") -> bytes:
     """One row per object: its tracks as bars, gaps coloured by cause, events as marks."""
     import matplotlib
 
@@ -262,143 +479,20 @@ def timeline(expl: dict, out: str | Path) -> Path:
     import matplotlib.pyplot as plt
 
     plt.rcParams["svg.fonttype"] = "none"  # an SVG's text stays text (searchable, selectable)
-    tracks = {t["id"]: t for t in expl.get("tracks", [])}
     objects = expl.get("objects", [])
-    cause = {}
-    for r in expl.get("events", []):
-        if r["type"] in ("occludes", "missing_det"):
-            cause[(r["trk1"], r["trk2"])] = r["type"]
     fig, ax = plt.subplots(figsize=(11, max(2.0, 0.32 * len(objects) + 1.2)))
-    row = {o["id"]: k for k, o in enumerate(objects)}
-    for o in objects:
-        y = row[o["id"]]
-        ts = o["tracks"]
-        for t in ts:
-            tr = tracks.get(t, {"start": o["start"], "end": o["end"]})
-            ax.barh(y, tr["end"] - tr["start"] + 1, left=tr["start"], height=0.6, color="#4c72b0")
-        for a, b in zip(ts, ts[1:]):
-            ta, tb = tracks.get(a), tracks.get(b)
-            if ta and tb:
-                c = {"occludes": "#dd8452", "missing_det": "#c44e52"}.get(cause.get((a, b), ""), "#999999")
-                ax.barh(y, tb["start"] - ta["end"] - 1, left=ta["end"] + 1, height=0.6, color=c)
-    marks = {"enters": ">", "exits": "|", "appears": "o", "vanishes": "x"}
-    obj_of = {t: o["id"] for o in objects for t in o["tracks"]}
-    for r in expl.get("events", []):
-        if r["type"] in marks and obj_of.get(r["trk"]) in row:
-            ax.plot(r["t"], row[obj_of[r["trk"]]], marks[r["type"]], color="black", ms=6)
-        if r["type"] in ("passing_behind", "moving_together") and r["o1"] in row:
-            ax.plot([r["t1"], r["t2"]], [row[r["o1"]] + 0.35] * 2, lw=3,
-                    color="#55a868" if r["type"] == "moving_together" else "#8172b2")
-    # any other event a module declares (vxp.vocabulary): a star at its frame, or a line over
-    # its frames, on the row of the object it is about, one colour a type
-    vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
-    drawn = {"enters", "exits", "appears", "vanishes", "passing_behind", "moving_together",
-             "occludes", "missing_det", "occluded_in_turn", "occluded_crossed"}
-    palette = ["#937860", "#da8bc3", "#8c8c8c", "#ccb974", "#64b5cd"]
-    extra: dict[str, str] = {}
-    for r in expl.get("events", []):
-        w = vocab.get(f"{r['type']}/{len(r) - 1}")
-        if r["type"] in drawn or w is None:
-            continue
-        who, span_of = vocabulary.subject(w, r, obj_of), vocabulary.frames(w, r)
-        if who not in row or span_of is None:
-            continue
-        c = extra.setdefault(r["type"], palette[len(extra) % len(palette)])
-        if span_of[0] == span_of[1]:
-            ax.plot(span_of[0], row[who], "*", color=c, ms=9)
-        else:
-            ax.plot(list(span_of), [row[who] - 0.35] * 2, lw=3, color=c)
+    t = _Timeline(expl, ax)
+    t.tracks_and_gaps()
+    t.events()
     ax.set_yticks(range(len(objects)), [f"object {o['id']}" for o in objects], fontsize=7)
     ax.set_xlabel("frame")
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
-
-    ax.legend(handles=[Patch(color="#4c72b0", label="track"), Patch(color="#dd8452", label="occluded"),
-                       Patch(color="#999999", label="gap, no cause shown"),
-                       *[Line2D([], [], color=c, lw=3, marker="*", label=k) for k, c in extra.items()],
-                       Patch(color="#c44e52", label="missed detection"),
-                       Patch(color="#8172b2", label="passes behind"), Patch(color="#55a868", label="moves together"),
-                       *[Line2D([], [], ls="", marker=m, color="black", label=k) for k, m in marks.items()]],
-              fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    if t.legend:
+        ax.legend(handles=list(t.legend.values()), fontsize=7, loc="upper left",
+                  bbox_to_anchor=(1.0, 1.0))
     ax.set_title(f"{expl.get('sequence', '')}: {len(objects)} objects", fontsize=9)
     ax.invert_yaxis()
     fig.tight_layout()
-    out = Path(out)
-    fmt = out.suffix.lower().lstrip(".") or "png"
-    if fmt not in ("png", "svg", "pdf"):
-        plt.close(fig)
-        raise VxpError(f"cannot write a timeline as .{fmt} (use .png, .svg or .pdf)", out)
     buf = io.BytesIO()
-    fig.savefig(buf, format=fmt, dpi=110)  # in memory first: a failed write leaves no file
+    fig.savefig(buf, format=fmt, dpi=110)
     plt.close(fig)
-    write_bytes(out, buf.getvalue())
-    return out
-
-
-def _png_b64(img: np.ndarray) -> str:
-    import cv2
-
-    ok, buf = cv2.imencode(".png", img)
-    return base64.b64encode(buf.tobytes()).decode()
-
-
-def report(expl: dict, tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
-           video: str | Path | None = None, scores: dict | None = None, fps: float = 25.0) -> Path:
-    """One self-contained HTML page: scores, narrative, timeline, key frames of each event."""
-    import tempfile
-
-    from vxp.explanation import Explanation
-
-    fields = Explanation.__dataclass_fields__
-    e = Explanation(**{k: v for k, v in expl.items() if k in fields})
-    with tempfile.TemporaryDirectory() as tmpd:
-        tl = timeline(expl, Path(tmpd) / "t.png")
-        tl_b64 = base64.b64encode(tl.read_bytes()).decode()
-    key = []
-    for r in expl.get("events", [])[:24]:
-        f = r.get("t", r.get("t1"))
-        if f is not None:
-            key.append((int(f), r))
-    want = sorted({f for f, _ in key})
-    shots: dict[int, str] = {}
-    if want:
-        order = np.argsort(tracks.frame, kind="stable")
-        fr = tracks.frame[order]
-        lab = labels(expl, fps)
-        for i, img in _frame_source(video, size, max(want)):
-            if i in want:
-                a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
-                pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), None, i, f"frame {i}")
-                scale = 480 / max(pic.shape[1], 1)
-                if scale < 1:
-                    import cv2
-
-                    pic = cv2.resize(pic, None, fx=scale, fy=scale)
-                shots[i] = _png_b64(pic)
-            if i >= max(want):
-                break
-    esc = html.escape
-    rows = "".join(f"<tr><td>{esc(k)}</td><td>{v:.1f}</td></tr>" if isinstance(v, float) else
-                   f"<tr><td>{esc(k)}</td><td>{v}</td></tr>" for k, v in (scores or {}).items()
-                   if isinstance(v, (int, float)))
-    narrative = "".join(f"<li>{esc(s)}</li>" for s in e.narrative())
-    frames_html = "".join(
-        f"<figure><img alt='frame {f}' src='data:image/png;base64,{shots[f]}'><figcaption>frame {f}: "
-        f"{esc(r['type'])} {esc(json.dumps({k: v for k, v in r.items() if k != 'type'}))}</figcaption></figure>"
-        for f, r in key if f in shots)
-    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>vxp report: {esc(e.sequence)}</title>
-<style>body{{font-family:sans-serif;max-width:1100px;margin:1em auto;color:#222}}
-table{{border-collapse:collapse}}td{{border:1px solid #ccc;padding:2px 8px}}
-figure{{display:inline-block;margin:4px;font-size:12px;max-width:490px}}img{{max-width:100%}}
-pre{{background:#f4f4f4;padding:6px}}</style></head><body>
-<h1>vxp explanation: {esc(e.sequence)} ({esc(e.domain)} domain)</h1>
-<pre>{esc(e.summary())}</pre>
-{"<h2>Scores</h2><table>" + rows + "</table>" if rows else ""}
-<h2>What happened</h2><ol>{narrative}</ol>
-<h2>Timeline</h2><img alt="timeline" src="data:image/png;base64,{tl_b64}">
-<h2>Key frames</h2>{frames_html or "<p>no events</p>"}
-</body></html>"""
-    out = Path(out)
-    with atomic_write(out) as fh:
-        fh.write(page)
-    return out
+    return buf.getvalue()

@@ -112,3 +112,62 @@ def test_two_renders_to_one_video_use_their_own_temporaries(tmp_path):
     pics = [(i, np.full((48, 64, 3), 10 * i, np.uint8)) for i in range(1, 11)]
     render.write_video(tmp_path / "v.mp4", iter(pics), 10.0)
     assert render._count_frames(tmp_path / "v.mp4") == 10
+
+
+def test_without_pyav_an_mp4_is_written_by_opencv_with_a_warning(tmp_path, monkeypatch, caplog):
+    import sys
+
+    from vxp import render
+
+    monkeypatch.setitem(sys.modules, "av", None)  # import av fails
+    pics = [(i, np.full((48, 64, 3), 10 * i, np.uint8)) for i in range(1, 6)]
+    render.write_video(tmp_path / "v.mp4", iter(pics), 10.0)
+    assert render._count_frames(tmp_path / "v.mp4") == 5
+    assert "browsers do not play" in caplog.text and ".webm" in caplog.text
+
+
+def test_an_odd_sized_frame_is_cut_to_even_sides_for_h264(tmp_path):
+    pytest.importorskip("av")
+    import cv2
+
+    from vxp import render
+
+    pics = [(i, np.full((49, 65, 3), 10 * i, np.uint8)) for i in range(1, 6)]
+    render.write_video(tmp_path / "v.mp4", iter(pics), 10.0)
+    cap = cv2.VideoCapture(str(tmp_path / "v.mp4"))
+    ok, img = cap.read()
+    assert ok and img.shape[:2] == (48, 64)
+    assert int(cap.get(cv2.CAP_PROP_FOURCC)).to_bytes(4, "little") in (b"h264", b"avc1")
+
+
+def _explanation(events, beliefs=(), objects=(), tracks=()):
+    import clingo
+
+    from vxp.explanation import Explanation
+
+    return Explanation.from_model([clingo.parse_term(a) for a in (*events, *beliefs)], [],
+                                  objects=list(objects), optimal_models=1, proven_optimal=True,
+                                  models_capped=False, cost=[12, 3], timing={}, tracks=list(tracks))
+
+
+def test_the_narrative_names_objects_shortly_in_time_order_and_joins_touching_gaps():
+    e = _explanation(["missing_det(1,3,22,24)", "missing_det(3,2,24,28)", "enters(left,1,5)",
+                      "missing_det(2,2,40,44)", "exits(right,2,60)"],
+                     ["same_object(1,3)", "same_object(3,2)", "noise(9)", "noise(8)"],
+                     objects=[{"id": 1, "tracks": [1, 3, 2], "start": 5, "end": 60}],
+                     tracks=[{"id": 1, "start": 5, "end": 22}, {"id": 3, "start": 24, "end": 24},
+                             {"id": 2, "start": 28, "end": 60}, {"id": 9, "start": 3, "end": 4,
+                                                                 "observed": 2},
+                             {"id": 8, "start": 7, "end": 7, "observed": 1}])
+    told = e.narrative()
+    assert told[0] == "object 1 enters from the left at frame 5"
+    assert "object 1 is missed by the detector from frame 22 to 28" in told  # 22-24 and 24-28 joined
+    assert "object 1 is missed by the detector from frame 40 to 44" in told  # not touching: apart
+    assert told[-1] == "2 tracks (3 detections) are false detections: 8, 9"
+    assert not any("tracks 1, 3, 2" in s for s in told)  # the object's tracks are told once:
+    assert e.object_lines() == ["object 1: tracks 1, 3, 2, frames 5-60"]
+    starts = [s.first for s in e.sentences() if s.first is not None]
+    assert starts == sorted(starts)
+    [(o, story)] = e.stories()
+    assert o["id"] == 1 and len(story) == len([s for s in e.sentences() if s.subject == 1])
+    assert e.cost_text().startswith("1.2 nats")

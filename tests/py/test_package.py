@@ -26,6 +26,7 @@ def test_wheel_contains_encodings_and_domains(wheel):
     assert "vxp/encodings/core/hypotheses.lp" in names
     assert "vxp/domains/pedestrians/domain.yaml" in names
     assert "vxp/examples/TUD-Campus/det/det.txt" in names
+    assert "vxp/templates/report.html.j2" in names  # the report's template
 
 
 def test_installed_wheel_runs_from_another_folder(wheel, tmp_path):

@@ -42,6 +42,7 @@ def test_render_video_and_pngs(scene):
             "--out", d / "out.mp4")
     assert r.returncode == 0, r.stderr
     cap = cv2.VideoCapture(str(d / "out.mp4"))
+    assert (d / "out.mp4").stat().st_mode & 0o044  # an ordinary file, not mkstemp's 0600
     assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40
     r = vxp("render", "--seq", seq, "--tracks", d / "r.txt", "--before", d / "r.txt", "--out", d / "pngs")
     assert r.returncode == 0, r.stderr
@@ -72,28 +73,111 @@ def test_timeline_plot(scene):
 
 def test_report_is_self_contained(scene):
     d, video, seq = scene
-    r = vxp("report", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json",
-            "--out", d / "report.html")
+    # frames from the video, scores from the sequence's ground truth: both at once
+    (seq / "gt").mkdir(exist_ok=True)
+    (seq / "gt" / "gt.txt").write_text("".join(f"{f},1,{10 + 5 * f},80,30,80,1,1,1\n" for f in range(1, 41)))
+    r = vxp("report", "--video", video, "--seq", seq, "--tracks", d / "r.txt", "--explanation",
+            d / "e.json", "--out", d / "report.html")
     assert r.returncode == 0, r.stderr
+    assert "with scores" in r.stdout
     page = (d / "report.html").read_text()
-    assert "<h2>What happened</h2>" in page and "data:image/png;base64," in page
+    assert "Scores against the ground truth" in page and "Each object's story" in page
+    assert "data:image/jpeg;base64," in page and "data:image/png;base64," in page  # frames, timeline
+    assert "missed by the detector" in page and "{" not in page.split("<pre>")[0].split("</style>")[1]
     assert "http://" not in page and "https://" not in page and "src='/" not in page
+    assert len(page) < 2_000_000
+
+
+def test_report_refuses_inputs_of_different_sequences(scene, tmp_path):
+    import json
+
+    d, video, seq = scene
+    e = json.loads((d / "e.json").read_text())
+    e["sequence"] = "another"
+    (tmp_path / "e.json").write_text(json.dumps(e))
+    r = vxp("report", "--seq", seq, "--tracks", d / "r.txt", "--explanation", tmp_path / "e.json",
+            "--out", tmp_path / "report.html")
+    assert r.returncode == 2 and "'another'" in r.stderr and "'tiny'" in r.stderr
+    assert not (tmp_path / "report.html").exists()
+    (tmp_path / "far.txt").write_text("900,1,10,10,20,40,1,-1,-1,-1\n")
+    r = vxp("report", "--video", video, "--tracks", tmp_path / "far.txt", "--explanation", d / "e.json",
+            "--out", tmp_path / "report.html")
+    assert r.returncode == 2 and "reach frame 900" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_key_frames_spread_over_the_video_and_prefer_rare_events():
+    from vxp.explanation import Sentence
+    from vxp.report import key_frames
+
+    told = [Sentence(f, f + 4, 1, "missing_det", f"gap at {f}", {}) for f in range(1, 1000, 7)]
+    told.append(Sentence(500, 500, 2, "exits", "exits at 500", {}))
+    shots = key_frames(told, 1000, k=10)
+    frames = [s.frame for s in shots]
+    assert len(shots) == 10 and frames == sorted(frames)
+    assert frames[0] < 100 and frames[-1] > 900  # the whole video, not its first events
+    assert any(s.frame == 500 and s.captions[0] == "exits at 500" for s in shots)  # rarest first
+    assert key_frames([], 100) == []
+
+
+def _chromium():
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def _browser(args, tmp_path, timeout=120):
+    return subprocess.run([_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                           "--no-first-run", "--disable-background-networking",
+                           "--disable-component-update", "--disable-sync",
+                           f"--user-data-dir={tmp_path / 'prof'}", *args],
+                          capture_output=True, text=True, timeout=timeout)
 
 
 def test_report_in_headless_chromium(scene, tmp_path):
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    if not chromium:
+    import cv2
+
+    if not _chromium():
         pytest.skip("chromium is not installed")
     d, video, seq = scene
     vxp("report", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json",
         "--out", d / "report.html")
     shot = tmp_path / "shot.png"
-    r = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                        "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                        "--disable-sync", f"--user-data-dir={tmp_path / 'prof'}", f"--screenshot={shot}",
-                        "--window-size=1100,1400", (d / "report.html").as_uri()],
-                       capture_output=True, text=True, timeout=120)
-    assert shot.is_file() and shot.stat().st_size > 10_000, r.stderr[-2000:]
+    r = _browser([f"--screenshot={shot}", "--window-size=1100,1400", (d / "report.html").as_uri()], tmp_path)
+    assert shot.is_file(), r.stderr[-2000:]
+    img = cv2.imread(str(shot))
+    # the key frames (the scene's grey background, 90) were decoded and drawn on the page
+    grey = (np.abs(img.astype(int) - 90).max(axis=2) < 6).mean()
+    assert grey > 0.02, grey
+
+
+@pytest.mark.parametrize("suffix", [".webm", ".mp4"])
+def test_rendered_video_plays_in_a_browser(scene, tmp_path, suffix):
+    if not _chromium():
+        pytest.skip("chromium is not installed")
+    if suffix == ".mp4":
+        pytest.importorskip("av")  # H.264 comes with the video extra
+    d, video, seq = scene
+    out = tmp_path / f"v{suffix}"
+    r = vxp("render", "--video", video, "--tracks", d / "r.txt", "--explanation", d / "e.json", "--out", out)
+    assert r.returncode == 0, r.stderr
+    (tmp_path / "play.html").write_text(
+        f"<video id=v src='{out.name}'></video><p id=o>none</p><script>const v=document.getElementById('v');"
+        "v.onloadeddata=()=>{document.getElementById('o').textContent='played '+v.videoWidth};"
+        "v.onerror=()=>{document.getElementById('o').textContent='error '+v.error.code};</script>")
+    r = _browser(["--allow-file-access-from-files", "--virtual-time-budget=10000", "--dump-dom",
+                  (tmp_path / "play.html").as_uri()], tmp_path)
+    assert "played 320" in r.stdout, r.stdout[-500:]
+
+
+def test_labels_stay_inside_the_frame_and_clear_of_each_other():
+    from vxp.render import _Placer
+
+    p = _Placer(320, 240)
+    spots = [p.place(120, 20, (280, 200, 318, 238)) for _ in range(3)]  # a box at the corner
+    for x, y in spots:
+        assert 0 <= x <= 320 - 120 and 0 <= y <= 240 - 20
+    rects = [(x, y, x + 120, y + 20) for x, y in spots]
+    for i, a in enumerate(rects):
+        for b in rects[i + 1:]:
+            assert min(a[2], b[2]) <= max(a[0], b[0]) or min(a[3], b[3]) <= max(a[1], b[1])
 
 
 @pytest.mark.slow
