@@ -9,6 +9,7 @@ constraint is relaxed (``#program relax``) to name the starts and ends nothing c
 
 from __future__ import annotations
 
+import logging
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -297,9 +298,24 @@ def solve(modules: list[Path], facts: str, constants: dict[str, int] | None = No
             f"with {facts.count(chr(10))} lines of facts")
     out = _search(ctl, cfg, t0, time.perf_counter() - t0)
     out.messages = log.notes
+    _warn_encoding_notes(log.notes, modules)
     if not out.satisfiable:
         out.unexplained = diagnose(modules, facts, constants, clingo_args)
     return out
+
+
+_warned: set[str] = set()
+
+
+def _warn_encoding_notes(notes: list[str], modules: list[Path]) -> None:
+    """clingo's notes on the encodings themselves (an atom no rule defines: a misspelt
+    predicate; a variable that is global where it looks local), whole, as warnings: once
+    per note and process (windows solve the same encodings many times)."""
+    files = {str(m) for m in modules}
+    for n in notes:
+        if n.split(":", 1)[0] in files and n not in _warned:
+            _warned.add(n)
+            logging.getLogger("vxp").warning("%s (clingo)", n.replace("\n", " "))
 
 
 def require_model(res: SolveResult, where: str = "") -> Model:

@@ -82,8 +82,10 @@ def cmd_track(args) -> int:
     cfg = tracker_config(domain, _tracker_overrides(args))
     rows = track_only(seq, cfg)
     write_results(args.out, rows)
-    if not args.quiet:
-        print(f"{seq.name}: {len(rows)} boxes in {len(set(rows.ids.tolist()))} tracks; wrote {args.out}")
+    n = len(set(rows.ids.tolist()))
+    if not args.quiet or args.json:
+        _done(args, f"{seq.name}: {len(rows)} boxes in {n} tracks; wrote {args.out}",
+              sequence=seq.name, boxes=len(rows), tracks=n, wrote=[args.out])
     return 0
 
 
@@ -92,7 +94,7 @@ def cmd_eval(args) -> int:
     from vxp.scoring import evaluate, format_table
 
     root, res = Path(args.data_root), Path(args.results)
-    names = args.seqs or sorted(p.stem for p in res.glob("*.txt"))
+    names = (args.seqs or []) + (args.only or []) or sorted(p.stem for p in res.glob("*.txt"))
     if not names:
         raise VxpError("no result files (SEQ.txt) found", res)
     rows = []
@@ -125,7 +127,8 @@ def cmd_solve(args) -> int:
 
         base = Path(args.out) if args.out else Path(Path(args.video).name)
         cache = base.with_name(base.name + ".det.txt")
-        seq = sequence_from_video(args.video, domain, cache, jobs=args.jobs)
+        seq = sequence_from_video(args.video, domain, cache, progress=_frame_progress(args),
+                                  jobs=args.jobs)
         log.info("detections cached in %s", cache)
     else:
         seq_dir = Path(args.seq) if args.seq else default_example(domain)
@@ -152,7 +155,7 @@ def cmd_solve(args) -> int:
         from vxp.api import solve_online
 
         def final(frame, hyps):
-            if args.format != "json":
+            if not args.json:
                 print(f"frame {frame}: final: " + ", ".join(str(h.term) for h in hyps), flush=True)
 
         run = solve_online(seq, domain, args.delay, args.step, on_final=final)
@@ -170,7 +173,7 @@ def cmd_solve(args) -> int:
     if args.explanation:
         parts[args.explanation] = expl.to_json()
     write_together(parts)  # results and explanation replaced together or not at all
-    if args.format == "json":
+    if args.json:
         print(expl.to_json())
     else:
         _print_explanation(f"{seq.name}: domain {domain.name}, {len(run.tracklets)} tracklets, "
@@ -265,6 +268,12 @@ def cmd_domains(args) -> int:
     if args.show:
         d = get_domain(args.show, args.domain_path)
         consts = d.effective_constants()  # reads the modules: fails before anything is printed
+        if args.json:
+            _done(args, "", name=d.name, origin=d.origin, folder=str(d.folder),
+                  description=d.description, modules=list(d.modules), constants=consts,
+                  **{k: getattr(d, k) for k in ("tracker", "abduction_tracker", "facts", "solver",
+                                                 "window") if getattr(d, k)})
+            return 0
         print(f"{d.name} ({d.origin}, {d.folder}): {d.description}")
         print("modules:")
         for m in d.modules:
@@ -277,13 +286,16 @@ def cmd_domains(args) -> int:
             if getattr(d, section):
                 print(f"{section}: " + ", ".join(f"{k}={v}" for k, v in getattr(d, section).items()))
         return 0
+    found = []
     for name, (folder, origin) in sorted(discover(args.domain_path).items()):
         try:
             d = load_domain(folder, origin)
             desc = d.description
         except VxpError as e:
             desc = f"(invalid: {e})"
-        print(f"{name:14s} {origin:16s} {desc}")
+        found.append({"name": name, "origin": origin, "folder": str(folder), "description": desc})
+    _done(args, "\n".join(f"{d['name']:14s} {d['origin']:16s} {d['description']}" for d in found),
+          domains=found)
     return 0
 
 
@@ -319,9 +331,11 @@ def cmd_new_domain(args) -> int:
     from vxp.scaffold import new_domain
 
     folder = new_domain(args.name, args.path)
-    print(f"created {folder}: domain.yaml, {args.name}_event.lp, tests/test_{args.name}.py")
-    print(f"try: vxp solve --domain-path {args.path} --domain {args.name}")
-    print(f"     python -m pytest {folder / 'tests'}")
+    files = ["domain.yaml", f"{args.name}_event.lp", f"tests/test_{args.name}.py"]
+    _done(args, f"created {folder}: {', '.join(files)}\n"
+                f"try: vxp solve --domain-path {args.path} --domain {args.name}\n"
+                f"     python -m pytest {folder / 'tests'}",
+          wrote=[str(folder / f) for f in files])
     return 0
 
 
@@ -334,10 +348,11 @@ def cmd_bench_mot(args) -> int:
                      progress=_bar(args, "sequence", lambda name="": f" ({name})"))
     paths = write_report(report, args.out)
     c = report["combined"]
-    print(f"combined without: MOTA {c['without']['MOTA']:.1f} IDF1 {c['without']['IDF1']:.1f} "
-          f"IDSW {c['without']['IDSW']}; with: MOTA {c['with']['MOTA']:.1f} "
-          f"IDF1 {c['with']['IDF1']:.1f} IDSW {c['with']['IDSW']}")
-    print("wrote " + ", ".join(str(p) for p in paths))
+    _done(args, f"combined without: MOTA {c['without']['MOTA']:.1f} IDF1 {c['without']['IDF1']:.1f} "
+                f"IDSW {c['without']['IDSW']}; with: MOTA {c['with']['MOTA']:.1f} "
+                f"IDF1 {c['with']['IDF1']:.1f} IDSW {c['with']['IDSW']}\n"
+                "wrote " + ", ".join(str(p) for p in paths),
+          combined=c, wrote=[str(p) for p in paths])
     return 0
 
 
@@ -346,11 +361,14 @@ def cmd_batch(args) -> int:
 
     s = run_batch(args.data_root, args.domain, args.out, args.jobs, args.det, args.domain_path,
                   args.executor, args.scheduler, _bar(args, "sequence"))
+    lines = []
     for r in s["sequences"]:
         extra = r.get("error", ", ".join(f"{k} {v}" for k, v in r.get("events", {}).items()))
-        print(f"{r['sequence']:20s} {r['status']:8s} {r.get('seconds', 0):7.2f}s  {extra}")
-    print(f"{s['done']} done, {s['skipped']} skipped, {s['failed']} failed in {s['seconds']:.2f}s "
-          f"-> {Path(args.out) / 'summary.json'}")
+        lines.append(f"{r['sequence']:20s} {r['status']:8s} {r.get('seconds', 0):7.2f}s  {extra}")
+    summary = Path(args.out) / "summary.json"
+    lines.append(f"{s['done']} done, {s['skipped']} skipped, {s['failed']} failed in "
+                 f"{s['seconds']:.2f}s; wrote {summary}")
+    _done(args, "\n".join(lines), **s, wrote=[str(summary)])
     return 1 if s["failed"] else 0
 
 
@@ -364,8 +382,10 @@ def cmd_simulate(args) -> int:
     n: dict[str, int] = {}
     for e in scene["events"]:
         n[e["type"]] = n.get(e["type"], 0) + 1
-    print(f"{out}: {len(scene['det'])} detections, {len({r[1] for r in scene['gt']})} people; "
-          + ", ".join(f"{k} {v}" for k, v in sorted(n.items())))
+    people = len({r[1] for r in scene["gt"]})
+    _done(args, f"wrote {out}: {len(scene['det'])} detections, {people} people; "
+          + ", ".join(f"{k} {v}" for k, v in sorted(n.items())),
+          wrote=[str(out)], detections=len(scene["det"]), people=people, events=dict(sorted(n.items())))
     return 0
 
 
@@ -397,8 +417,18 @@ def cmd_bench_events(args) -> int:
     return 0
 
 
+def _add_seq(p: argparse.ArgumentParser, why: str) -> None:
+    """The sequence folder, positional as in track, solve and query (``--seq`` too)."""
+    p.add_argument("seq_dir", nargs="?", metavar="SEQ_DIR", help=f"sequence folder: {why}")
+    p.add_argument("--seq", metavar="SEQ_DIR", help="the same as SEQ_DIR")
+
+
 def _canvas(args):
-    """Frame size, number of frames and fps from --video or --seq."""
+    """Frame size, number of frames and fps from --video or the sequence folder."""
+    if getattr(args, "seq_dir", None):
+        if args.seq and Path(args.seq) != Path(args.seq_dir):
+            raise VxpError(f"two sequence folders: {args.seq_dir} and --seq {args.seq}")
+        args.seq = args.seq_dir
     if getattr(args, "video", None):
         from vxp.detection import video_info
 
@@ -411,7 +441,7 @@ def _canvas(args):
         if ini.is_file():
             i = read_seqinfo(ini)
             return (i.width, i.height), i.length, i.fps
-    raise VxpError("give --video VIDEO or --seq SEQ_DIR (with seqinfo.ini)")
+    raise VxpError("give a sequence folder (with seqinfo.ini) or --video VIDEO")
 
 
 def _load_json(path):
@@ -432,14 +462,15 @@ def cmd_render(args) -> int:
     before = read_detections(args.before) if args.before else None
     expl = _load_json(args.explanation) if args.explanation else None
     out = render(tracks, args.out, size, n, args.video, expl, fps, before)
-    print(f"wrote {out}")
+    _done(args, f"wrote {out}", wrote=[str(out)])
     return 0
 
 
 def cmd_plot(args) -> int:
     from vxp.render import timeline
 
-    print(f"wrote {timeline(_load_json(args.explanation), args.out)}")
+    out = timeline(_load_json(args.explanation), args.out)
+    _done(args, f"wrote {out}", wrote=[str(out)])
     return 0
 
 
@@ -462,8 +493,8 @@ def cmd_report(args) -> int:
         _, c = evaluate([("s", read_groundtruth(gt), tracks, n)])
         scores = {k: c[k] for k in ("HOTA", "MOTA", "MOTP", "IDF1", "IDSW", "FP", "FN")}
     out = report(expl, tracks, args.out, size, n, args.video, scores, fps)
-    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB"
-          f"{', with scores' if scores else ''})")
+    _done(args, f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB{', with scores' if scores else ''})",
+          wrote=[str(out)], bytes=out.stat().st_size, scores=scores)
     return 0
 
 
@@ -472,7 +503,7 @@ def cmd_detect(args) -> int:
 
     n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale), args.out,
                      progress=_frame_progress(args), jobs=args.jobs)
-    print(f"wrote {n} detections to {args.out}")
+    _done(args, f"wrote {n} detections to {args.out}", wrote=[args.out], detections=n)
     return 0
 
 
@@ -498,6 +529,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"vxp {__version__}")
     p.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
     p.add_argument("-v", "--verbose", action="store_true", help="more detail on stderr")
+    p.add_argument("--json", action="store_true", help="print what the command did as JSON on stdout")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
     t = sub.add_parser("track", help="track detections (Σ_trk) and write MOTChallenge results")
@@ -523,7 +555,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", metavar="RESULT.txt", help="corrected tracks (MOTChallenge format)")
     s.add_argument("--explanation", metavar="EXPL.json", help="the explanation as JSON")
     s.add_argument("--format", choices=("text", "json"), default="text",
-                   help="what to print on stdout (default: readable text)")
+                   help=argparse.SUPPRESS)  # before --json was every command's: kept working
     s.add_argument("--conflicts", type=_positive_int, metavar="N",
                    help="the solver's deterministic budget (clasp conflicts per solve); then "
                    "the best model so far, marked not proven optimal")
@@ -550,6 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("data_root", metavar="DATA_ROOT", help="folder of sequence folders with gt/gt.txt")
     e.add_argument("results", metavar="RESULTS_DIR", help="folder of SEQ.txt result files")
     e.add_argument("seqs", metavar="SEQ", nargs="*", help="sequences (default: every SEQ.txt)")
+    e.add_argument("--seqs", dest="only", nargs="*", metavar="SEQ", help="the same, as in bench mot")
     e.add_argument("--json", action="store_true", help="print JSON")
     e.add_argument("--det", default="det/det.txt", help=argparse.SUPPRESS)
     e.set_defaults(func=cmd_eval)
@@ -600,14 +633,14 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("--out", required=True, metavar="det.txt")
     de.set_defaults(func=cmd_detect)
 
-    re_ = sub.add_parser("render", help="draw tracks and explanation labels into an MP4 or PNGs")
-    g = re_.add_mutually_exclusive_group(required=True)
-    g.add_argument("--video", metavar="VIDEO")
-    g.add_argument("--seq", metavar="SEQ_DIR", help="no frames: a blank canvas of the sequence's size")
+    re_ = sub.add_parser("render", help="draw tracks and explanation labels into a video or PNGs")
+    _add_seq(re_, "no --video: a blank canvas of the sequence's size")
+    re_.add_argument("--video", metavar="VIDEO", help="the frames to draw on")
     re_.add_argument("--tracks", required=True, metavar="RESULT.txt")
     re_.add_argument("--explanation", metavar="EXPL.json")
     re_.add_argument("--before", metavar="TRACKER.txt", help="side by side: the tracker's own tracks")
-    re_.add_argument("--out", required=True, metavar="OUT.mp4|DIR")
+    re_.add_argument("--out", required=True, metavar="OUT.webm|OUT.mp4|OUT.avi|DIR",
+                     help="the suffix names the format; no suffix: a folder of PNGs")
     re_.set_defaults(func=cmd_render)
 
     pl = sub.add_parser("plot", help="plots: timeline")
@@ -620,9 +653,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("report", help="one self-contained HTML page: scores, key frames, timeline, "
                         "each object's story")
-    rp.add_argument("--video", metavar="VIDEO", help="the frames (else a blank canvas of --seq's size)")
-    rp.add_argument("--seq", metavar="SEQ_DIR", help="the sequence folder: its ground truth, when it "
-                    "has one, scores the tracks (with or without --video)")
+    _add_seq(rp, "its ground truth, when it has one, scores the tracks (with or without --video)")
+    rp.add_argument("--video", metavar="VIDEO", help="the frames (else a blank canvas of the sequence's size)")
     rp.add_argument("--tracks", required=True, metavar="RESULT.txt")
     rp.add_argument("--explanation", required=True, metavar="EXPL.json")
     rp.add_argument("--out", required=True, metavar="report.html")
@@ -659,7 +691,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _global_flags_everywhere(p: argparse.ArgumentParser) -> None:
-    """-q and -v after the command too (``vxp solve -q``), as before it."""
+    """-q, -v and --json after the command too (``vxp solve -q --json``), as before it."""
     todo = [p]
     while todo:
         for action in todo.pop()._actions:
@@ -669,7 +701,18 @@ def _global_flags_everywhere(p: argparse.ArgumentParser) -> None:
                                     help="only errors on stderr")
                     sp.add_argument("-v", "--verbose", action="store_true",
                                     default=argparse.SUPPRESS, help="more detail on stderr")
+                    if "--json" not in sp._option_string_actions:
+                        sp.add_argument("--json", action="store_true", default=argparse.SUPPRESS,
+                                        help="print what the command did as JSON on stdout")
                     todo.append(sp)
+
+
+def _done(args, text: str, **data) -> None:
+    """What a command did: ``text`` for people, or ``data`` as JSON under --json."""
+    if getattr(args, "json", False):
+        print(json.dumps(data, indent=1, default=str))
+    elif text:
+        print(text)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -681,6 +724,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     args.clingo_args = clingo_args
+    if getattr(args, "format", None) == "json":
+        args.json = True
     if clingo_args and args.command != "solve":
         print(f"vxp: error: options after -- go to clingo, which 'vxp {args.command}' does not "
               f"run with them: {' '.join(clingo_args)}", file=sys.stderr)

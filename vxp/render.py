@@ -14,6 +14,8 @@ import colorsys
 import io
 import logging
 import os
+import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -254,12 +256,33 @@ def _h264_writer(path: Path, fps: float, size: tuple[int, int]):
     return write, close
 
 
+@contextmanager
+def _quiet_stderr():
+    """OpenCV's FFmpeg backend prints a harmless note ("tag ... is not supported", then it
+    uses the right tag) straight to the process's stderr, past its log level: silenced here
+    at the file descriptor, for the one call that prints it."""
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError):
+        yield
+        return
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+            yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
 def _opencv_writer(path: Path, fps: float, size: tuple[int, int], codec: str, out: Path):
     import cv2
 
     from vxp.files import cannot_write
 
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*codec), fps, size)
+    with _quiet_stderr():
+        writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*codec), fps, size)
     if not writer.isOpened():
         raise cannot_write(out, f"OpenCV cannot encode {out.suffix} video here")
     return writer.write, writer.release

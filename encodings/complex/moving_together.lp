@@ -51,6 +51,8 @@ Objects O1 and O2 (O1 < O2) move together between frames T1 and T2.
 @say {obj:O1} and {obj:O2} move together from frame {T1} to {T2}
 @label with {O2}
 *%
-moving_together(O1,O2,T1,T2) :- together_interval(A,B,T1,T2), object_of(A,OA), object_of(B,OB),
-    O1 = #min{ OA; OB }, O2 = #max{ OA; OB }, O1 != O2.
+moving_together(OA,OB,T1,T2) :- together_interval(A,B,T1,T2), object_of(A,OA), object_of(B,OB),
+    OA < OB.
+moving_together(OB,OA,T1,T2) :- together_interval(A,B,T1,T2), object_of(A,OA), object_of(B,OB),
+    OB < OA.
 #show moving_together/4.

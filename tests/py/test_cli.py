@@ -157,3 +157,54 @@ def test_settings_that_cannot_be_right_are_refused_and_track_says_what_it_wrote(
     r = vxp("track", EXAMPLE, "--out", tmp_path / "t.txt")
     assert r.returncode == 0 and f"wrote {tmp_path / 't.txt'}" in r.stdout and "tracks" in r.stdout
     assert vxp("-q", "track", EXAMPLE, "--out", tmp_path / "t.txt").stdout == ""
+
+
+def test_one_grammar_json_on_every_command_and_the_sequence_positional(tmp_path):
+    # every command that reports takes --json (before or after the command) and then prints
+    # JSON only, naming what it wrote; the sequence folder is positional everywhere
+    r = vxp("solve", "--out", tmp_path / "r.txt", "--explanation", tmp_path / "e.json", "--json")
+    assert r.returncode == 0 and json.loads(r.stdout)["objects"], r.stderr
+    cases = {
+        "track": ["track", EXAMPLE, "--out", tmp_path / "t.txt"],
+        "render": ["render", EXAMPLE, "--tracks", tmp_path / "r.txt", "--out", tmp_path / "pngs"],
+        "report": ["report", EXAMPLE, "--tracks", tmp_path / "r.txt", "--explanation",
+                   tmp_path / "e.json", "--out", tmp_path / "rep.html"],
+        "plot": ["plot", "timeline", tmp_path / "e.json", "--out", tmp_path / "t.svg"],
+        "simulate": ["simulate", "--frames", "30", "--objects", "2", "--out", tmp_path / "sim"],
+        "new-domain": ["new-domain", "mine", "--path", tmp_path / "doms"],
+    }
+    for name, args in cases.items():
+        for where in ("after", "before"):
+            if name == "new-domain":
+                args = ["new-domain", f"mine_{where}", "--path", tmp_path / "doms"]
+            r = vxp(*(args + ["--json"] if where == "after" else ["--json"] + args))
+            assert r.returncode == 0, (name, r.stderr)
+            out = json.loads(r.stdout)  # nothing else on stdout
+            assert out["wrote"] and all(p for p in out["wrote"]), name
+    r = vxp("domains", "--json")
+    assert {"pedestrians", "movies", "faces"} <= {d["name"] for d in json.loads(r.stdout)["domains"]}
+    r = vxp("domains", "--show", "faces", "--json")
+    assert "belongs_to" in " ".join(json.loads(r.stdout)["modules"])
+    r = vxp("render", EXAMPLE, "--seq", tmp_path, "--tracks", tmp_path / "r.txt", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "two sequence folders" in r.stderr
+    # eval takes --seqs as bench mot does
+    (tmp_path / "res").mkdir()
+    shutil.copy(tmp_path / "t.txt", tmp_path / "res" / "TUD-Campus.txt")
+    r = vxp("eval", EXAMPLE.parent, tmp_path / "res", "--seqs", "TUD-Campus", "--json")
+    assert r.returncode == 0 and "TUD-Campus" in json.loads(r.stdout)["sequences"], r.stderr
+
+
+def test_a_misspelt_predicate_in_an_encoding_is_warned_with_its_line(tmp_path):
+    r = vxp("new-domain", "lingers", "--path", tmp_path)
+    lp = tmp_path / "lingers" / "lingers_event.lp"
+    text = lp.read_text()
+    assert "velocity(Trk,end,VX,VY)" in text
+    lp.write_text(text.replace("velocity(Trk,end,VX,VY)", "velocty(Trk,end,VX,VY)"))
+    r = vxp("solve", "--domain-path", tmp_path, "--domain", "lingers", "-q")
+    assert r.returncode == 0 and "velocty" not in r.stderr  # -q: errors only
+    r = vxp("solve", "--domain-path", tmp_path, "--domain", "lingers")
+    assert r.returncode == 0, r.stderr
+    line = [l for l in r.stderr.splitlines() if "velocty" in l]
+    assert len(line) == 1 and "lingers_event.lp:" in line[0] and "does not occur in any rule head" in line[0]
+    r = vxp("solve", "--domain", "movies")  # the built-in encodings draw no such note
+    assert r.returncode == 0 and "(clingo)" not in r.stderr, r.stderr

@@ -125,8 +125,8 @@ CASES = [
                                                "/proc/vxp/e.json"], 2, "cannot write /proc/vxp/e.json"),
     Case("timeline as .xyz", lambda t: ["plot", "timeline", t / "e.json", "--out", t / "t.xyz"], 2,
          "cannot write a timeline as .xyz"),
-    Case("render to .webm", lambda t: ["render", "--seq", scene(t), "--tracks", t / "r0.txt", "--out",
-                                       t / "v.webm"], 2, "cannot render to .webm"),
+    Case("render to .mkv", lambda t: ["render", "--seq", scene(t), "--tracks", t / "r0.txt", "--out",
+                                      t / "v.mkv"], 2, "cannot render to .mkv"),
     # questions
     Case("query: a ground atom", lambda t: ["query", "noise(1000)"], 0, "no"),
     Case("query: a rule without variables", lambda t: ["query", "some :- noise(_)."], 0, "yes, in"),
