@@ -159,6 +159,16 @@ def figures() -> str:
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
                 f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
                 "HOG over the cores, so a second process gains nothing on two of them.", ""]
+    ins = _load("install.json")
+    if ins:
+        big = ", ".join(f"{k} {v}" for k, v in list(ins["largest_mb"].items())[:8])
+        out += ["## Install and start-up (`benchmarks/bench_install.py`)", "",
+                f"A fresh `pip install .` (no extras) is {ins['install_mb']} MB; the largest "
+                f"packages (MB): {big}. OpenCV, matplotlib (with fontTools and pillow) and "
+                "pycocotools come with TrackEval, which the scores need. Best of five runs: "
+                f"`vxp --help` {ins['help_seconds']} s, importing every stage of `vxp solve` "
+                f"{ins['start_work_seconds']} s, `vxp track` on the bundled example end to end "
+                f"{ins['track_example_seconds']} s.", ""]
     return "\n".join(out)
 
 
