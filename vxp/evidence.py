@@ -117,6 +117,36 @@ class Motion:
 
 
 @dataclass
+class Density:
+    """Where the sequence's boxes are: box centres counted on a grid of cells a median box
+    height wide (plus one in each cell, Laplace's rule), as a density per pixel. An object
+    that starts somewhere is more likely new where many boxes are (a pavement) than where
+    none are: the alternative against which a link's position counts as evidence
+    (``link_motion``)."""
+
+    cell: float
+    counts: np.ndarray  #: (rows, columns)
+
+    @classmethod
+    def of(cls, centres: np.ndarray, heights: np.ndarray, width: int, height: int) -> "Density":
+        cell = max(float(np.median(heights)) if len(heights) else 1.0, 1.0)
+        nx, ny = max(int(math.ceil(width / cell)), 1), max(int(math.ceil(height / cell)), 1)
+        counts = np.ones((ny, nx))
+        if len(centres):
+            ix = np.clip((centres[:, 0] // cell).astype(int), 0, nx - 1)
+            iy = np.clip((centres[:, 1] // cell).astype(int), 0, ny - 1)
+            np.add.at(counts, (iy, ix), 1.0)
+        return cls(cell, counts)
+
+    def log_pdf(self, x: float, y: float) -> float:
+        """log density (per pixel) of a box centre at (x, y)."""
+        ny, nx = self.counts.shape
+        i = min(max(int(y // self.cell), 0), ny - 1)
+        j = min(max(int(x // self.cell), 0), nx - 1)
+        return math.log(self.counts[i, j] / self.counts.sum()) - 2 * math.log(self.cell)
+
+
+@dataclass
 class SequenceModel:
     """What one sequence's observations say, for the costs (per class of object)."""
 
@@ -129,6 +159,8 @@ class SequenceModel:
     #: per class: (a, b, sigma, weight) of the ground plane, log h = log(a y + b) +- sigma;
     #: weight in 0..1 is how well that sequence's fit holds (its R^2)
     plane: dict[int, tuple[float, float, float, float]] = field(default_factory=dict)
+    #: per class: where its boxes are (the position a new object is likely to start at)
+    where: dict[int, Density] = field(default_factory=dict)
     config: EvidenceConfig = field(default_factory=EvidenceConfig)
 
     def report(self) -> dict:
@@ -387,6 +419,8 @@ def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
         boxes = dets.box[dets.cls == c]
         heights = boxes[:, 3] if len(boxes) else np.zeros(0)
         model.motion[c] = estimate_motion(tracks, heights)
+        if len(boxes):
+            model.where[c] = Density.of(boxes[:, :2] + boxes[:, 2:] / 2, heights, width, height)
         model.rates[c] = estimate_rates(tracks)
         if len(boxes):
             touching = [bool(_at_border(b, width, height, band)) for b in boxes]
@@ -525,14 +559,17 @@ def gap_rates(rates: Rates) -> dict[str, tuple[int, int]]:
 def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: SequenceModel,
                 gate: float = 10.0, tracker_link: bool = False,
                 vb: np.ndarray | None = None) -> int:
-    """-log of the likelihood ratio that ``b`` continues ``a`` against ``b`` being another
-    object that merely starts within the link gate: on each axis (centre x, y in box heights,
-    log height) the error of where ``a``'s end, moved on at ``a``'s velocity for the frames
-    between, predicts ``b``'s start (and, where both are known, of ``b``'s starting velocity
-    against ``a``'s ending one), under a Student t of the spread the sequence's own
-    tracks show over that many frames (``Motion``), against uniform over the gate (``gate``
-    spreads either way, ``FactConfig.link_gate``, but within the image). About -6 nats for a perfect fit. A link
-    the tracker made itself costs ``EvidenceConfig.tracker_weight`` less."""
+    """-log of the likelihood ratio that ``b`` continues ``a`` against ``b`` being a new
+    object: on each axis (centre x, y in box heights, log height) the error of where ``a``'s
+    end, moved on at ``a``'s velocity for the frames between, predicts ``b``'s start (and,
+    where both are known, of ``b``'s starting velocity against ``a``'s ending one), under a
+    Student t of the spread the sequence's own tracks show over that many frames
+    (``Motion``), against the density of a new object's first box there
+    (``new_object_log_density``: where the sequence's boxes are, as tall as people are at
+    that row): a match where people crowd, at the height anyone there has, says less than
+    one in an empty corner. ``gate`` is the candidates' gate (``FactConfig.link_gate``), not
+    used in the ratio. A link the tracker made itself costs ``EvidenceConfig.tracker_weight``
+    less."""
     m = model.motion.get(a.cls, Motion())
     g = b.start - a.end
     h = 0.5 * (a.boxes[-1, 3] + b.boxes[0, 3])
@@ -545,10 +582,14 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
         sy = math.hypot(sy, m.speed * g)
     d = (ca + va * g - cb) / h
     r = math.log(b.boxes[0, 3] / a.boxes[-1, 3])
-    # the gate, in spreads, on each axis, no wider than the image (or the heights it shows)
-    widths = (model.width / (sx * h), model.height / (sy * h), 6 * m.log_height[1] / sh)
-    llr = sum(t_log_density(z) + math.log(max(w, 1.0))
-              for z, w in zip((d[0] / sx, d[1] / sy, r / sh), widths))
+    # the continuation's density (per pixel, per unit of log height; a spread no wider than
+    # the image or the heights it shows) against a new object's: starting where the boxes
+    # of the sequence are, as tall as people are there
+    sxh, syh = min(sx * h, model.width), min(sy * h, model.height)
+    sh = min(sh, 6 * m.log_height[1])
+    llr = (t_log_density(d[0] / sx) - math.log(sxh) + t_log_density(d[1] / sy) - math.log(syh)
+           + t_log_density(r / sh) - math.log(sh)
+           - new_object_log_density(model, a.cls, b.boxes[0]))
     if vb is not None and np.isfinite(vb).all() and np.isfinite(va).all() and va.any():
         # the velocity b starts with: near the one a ended with (the spread of velocity
         # changes over g frames), against any velocity the sequence's tracks show
@@ -558,6 +599,28 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
             llr += (t_log_density(z) - math.log(sv)) - (t_log_density(u / sp) - math.log(sp))
     extra = -model.config.tracker_weight if tracker_link else 0.0
     return nats(min(max(-llr, -20.0), 50.0) + extra)
+
+
+def new_object_log_density(model: SequenceModel, cls: int, box: np.ndarray) -> float:
+    """log density of a new object's first box: its centre where the class's boxes are
+    (``Density``; uniform over the image without them), its log height as the sequence's
+    heights go at its foot row: the ground plane's, as far as that sequence's fit holds
+    (its weight), else the spread of all heights (``Motion.log_height``)."""
+    cx, cy = box[0] + box[2] / 2, box[1] + box[3] / 2
+    dens = model.where.get(cls)
+    pos = dens.log_pdf(cx, cy) if dens is not None else -math.log(model.width * model.height)
+    med, spread = model.motion.get(cls, Motion()).log_height
+    lh = math.log(max(box[3], 1e-6))
+
+    def normal(z: float, s: float) -> float:
+        return math.exp(-0.5 * (z / s) ** 2) / (s * math.sqrt(2 * math.pi))
+
+    p = normal(lh - med, spread)
+    if cls in model.plane:
+        a, b, sigma, weight = model.plane[cls]
+        fit = max(a * (box[1] + box[3]) + b, 1.0)
+        p = weight * normal(lh - math.log(fit), max(sigma, spread * 0.1)) + (1 - weight) * p
+    return pos + math.log(max(p, 1e-12))
 
 
 def sighting_fit(u: Tracklet, hidden: np.ndarray, t1: int, lag: int, p_true: np.ndarray,
