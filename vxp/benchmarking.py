@@ -98,7 +98,8 @@ def error_analysis(run, gt) -> dict:
 
 def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
             sequences: list[str] | None = None, progress=None) -> dict:
-    """Every sequence without and with abduction; ``progress(done, total, name)`` after each."""
+    """Every sequence without and with abduction; ``progress(done, total, name, entry)``
+    after each (``entry``: its figures, as in the report)."""
     root = Path(data_root)
     if not root.is_dir():
         raise VxpError("not a folder of sequences", root)
@@ -128,7 +129,7 @@ def run_mot(data_root: str | Path, domain: Domain, det: str = "det/det.txt",
         entry["errors"] = error_analysis(run, seq.gt)
         report["sequences"][name] = entry
         if progress:
-            progress(len(report["sequences"]), len(names), name)
+            progress(len(report["sequences"]), len(names), name, entry)
     comb = {}
     for key in ("without", "with"):
         c = combine(raws[key]).values

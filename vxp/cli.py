@@ -344,8 +344,24 @@ def cmd_bench_mot(args) -> int:
     from vxp.domains import get_domain
 
     domain = get_domain(args.domain, args.domain_path)
-    report = run_mot(args.data_root, domain, args.det, args.seqs or None,
-                     progress=_bar(args, "sequence", lambda name="": f" ({name})"))
+    bar = _bar(args, "sequence", lambda name="", entry=None: f" ({name})")
+
+    def each(done: int, total: int, name: str, entry: dict) -> None:
+        # each sequence's figures as it finishes (stderr: stdout stays the summary or JSON)
+        if not args.quiet:
+            w, s = entry["without"], entry["with"]
+            line = (f"{name}: MOTA {w['MOTA']:.1f} -> {s['MOTA']:.1f}, IDF1 {w['IDF1']:.1f} -> "
+                    f"{s['IDF1']:.1f}")
+            if bar is not None:
+                from tqdm import tqdm
+
+                tqdm.write(line, file=sys.stderr)
+            else:
+                print(line, file=sys.stderr, flush=True)
+        if bar is not None:
+            bar(done, total, name, entry)
+
+    report = run_mot(args.data_root, domain, args.det, args.seqs or None, progress=each)
     paths = write_report(report, args.out)
     c = report["combined"]
     _done(args, f"combined without: MOTA {c['without']['MOTA']:.1f} IDF1 {c['without']['IDF1']:.1f} "

@@ -130,6 +130,9 @@ def report(expl: dict, tracks: Boxes, out: str | Path, size: tuple[int, int], n_
     """Write the page to ``out`` (atomically) and return its path."""
     import jinja2
 
+    if Path(out).suffix.lower() not in (".html", ".htm"):
+        raise VxpError(f"a report is an HTML page: name it .html, not {Path(out).suffix or 'no suffix'}", out)
+
     fields = Explanation.__dataclass_fields__
     e = Explanation(**{k: v for k, v in expl.items() if k in fields})
     told = e.sentences()

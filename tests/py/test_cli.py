@@ -208,3 +208,13 @@ def test_a_misspelt_predicate_in_an_encoding_is_warned_with_its_line(tmp_path):
     assert len(line) == 1 and "lingers_event.lp:" in line[0] and "does not occur in any rule head" in line[0]
     r = vxp("solve", "--domain", "movies")  # the built-in encodings draw no such note
     assert r.returncode == 0 and "(clingo)" not in r.stderr, r.stderr
+
+
+def test_bench_mot_shows_each_sequence_as_it_finishes(tmp_path):
+    r = vxp("bench", "mot", EXAMPLE.parent, "--seqs", "TUD-Campus", "--out", tmp_path / "b", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert set(out["combined"]) == {"without", "with"} and out["wrote"]
+    assert any(l.startswith("TUD-Campus: MOTA ") and " -> " in l for l in r.stderr.splitlines())
+    r = vxp("bench", "mot", EXAMPLE.parent, "--seqs", "TUD-Campus", "--out", tmp_path / "b", "-q")
+    assert r.returncode == 0 and "TUD-Campus: MOTA" not in r.stderr

@@ -125,6 +125,8 @@ CASES = [
                                                "/proc/vxp/e.json"], 2, "cannot write /proc/vxp/e.json"),
     Case("timeline as .xyz", lambda t: ["plot", "timeline", t / "e.json", "--out", t / "t.xyz"], 2,
          "cannot write a timeline as .xyz"),
+    Case("report as .pdf", lambda t: ["report", scene(t), "--tracks", t / "r0.txt", "--explanation",
+                                      t / "e.json", "--out", t / "r.pdf"], 2, "name it .html"),
     Case("render to .mkv", lambda t: ["render", "--seq", scene(t), "--tracks", t / "r0.txt", "--out",
                                       t / "v.mkv"], 2, "cannot render to .mkv"),
     # questions
