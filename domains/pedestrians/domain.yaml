@@ -50,12 +50,12 @@ abduction_tracker:
   # noise or as sightings of hidden objects (beliefs/seen_in_gap)
   leftovers: true
 evidence:
-  detection_weight: 0.3
+  detection_weight: 0.7
   tracker_weight: 4.0
 facts:
   max_gap: 60
   split_gaps: 3
-  split_encounters: 0.3
+  split_encounters: 0.0
   split_jumps: 0.0
   max_links_per_track: 4
   min_velocity_frames: 6
