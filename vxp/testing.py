@@ -84,17 +84,19 @@ class Fixture:
 
 def track_facts(tid: int, start: int, end: int, box_start, box_end, n: int | None = None,
                 conf: int = 700, cls: str = "person", v_start=None, v_end=None) -> str:
-    """Facts for one fixture track: boxes are (x1, y1, x2, y2) at its first and last frame."""
+    """Facts for one fixture track: boxes are (x1, y1, x2, y2) at its first and last frame.
+    Written through the schema's classes, as vxp.facts writes a sequence's (names, arities
+    and integer fields checked)."""
+    w = schema.writer
     n = end - start + 1 if n is None else n
-    out = [f"track({tid}).", f"track_class({tid},{cls}).", f"track_start({tid},{start}).",
-           f"track_end({tid},{end}).", f"track_len({tid},{n}).", f"track_conf({tid},{conf}).",
-           "box(%d,%d,%d,%d,%d,%d)." % (tid, start, *box_start),
-           "box(%d,%d,%d,%d,%d,%d)." % (tid, end, *box_end),
-           f"height({tid},start,{box_start[3] - box_start[1]}).",
-           f"height({tid},end,{box_end[3] - box_end[1]})."]
+    out = [w(schema.Track)(tid), w(schema.TrackClass)(tid, cls), w(schema.TrackStart)(tid, start),
+           w(schema.TrackEnd)(tid, end), w(schema.TrackLen)(tid, n), w(schema.TrackConf)(tid, conf),
+           w(schema.Box)(tid, start, *box_start), w(schema.Box)(tid, end, *box_end),
+           w(schema.Height)(tid, "start", box_start[3] - box_start[1]),
+           w(schema.Height)(tid, "end", box_end[3] - box_end[1])]
     for side, v in (("start", v_start), ("end", v_end)):
         if v is not None:
-            out.append(f"velocity({tid},{side},{v[0]},{v[1]}).")
+            out.append(w(schema.Velocity)(tid, side, v[0], v[1]))
     return " ".join(out) + "\n"
 
 
