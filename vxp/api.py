@@ -297,7 +297,8 @@ def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,
     video, cache = Path(video), Path(cache)
     w, h, n, fps = video_info(video)
     if not (cache.is_file() and cache.stat().st_mtime >= video.stat().st_mtime):
-        detect_video(video, detectors_for(domain.classes), cache, progress=progress, jobs=jobs)
+        detect_video(video, detectors_for(domain.classes, names=domain.detectors), cache,
+                     progress=progress, jobs=jobs)
     dets = read_detections(cache)
     info = SeqInfo(name=video.stem, width=w, height=h, length=max(n, int(dets.frame.max()) if len(dets) else n),
                    fps=fps)

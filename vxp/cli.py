@@ -517,7 +517,8 @@ def cmd_report(args) -> int:
 def cmd_detect(args) -> int:
     from vxp.detection import detect_video, detectors_for
 
-    n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale), args.out,
+    names = args.detectors.split(",") if args.detectors else None
+    n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale, names), args.out,
                      progress=_frame_progress(args), jobs=args.jobs)
     _done(args, f"wrote {n} detections to {args.out}", wrote=[args.out], detections=n)
     return 0
@@ -644,6 +645,8 @@ def build_parser() -> argparse.ArgumentParser:
     de = sub.add_parser("detect", help="detect people (HOG) and faces (Haar) in a video")
     de.add_argument("video", metavar="VIDEO")
     de.add_argument("--classes", default="person", help="person, face or person,face")
+    de.add_argument("--detectors", metavar="NAME,...", help="built-in detectors instead of the "
+                    "classes' defaults: hog_people, upper_body, frontal_face, profile_face")
     de.add_argument("--upscale", type=_positive_float, default=2.0, help="enlarge frames for HOG (default 2)")
     de.add_argument("--jobs", type=_positive_int, default=1, help="processes detecting in parallel (default 1)")
     de.add_argument("--out", required=True, metavar="det.txt")

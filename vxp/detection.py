@@ -1,9 +1,12 @@
 """Stage 0: detections from video pixels, for users who start from a video.
 
-Detectors that ship inside opencv-python 4.x and need no download: the HOG people detector
-(``cv2.HOGDescriptor_getDefaultPeopleDetector``) and the Haar face cascade
-(``cv2.data.haarcascades``). Any object with a ``detect(frame, index)`` method returning
-``(left, top, width, height, confidence, class_id)`` tuples can stand in for them (see
+Detectors that ship inside opencv-python 4.x and need no download (``DETECTORS``, chosen per
+domain by ``detectors:`` in its YAML): the HOG people detector
+(``cv2.HOGDescriptor_getDefaultPeopleDetector``) and OpenCV's Haar cascades
+(``cv2.data.haarcascades``): frontal and profile faces (the profile cascade sees faces turned
+one way; it is also run on the mirrored frame), upper bodies. Any object with a
+``detect(frame, index)`` method returning ``(left, top, width, height, confidence,
+class_id)`` tuples can stand in for them (see
 :class:`Detector`); :class:`TextDetector` reads one YOLO-style text file per frame.
 
 Confidences: HOG's SVM margin and the cascade's level weight, both unbounded; vxp's tracker
@@ -14,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator, Protocol
+from typing import Callable, Iterator, Protocol
 
 import numpy as np
 
@@ -106,14 +109,17 @@ class HogPeople:
 
 
 @dataclass
-class HaarFaces:
-    """OpenCV's frontal-face Haar cascade; confidence is the cascade's level weight."""
+class HaarCascade:
+    """One of OpenCV's Haar cascades; confidence is the cascade's level weight. ``mirror``:
+    also run on the mirrored frame (a cascade trained on faces turned one way finds the
+    others there); boxes found both ways are merged by the per-class NMS."""
 
     scale: float = 1.1
     min_neighbors: int = 4
     min_size: int = 20
     cascade: str = "haarcascade_frontalface_default.xml"
     class_id: int = CLASS_IDS["face"]
+    mirror: bool = False
 
     def __post_init__(self):
         import cv2
@@ -121,7 +127,7 @@ class HaarFaces:
         path = Path(cv2.data.haarcascades) / self.cascade
         self._cascade = cv2.CascadeClassifier(str(path))
         if self._cascade.empty():
-            raise VxpError("cannot load OpenCV's face cascade", path)
+            raise VxpError("cannot load OpenCV's cascade", path)
 
     def __getstate__(self):
         return {k: v for k, v in self.__dict__.items() if k != "_cascade"}
@@ -135,14 +141,34 @@ class HaarFaces:
 
         h, w = frame.shape[:2]
         if min(w, h) < self.min_size:
-            raise VxpError(f"frame {index} is {w}x{h} pixels: smaller than the face cascade's "
+            raise VxpError(f"frame {index} is {w}x{h} pixels: smaller than the cascade's "
                            f"{self.min_size}x{self.min_size} window")
         gray = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
-        rects, _, weights = self._cascade.detectMultiScale3(
-            gray, scaleFactor=self.scale, minNeighbors=self.min_neighbors,
-            minSize=(self.min_size, self.min_size), outputRejectLevels=True)
-        return [(float(x), float(y), float(w), float(h), float(wt), self.class_id)
-                for (x, y, w, h), wt in zip(np.asarray(rects).reshape(-1, 4), np.asarray(weights).reshape(-1))]
+        out = []
+        for flipped in (False, True) if self.mirror else (False,):
+            img = np.ascontiguousarray(gray[:, ::-1]) if flipped else gray
+            rects, _, weights = self._cascade.detectMultiScale3(
+                img, scaleFactor=self.scale, minNeighbors=self.min_neighbors,
+                minSize=(self.min_size, self.min_size), outputRejectLevels=True)
+            for (x, y, bw, bh), wt in zip(np.asarray(rects).reshape(-1, 4), np.asarray(weights).reshape(-1)):
+                x = w - x - bw if flipped else x
+                out.append((float(x), float(y), float(bw), float(bh), float(wt), self.class_id))
+        return out
+
+
+#: the frontal-face cascade, as the faces domain has always used it
+HaarFaces = HaarCascade
+
+#: the built-in detectors by name (a domain's ``detectors:``), each made for an upscale
+DETECTORS: dict[str, Callable[[float], Detector]] = {
+    "hog_people": lambda upscale: HogPeople(upscale=upscale),
+    "frontal_face": lambda upscale: HaarCascade(),
+    "profile_face": lambda upscale: HaarCascade(cascade="haarcascade_profileface.xml", mirror=True),
+    "upper_body": lambda upscale: HaarCascade(cascade="haarcascade_upperbody.xml",
+                                              class_id=CLASS_IDS["person"]),
+}
+#: what each class is detected with when a domain names no detectors
+DEFAULT_DETECTORS = {"person": ["hog_people"], "face": ["frontal_face"]}
 
 
 @dataclass
@@ -172,18 +198,21 @@ class TextDetector:
         return out
 
 
-def detectors_for(classes: list[str], upscale: float = 2.0) -> list[Detector]:
-    """The built-in detectors for the given class names."""
-    out: list[Detector] = []
-    for c in classes:
-        c = c.strip()
-        if c == "person":
-            out.append(HogPeople(upscale=upscale))
-        elif c == "face":
-            out.append(HaarFaces())
-        else:
-            raise VxpError(f"unknown class {c!r} for the built-in detectors (person, face)")
-    return out
+def detectors_for(classes: list[str], upscale: float = 2.0,
+                  names: list[str] | None = None) -> list[Detector]:
+    """The built-in detectors ``names`` (``DETECTORS``), or, without names, the default ones
+    for the given class names."""
+    if names is None:
+        names = []
+        for c in classes:
+            c = c.strip()
+            if c not in DEFAULT_DETECTORS:
+                raise VxpError(f"unknown class {c!r} for the built-in detectors (person, face)")
+            names += DEFAULT_DETECTORS[c]
+    for n in names:
+        if n not in DETECTORS:
+            raise VxpError(f"unknown detector {n!r} (built in: {', '.join(DETECTORS)})")
+    return [DETECTORS[n](upscale) for n in dict.fromkeys(names)]
 
 
 def frames(video: str | Path) -> Iterator[tuple[int, np.ndarray]]:

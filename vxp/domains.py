@@ -49,7 +49,7 @@ EXAMPLES = _resource("examples")
 
 KEYS = {"description": str, "classes": list, "modules": list, "constants": dict,
         "tracker": dict, "abduction_tracker": dict, "evidence": dict, "facts": dict, "solver": dict,
-        "window": dict, "example": str}
+        "window": dict, "example": str, "detectors": list}
 REQUIRED = ("description", "classes", "modules")
 
 
@@ -73,6 +73,9 @@ class Domain:
     solver: dict = field(default_factory=dict)
     window: dict = field(default_factory=dict)
     example: Path | None = None
+    #: the built-in detectors ``vxp solve --video`` uses (vxp.detection.DETECTORS); none:
+    #: the default ones of the domain's classes
+    detectors: list[str] | None = None
 
     def effective_constants(self) -> dict[str, int | str]:
         """Every ``#const`` of the domain's modules as it solves: the encodings' defaults
@@ -221,9 +224,18 @@ def load_domain(folder: str | Path, origin: str = "path") -> Domain:
         example = (folder / data["example"]).resolve()
         if not example.exists():
             raise VxpError(f"key 'example': {data['example']} not found", path)
+    detectors = data.get("detectors")
+    if detectors is not None:
+        from vxp.detection import DETECTORS
+
+        for n in detectors:
+            if n not in DETECTORS:
+                raise VxpError(f"key 'detectors': unknown detector {n!r} (built in: "
+                               f"{', '.join(DETECTORS)})", path)
     return Domain(name=folder.name, folder=folder, origin=origin,
                   description=data["description"].strip(), classes=list(data["classes"]),
-                  modules=modules, constants=dict(constants), example=example, **sections)
+                  modules=modules, constants=dict(constants), example=example,
+                  detectors=list(detectors) if detectors is not None else None, **sections)
 
 
 def _entry_point_folders() -> list[tuple[Path, str]]:

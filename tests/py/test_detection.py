@@ -1,0 +1,51 @@
+"""The built-in detectors: chosen by name (a domain's ``detectors:``), one-sided cascades run
+both ways."""
+
+import numpy as np
+import pytest
+
+from vxp.detection import DETECTORS, HaarCascade, HogPeople, detectors_for
+from vxp.errors import VxpError
+
+
+def test_detectors_by_name_and_the_classes_defaults():
+    assert {"hog_people", "upper_body", "frontal_face", "profile_face"} <= set(DETECTORS)
+    made = detectors_for(["person", "face"])
+    assert [type(d) for d in made] == [HogPeople, HaarCascade]
+    profile, upper = detectors_for([], names=["profile_face", "upper_body"])
+    assert profile.mirror and "profile" in profile.cascade and profile.class_id == 2
+    assert upper.class_id == 1 and "upperbody" in upper.cascade
+    with pytest.raises(VxpError, match="unknown detector 'yolo'"):
+        detectors_for([], names=["yolo"])
+
+
+def test_a_mirrored_cascade_finds_the_other_side_too():
+    # a stand-in cascade that "finds" whatever is in the left 40 columns of what it is shown
+    class Left:
+        def detectMultiScale3(self, img, **kw):  # noqa: N802 (OpenCV's name)
+            found = img[:, :40].max() > 0
+            return (np.array([[0, 10, 40, 40]]) if found else np.zeros((0, 4)),
+                    None, np.array([1.0]) if found else np.zeros(0))
+
+    frame = np.zeros((100, 200, 3), np.uint8)
+    frame[:, 160:] = 255  # something at the right edge only
+    c = HaarCascade(mirror=False)
+    c._cascade = Left()
+    assert c.detect(frame, 1) == []
+    c.mirror = True
+    [(x, y, w, h, conf, cls)] = c.detect(frame, 1)
+    assert (x, y, w, h) == (160.0, 10.0, 40.0, 40.0) and cls == 2  # mapped back to the right
+
+
+def test_a_domain_names_its_detectors_and_an_unknown_one_is_refused(tmp_path):
+    from vxp.domains import load_domain
+
+    d = tmp_path / "mine"
+    d.mkdir()
+    yaml = "description: x\nclasses: [person, face]\nmodules: [core/observations]\n"
+    (d / "domain.yaml").write_text(yaml + "detectors: [hog_people, profile_face]\n")
+    assert load_domain(d).detectors == ["hog_people", "profile_face"]
+    (d / "domain.yaml").write_text(yaml + "detectors: [hog_people, yolo]\n")
+    with pytest.raises(VxpError, match="unknown detector 'yolo'") as e:
+        load_domain(d)
+    assert "domain.yaml" in str(e.value)
