@@ -159,6 +159,13 @@ def figures() -> str:
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
                 f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
                 "HOG over the cores, so a second process gains nothing on two of them.", ""]
+    det2 = _load("determinism.json")
+    if det2:
+        out += ["## Idle and busy (`benchmarks/bench_determinism.py`)", "",
+                f"`bench_mot.py` run alone ({det2['seconds_idle']} s) and beside {det2['busy_loops']} "
+                f"busy loops ({det2['seconds_busy']} s): results files "
+                + ("identical but for the seconds." if det2["identical"] else
+                   f"differ in {len(det2['differences'])} fields.") , ""]
     ins = _load("install.json")
     if ins:
         big = ", ".join(f"{k} {v}" for k, v in list(ins["largest_mb"].items())[:8])
