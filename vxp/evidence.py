@@ -162,6 +162,8 @@ class SequenceModel:
     #: per class: where its boxes are (the position a new object is likely to start at)
     where: dict[int, Density] = field(default_factory=dict)
     config: EvidenceConfig = field(default_factory=EvidenceConfig)
+    #: track_evidence per track, once for all the windows that see it
+    memo: dict = field(default_factory=dict, repr=False, compare=False)
 
     def report(self) -> dict:
         """The estimates, for the explanation JSON (probabilities and spreads)."""
@@ -502,6 +504,15 @@ def track_evidence(t: Tracklet, p_true: np.ndarray, model: SequenceModel) -> flo
     detections' log-odds (clipped, weighted by ``detection_weight``) plus, where the
     sequence has a ground plane, how well its boxes' heights fit it (weighted by the fit's
     quality)."""
+    key = (id(p_true), t.id, t.start, t.end, int(t.observed.sum()))
+    if key in model.memo:
+        return model.memo[key]
+    e = _track_evidence(t, p_true, model)
+    model.memo[key] = e
+    return e
+
+
+def _track_evidence(t: Tracklet, p_true: np.ndarray, model: SequenceModel) -> float:
     cfg = model.config
     obs = t.observed
     if not obs.any():
