@@ -159,6 +159,25 @@ def figures() -> str:
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
                 f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
                 "HOG over the cores, so a second process gains nothing on two of them.", ""]
+    dd = _load("detectors.json")
+    if dd:
+        out += ["## Detectors on hand-checked boxes (`benchmarks/bench_detectors.py`)", "",
+                f"The Hamilton clip's frames {', '.join(map(str, dd['frames']))}, every person and "
+                "face a viewer sees boxed by hand (`examples/hamilton-faces/truth.json`); right "
+                f"where IoU >= {dd['min_iou']}:", "",
+                "| detectors | person precision / recall | face precision / recall | s / frame |",
+                "|---|---|---|---|"]
+        for name, r in dd["detectors"].items():
+            def pr(x):
+                p = "-" if x["precision"] is None else f"{x['precision']:.2f}"
+                return f"{p} / {x['recall']:.2f} ({x['tp']} of {x['tp'] + x['fn']})"
+            out.append(f"| {name} | {pr(r['person'])} | {pr(r['face'])} | {r['seconds_per_frame']} |")
+        best = max(r["person"]["recall"] for r in dd["detectors"].values())
+        if best == 0:
+            out += ["", "No built-in detector finds a person on these frames, so the faces domain "
+                    "has no person for a face to belong to there.", ""]
+        else:
+            out += ["", f"The best built-in person recall is {best:.2f}.", ""]
     det2 = _load("determinism.json")
     if det2:
         out += ["## Idle and busy (`benchmarks/bench_determinism.py`)", "",

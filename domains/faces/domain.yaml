@@ -1,6 +1,9 @@
 description: People and their faces (person and face detections, class in column 8) - faces belong to persons; face evidence links person fragments and vice versa.
 classes: [person, face]
 example: ../../examples/hamilton-faces
+# what vxp solve --video detects with: profile faces too (their recall and precision on the
+# hand-checked Hamilton frames: docs/figures.md)
+detectors: [hog_people, frontal_face, profile_face]
 modules:
   - core/observations
   - core/hypotheses

@@ -49,3 +49,21 @@ def test_a_domain_names_its_detectors_and_an_unknown_one_is_refused(tmp_path):
     with pytest.raises(VxpError, match="unknown detector 'yolo'") as e:
         load_domain(d)
     assert "domain.yaml" in str(e.value)
+
+
+def test_the_hand_checked_truth_of_the_bundled_faces_scene_is_well_formed():
+    import json
+
+    from helpers import ROOT
+
+    t = json.loads((ROOT / "examples" / "hamilton-faces" / "truth.json").read_text())
+    assert len(t["frames"]) == 8
+    for f, fr in t["frames"].items():
+        assert 1 <= int(f) <= 275
+        for kind in ("persons", "faces"):
+            for name, (x1, y1, x2, y2) in fr[kind].items():
+                assert 0 <= x1 < x2 <= 640 and 0 <= y1 < y2 <= 360, (f, name)
+        assert set(fr["faces"]) <= set(fr["persons"])  # a face names a person of its frame
+        for name, (x1, y1, x2, y2) in fr["faces"].items():
+            px1, py1, px2, py2 = fr["persons"][name]
+            assert px1 <= x1 and x2 <= px2 + 10 and py1 <= y1 + 10  # the face is its person's
