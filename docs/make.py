@@ -159,6 +159,13 @@ def figures() -> str:
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
                 f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
                 "HOG over the cores, so a second process gains nothing on two of them.", ""]
+    out += machine()
+    return "\n".join(out)
+
+
+def machine() -> list[str]:
+    """Detectors on hand-checked boxes, idle against busy, install and start-up."""
+    out: list[str] = []
     dd = _load("detectors.json")
     if dd:
         out += ["## Detectors on hand-checked boxes (`benchmarks/bench_detectors.py`)", "",
@@ -195,7 +202,7 @@ def figures() -> str:
                 f"`vxp --help` {ins['help_seconds']} s, importing every stage of `vxp solve` "
                 f"{ins['start_work_seconds']} s, `vxp track` on the bundled example end to end "
                 f"{ins['track_example_seconds']} s.", ""]
-    return "\n".join(out)
+    return out
 
 
 def online() -> list[str]:
