@@ -132,14 +132,40 @@ def _text_block(img: np.ndarray, lines: list[str], col, placer: _Placer,
         cv2.putText(img, t, (x + 3, y + lh * (k + 1) - 4), FONT, SCALE, col, STROKE, cv2.LINE_AA)
 
 
+def _key(img: np.ndarray, placer: _Placer, noise: bool) -> None:
+    """The marks' key, bottom left: a box seen by the detector, one interpolated (dashed),
+    and, where noise is drawn, a false detection (grey)."""
+    import cv2
+
+    rows = [("seen", False, (230, 230, 230)), ("interpolated", True, (230, 230, 230))]
+    if noise:
+        rows.append(("false detection (noise)", False, (150, 150, 150)))
+    lh, h = 16, img.shape[0]
+    bw = 20 + max(cv2.getTextSize(t, FONT, SCALE, STROKE)[0][0] for t, _, _ in rows) + 8
+    y0 = h - lh * len(rows) - 4
+    sub = img[max(y0, 0):h, 0:min(bw, img.shape[1])]
+    sub[:] = (sub * 0.35).astype(img.dtype)
+    for k, (text, dashed, col) in enumerate(rows):
+        y = y0 + k * lh + 3
+        if dashed:
+            _dashed(img, (4, y), (16, y + 10), col, 1, 3)
+        else:
+            cv2.rectangle(img, (4, y), (16, y + 10), col, 1)
+        cv2.putText(img, text, (20, y + 10), FONT, SCALE, col, STROKE, cv2.LINE_AA)
+    placer.taken.append((0, y0, bw, h))
+
+
 def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, str]],
-         noise: dict[int, list] | None = None, frame: int = 0, title: str = "") -> np.ndarray:
+         noise: dict[int, list] | None = None, frame: int = 0, title: str = "",
+         key: bool = False) -> np.ndarray:
     """Draw boxes ``idx`` of ``boxes`` on ``img``: each in its identity's colour (dashed where
     interpolated), its id and its labels (``lab``: (id, text)) in one block placed inside
-    the frame and clear of the other blocks; noise boxes grey."""
+    the frame and clear of the other blocks; noise boxes grey; with ``key``, the marks' key."""
     import cv2
 
     placer = _Placer(img.shape[1], img.shape[0])
+    if key:
+        _key(img, placer, noise is not None)
     if title:
         cv2.putText(img, title, (8, 22), FONT, 0.6, (255, 255, 255), 2, cv2.LINE_AA)
         placer.taken.append((0, 0, 8 + 12 * len(title), 30))
@@ -205,12 +231,13 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
             if wanted is not None and i not in wanted:
                 continue
             a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
-            pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise, i,
-                       f"frame {i}" + (" - explained" if before is not None else ""))
+            pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise if expl else None, i,
+                       f"frame {i}" + (" - explained" if before is not None else ""), key=True)
             if before is not None:
                 bf = before.frame[b_order]
                 a2, z2 = np.searchsorted(bf, i), np.searchsorted(bf, i, side="right")
-                left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker")
+                left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker",
+                            key=True)
                 pic = np.hstack([left, pic])
             yield i, pic
 
