@@ -477,7 +477,10 @@ def cmd_render(args) -> int:
     tracks = read_detections(args.tracks)
     before = read_detections(args.before) if args.before else None
     expl = _load_json(args.explanation) if args.explanation else None
-    out = render(tracks, args.out, size, n, args.video, expl, fps, before)
+    bar = _bar(args, "frame")
+    out = render(tracks, args.out, size, n, args.video, expl, fps, before,
+                 progress=(lambda i, total: bar(i, total) if i % 10 == 0 or i == total else None)
+                 if bar else None)
     _done(args, f"wrote {out}", wrote=[str(out)])
     return 0
 

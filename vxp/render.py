@@ -205,10 +205,11 @@ def frame_source(video: str | Path | None, size: tuple[int, int], n: int):
 
 def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
            video: str | Path | None = None, expl: dict | None = None, fps: float = 25.0,
-           before: Boxes | None = None, frames_only: list[int] | None = None) -> Path:
+           before: Boxes | None = None, frames_only: list[int] | None = None,
+           progress=None) -> Path:
     """Draw ``tracks`` (and, side by side, ``before``: the tracker's own) into a video whose
     format the suffix of ``out`` names (``VIDEO_CODECS``), or, with no suffix, a folder of
-    PNGs."""
+    PNGs. ``progress(frame, frames)`` after each frame drawn."""
 
     out = Path(out)
     noise_ids = {r["trk"] for r in (expl or {}).get("beliefs", []) if r["type"] == "noise"}
@@ -239,6 +240,8 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
                 left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker",
                             key=True)
                 pic = np.hstack([left, pic])
+            if progress:
+                progress(i, n_frames)
             yield i, pic
 
     if as_video:

@@ -265,3 +265,14 @@ def test_detection_in_parallel_gives_what_one_process_gives(tmp_path, scene):
     # the CLI with --jobs (its workers are spawned and must not run the CLI again)
     r = vxp("detect", scene[1], "--upscale", "1", "--jobs", "2", "--out", tmp_path / "cli.txt")
     assert r.returncode == 0 and "wrote" in r.stdout, r.stderr
+
+
+def test_render_reports_progress_frame_by_frame(scene, tmp_path):
+    from vxp.observations import read_detections
+    from vxp.render import render
+
+    d, video, seq = scene
+    seen = []
+    render(read_detections(d / "r.txt"), tmp_path / "p", (320, 240), 40,
+           progress=lambda i, n: seen.append((i, n)))
+    assert seen == [(i, 40) for i in range(1, 41)]
