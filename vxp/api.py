@@ -256,12 +256,23 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
 
 def query_sequence(seq: Sequence, domain: Domain, question: str, tracker_overrides: dict | None = None,
                    constants: dict[str, int] | None = None):
-    """Answer an ASP question over the sequence's optimal explanations."""
-    from vxp.query import ask
+    """Answer an ASP question over the sequence's optimal explanations: the ones ``vxp
+    solve`` finds. A sequence solve explains in one window is solved with the question
+    beside the domain's modules (every optimal model counts); one it explains window by
+    window is solved so (``solve_sequence``) and the question asked over that explanation's
+    shown atoms with the sequence's input facts beside them (``vxp.query.ask_over``), so that
+    solve and query never answer over different explanations."""
+    from vxp.query import ask, ask_over
+    from vxp.windowing import WindowConfig, plan
 
-    _, facts = prepare_facts(seq, domain, tracker_overrides)
-    return ask(domain.modules, facts.text, question, {**domain.constants, **(constants or {})},
-               SolverConfig.from_dict(domain.solver))
+    consts = {**domain.constants, **(constants or {})}
+    tracklets, facts = prepare_facts(seq, domain, tracker_overrides)
+    fcfg = FactConfig.from_dict(domain.facts)
+    if len(plan(tracklets, 1, seq.info.length, WindowConfig.from_dict(domain.window),
+                fcfg.longest_gap)) > 1:
+        run = solve_sequence(seq, domain, tracker_overrides, constants=constants)
+        return ask_over(facts.text, run.explanation.to_dict(), question)
+    return ask(domain.modules, facts.text, question, consts, SolverConfig.from_dict(domain.solver))
 
 
 def with_tracks(seq: Sequence, domain: Domain, tracks: Boxes,

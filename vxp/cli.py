@@ -772,9 +772,13 @@ def main(argv: list[str] | None = None) -> int:
         print("vxp: error: out of memory (see solver.memory_mb for grounding's budget)",
               file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (vxp query ... | head): not an error
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 0
     except OSError as e:  # a write or read the stages did not name themselves
         where = f"{e.filename}: " if getattr(e, "filename", None) else ""
         print(f"vxp: error: {where}{e.strerror or e}", file=sys.stderr)
         return 2
-    except BrokenPipeError:
-        return 0

@@ -166,16 +166,24 @@ def ask_explanation(expl: dict, question: str) -> Answers:
     """Answer over a saved explanation (``vxp solve --explanation E.json``): over exactly the
     explanation ``solve`` chose and the optimal alternatives it kept, windows and all, with
     no solving; the question sees the shown atoms (events and beliefs), not the input facts."""
+    return ask_over("", expl, question, "the explanation holds no atom of")
+
+
+def ask_over(facts: str, expl: dict, question: str,
+             what: str = "neither the explanation nor the input facts hold") -> Answers:
+    """Answer over the shown atoms of an explanation's optimal models (the chosen one and
+    the alternatives it kept), each with ``facts`` (the sequence's input facts, or none)
+    beside them: the question is evaluated, not solved for."""
     models = []
     messages: list[str] = []
-    program = ""
+    program, pred, cols = "", "", ["holds"]
     for atoms in explained_models(expl):
-        program, pred, cols = _program("".join(f"{a}.\n" for a in sorted(atoms)), question)
+        program, pred, cols = _program(facts + "".join(f"{a}.\n" for a in sorted(atoms)), question)
         try:
             res = solve([], program, None, SolverConfig(max_models=1))
         except VxpError as e:
             raise VxpError(f"cannot use the question {question!r}: {e.message}") from None
         models.append(res.models[0].symbols if res.models else [])
         messages = res.messages
-    _warn_undefined(program, messages, "the explanation holds no atom of")
+    _warn_undefined(program, messages, what)
     return _answers(models, pred, cols)

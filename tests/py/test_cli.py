@@ -218,3 +218,17 @@ def test_bench_mot_shows_each_sequence_as_it_finishes(tmp_path):
     assert any(l.startswith("TUD-Campus: MOTA ") and " -> " in l for l in r.stderr.splitlines())
     r = vxp("bench", "mot", EXAMPLE.parent, "--seqs", "TUD-Campus", "--out", tmp_path / "b", "-q")
     assert r.returncode == 0 and "TUD-Campus: MOTA" not in r.stderr
+
+
+def test_a_reader_that_goes_away_is_no_error(tmp_path):
+    import subprocess
+
+    r = vxp("simulate", "--frames", "300", "--objects", "8", "--out", tmp_path / "sim")
+    assert r.returncode == 0, r.stderr
+    # the explanation as JSON is more than a pipe holds, so the writer meets the closed end
+    p = subprocess.Popen([sys.executable, "-m", "vxp", "solve", tmp_path / "sim", "--json"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.readline()
+    p.stdout.close()  # as `| head -1` does
+    err = p.stderr.read().decode()
+    assert p.wait() == 0 and "error" not in err and "Traceback" not in err, err

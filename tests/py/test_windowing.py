@@ -175,3 +175,23 @@ def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
     whole = crossed({"length": 1000})
     assert whole, "the scene should hold an occlusion across a swap"
     assert crossed({"length": 100, "overlap": 50}) == whole
+
+
+def test_query_answers_over_the_windows_solve_uses(tmp_path):
+    # a scene solve explains in several windows: query answers over that very explanation,
+    # and a question may read the input facts beside its atoms
+    from vxp.api import query_sequence
+    from vxp.simulation import SimConfig, simulate, write_scene
+
+    cfg = SimConfig(seed=5, frames=700, objects=12)
+    seq = read_sequence(write_scene(simulate(cfg), cfg, tmp_path / "sim"), "det/det.txt", with_gt=False)
+    d = get_domain("pedestrians")
+    run = solve_sequence(seq, d)
+    assert len(run.explanation.windows) > 1
+    exits = sorted(a for a in run.explanation.atoms if a.startswith("exits("))
+    ans = query_sequence(seq, d, "exits(B,T,F)")
+    assert sorted(f"exits({','.join(v)})" for v, _ in ans.rows) == exits and ans.models == 1
+    kept = {int(t) for (t,), _ in query_sequence(seq, d, "long(T) :- track_len(T,N), N > 100, "
+                                                          "not noise(T).").rows}
+    noise = {r["trk"] for r in run.explanation.beliefs if r["type"] == "noise"}
+    assert kept and not kept & noise
