@@ -2,9 +2,11 @@
 default pedestrian scene (600 frames, 20 people, 10 % misses, 5 % false responses), then
 `vxp bench events`: precision, recall and F1 of enters, exits, occludes, missing_det and
 noise per seed and on average, beside MOTA / IDF1 with and without abduction. No parameter
-of vxp was chosen on simulated scenes.
+of vxp was chosen on simulated scenes. ``--hard``: the harder world (``SimConfig.hard``:
+misses in runs, persistent and duplicate false detections, perspective, stops and turns, a
+panning camera), written to results/sim_hard.json.
 
-    python benchmarks/bench_sim.py [--seeds 301-310] [--jobs 2]   # writes results/sim.json
+    python benchmarks/bench_sim.py [--seeds 301-310] [--jobs 2] [--hard]   # writes results/sim.json
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
 
 
 def one(args) -> dict:
-    seed, tmp = args
+    seed, tmp, hard = args
     import logging
 
     logging.disable(logging.WARNING)
@@ -32,7 +34,7 @@ def one(args) -> dict:
     from vxp.scoring import evaluate
     from vxp.simulation import SimConfig, simulate, write_scene
 
-    cfg = SimConfig(seed=seed, frames=600, objects=20)
+    cfg = SimConfig(seed=seed, frames=600, objects=20, hard=hard)
     p = Path(tmp) / f"s{seed}"
     write_scene(simulate(cfg), cfg, p)
     seq = read_sequence(p)
@@ -53,18 +55,20 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="301-310", help="a range a-b or a comma list")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--out", default=str(RESULTS / "sim.json"))
+    ap.add_argument("--hard", action="store_true", help="the harder world")
+    ap.add_argument("--out", default=None, help="default results/sim.json (sim_hard.json with --hard)")
     args = ap.parse_args()
+    args.out = args.out or str(RESULTS / ("sim_hard.json" if args.hard else "sim.json"))
     if "-" in args.seeds:
         a, b = map(int, args.seeds.split("-"))
         seeds = list(range(a, b + 1))
     else:
         seeds = [int(x) for x in args.seeds.split(",")]
     with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(args.jobs) as pool:
-        rows = list(pool.map(one, [(s, tmp) for s in seeds]))
+        rows = list(pool.map(one, [(s, tmp, args.hard) for s in seeds]))
     mean = {k: round(sum(r["events"][k]["f1"] for r in rows if k in r["events"]) /
                      max(sum(k in r["events"] for r in rows), 1), 3) for k in TYPES}
-    report = {"seeds": seeds, "mean_f1": mean,
+    report = {"seeds": seeds, "hard": args.hard, "mean_f1": mean,
               "mean": {w: {m: round(sum(r[w][m] for r in rows) / len(rows), 2) for m in ("MOTA", "IDF1")}
                        for w in ("solve", "track")},
               "scenes": rows}

@@ -392,7 +392,7 @@ def cmd_simulate(args) -> int:
     from vxp.simulation import SimConfig, simulate, write_scene
 
     cfg = SimConfig(domain=args.domain, seed=args.seed, frames=args.frames, objects=args.objects,
-                    miss_rate=args.miss_rate, fp_rate=args.fp_rate, jitter=args.jitter)
+                    miss_rate=args.miss_rate, fp_rate=args.fp_rate, jitter=args.jitter, hard=args.hard)
     scene = simulate(cfg)
     out = write_scene(scene, cfg, args.out)
     n: dict[str, int] = {}
@@ -688,6 +688,9 @@ def build_parser() -> argparse.ArgumentParser:
     si.add_argument("--frames", type=_positive_int, default=600)
     si.add_argument("--objects", type=_positive_int, default=20)
     si.add_argument("--miss-rate", type=_finite_float, default=0.10)
+    si.add_argument("--hard", action="store_true", help="a harder world: misses in runs, persistent "
+                    "and duplicate false detections, perspective, stops and turns, a panning camera, "
+                    "faces seen without their person")
     si.add_argument("--fp-rate", type=_finite_float, default=0.05)
     si.add_argument("--jitter", type=_finite_float, default=0.03)
     si.add_argument("--out", required=True, metavar="SEQ_DIR")

@@ -50,6 +50,12 @@ class SimConfig:
     occlusion: float = 0.5  #: covered share beyond which a person is occluded
     group_share: float = 0.2  #: share of people who walk with a partner
     speed: float = 0.8  #: mean walking speed, box heights per second
+    #: a harder world (``--hard``), each part as in real footage: misses in runs (a detector
+    #: that loses someone tends to for a while) at the same rate, false detections that
+    #: persist on one spot or duplicate a true box, perspective (height by foot row), walks
+    #: that stop, turn back and drift across, a panning camera, and faces seen without their
+    #: person's box plus false faces
+    hard: bool = False
 
 
 @dataclass
@@ -78,12 +84,37 @@ def _walk(rng, cfg: SimConfig, pid: int, t0: int, h: float, y_bottom: float, fro
         if rng.random() < 1.5 / cfg.fps / 2:  # a change of pace about every 2 s
             v = np.sign(v) * abs(v) * rng.uniform(0.7, 1.3)
             vy = rng.normal(0, 0.05 * h / cfg.fps)
+            if cfg.hard:
+                u = rng.random()
+                if u < 0.15:  # stops for a while
+                    stop = int(rng.integers(cfg.fps, 3 * cfg.fps))
+                    for _ in range(stop):
+                        t += 1
+                        if t > cfg.frames:
+                            break
+                        frames.append(t)
+                        boxes.append((x, y, w, h))
+                elif u < 0.25:  # turns back
+                    v = -v
+                elif u < 0.4:  # drifts across the street
+                    vy = rng.normal(0, 0.3 * h / cfg.fps)
         x += v + rng.normal(0, 0.01 * h)
         y = float(np.clip(y + vy, 0.05 * cfg.height, cfg.height - h))
+        if cfg.hard:  # perspective: as tall as the foot row says
+            foot = y + h
+            h = height_at(cfg, foot)
+            w, y = 0.4 * h, foot - h
         t += 1
         if x > W + 2 or x + w < -2:
             break
     return Person(pid, np.array(frames), np.array(boxes, float))
+
+
+def height_at(cfg: SimConfig, foot: float) -> float:
+    """A person's box height at a foot row (``--hard``): a camera over a ground plane, people
+    near the horizon (45 % down) small, at the bottom edge 38 % of the image tall."""
+    r = (foot / cfg.height - 0.45) / 0.55
+    return float(np.clip(0.06 + 0.32 * r, 0.06, 0.38) * cfg.height)
 
 
 def _visible(b: np.ndarray, W: int, H: int) -> np.ndarray:
@@ -103,14 +134,9 @@ def _coverage(box: np.ndarray, covers: np.ndarray, samples: int = 12) -> float:
     return float(hit.mean())
 
 
-def simulate(cfg: SimConfig) -> dict:
-    """Simulate a scene; returns people, detections, events (see :func:`write_scene`)."""
-    if cfg.domain not in ("pedestrians", "movies", "faces"):
-        raise VxpError(f"unknown simulation domain {cfg.domain!r} (pedestrians, movies, faces)")
-    if cfg.frames < 1 or cfg.objects < 0:
-        raise VxpError("--frames must be >= 1 and --objects >= 0")
-    rng = np.random.default_rng(cfg.seed)
-    W, H = cfg.width, cfg.height
+def _people(rng, cfg: SimConfig) -> list[Person]:
+    """Everyone who walks through the scene, some in pairs."""
+    H = cfg.height
     people: list[Person] = []
     pid = 1
     # about a quarter of the people one 600-frame stretch holds are in view from the start
@@ -121,6 +147,8 @@ def simulate(cfg: SimConfig) -> dict:
         t0 = 1 if inside else int(rng.integers(1, max(2, int(cfg.frames * 0.8))))
         h = float(rng.uniform(0.18, 0.33) * H)
         yb = float(rng.uniform(0.55 * H, 0.98 * H))
+        if cfg.hard:
+            h = height_at(cfg, yb) * float(rng.uniform(0.9, 1.1))
         left = bool(rng.random() < 0.5)
         p = _walk(rng, cfg, pid, t0, h, yb, left, inside)
         people.append(p)
@@ -137,8 +165,51 @@ def simulate(cfg: SimConfig) -> dict:
             group += 1
             people.append(q)
             pid += 1
+    return people
+
+
+def _false_detections(rng, cfg: SimConfig, n_true: int, det_rows: list, fp_rows: list,
+                      fp_id: int) -> None:
+    """Short, low-confidence tracks of nothing (``fp_rate`` of the true detections); with
+    ``hard``, half of them persistent on one spot."""
+    W, H = cfg.width, cfg.height
+    n_fp = int(round(cfg.fp_rate * n_true))
+    made = 0
+    while made < n_fp:
+        f0 = int(rng.integers(1, cfg.frames + 1))
+        # --hard: half of them persist on one spot (a sign, a pillar) for up to 2 s
+        persistent = cfg.hard and rng.random() < 0.5
+        length = int(rng.integers(10, 2 * cfg.fps)) if persistent else int(rng.integers(1, 4))
+        h = float(rng.uniform(0.12, 0.3) * H)
+        x, y = rng.uniform(0, W - 0.4 * h), rng.uniform(0, H - h)
+        for f in range(f0, min(f0 + length, cfg.frames + 1)):
+            box = np.array([x, y, 0.4 * h, h]) + rng.normal(0, 0.02 * h, 4)
+            box[2:] = np.maximum(box[2:], 4)
+            conf = float(np.clip(rng.normal(0.5 if persistent else 0.35, 0.12), 0.01, 0.9))
+            det_rows.append((f, *box, conf, CLASS_IDS["person"]))
+            fp_rows.append((f, fp_id, *box))
+            made += 1
+        fp_id += 1
+
+
+def simulate(cfg: SimConfig) -> dict:
+    """Simulate a scene; returns people, detections, events (see :func:`write_scene`)."""
+    if cfg.domain not in ("pedestrians", "movies", "faces"):
+        raise VxpError(f"unknown simulation domain {cfg.domain!r} (pedestrians, movies, faces)")
+    if cfg.frames < 1 or cfg.objects < 0:
+        raise VxpError("--frames must be >= 1 and --objects >= 0")
+    rng = np.random.default_rng(cfg.seed)
+    W, H = cfg.width, cfg.height
+    people = _people(rng, cfg)
+    if cfg.hard:
+        _pan(rng, cfg, people)
     # per frame: visible people, depth order, coverage
-    gt_rows, det_rows, fp_rows, face_rows = [], [], [], []
+    gt_rows: list = []
+    det_rows: list = []
+    fp_rows: list = []
+    face_rows: list = []
+    missing_until: dict[int, int] = {}  # --hard: a run of misses goes on until this frame
+    fp_id = FP_ID0
     seen: dict[int, list[int]] = {p.id: [] for p in people}  # frames detected
     vis: dict[int, list[int]] = {p.id: [] for p in people}
     occluded_by: dict[tuple[int, int], int] = {}
@@ -146,7 +217,6 @@ def simulate(cfg: SimConfig) -> dict:
     for p in people:
         for f, b in zip(p.frames, p.boxes):
             by_frame.setdefault(int(f), []).append((p, b))
-    fp_id = FP_ID0
     n_true = 0
     for f in range(1, cfg.frames + 1):
         here = [(p, b) for p, b in by_frame.get(f, []) if _visible(b[None], W, H)[0]]
@@ -162,7 +232,13 @@ def simulate(cfg: SimConfig) -> dict:
                 best = max(((q, _coverage(b, c[None])) for q, c in zip(nearer, covers)), key=lambda x: x[1])
                 occluded_by[(p.id, f)] = best[0].id
                 continue
-            if rng.random() < cfg.miss_rate * (1 + 2 * cov):
+            if cfg.hard:
+                missed = _missed_in_runs(rng, cfg, p.id, f, cov, missing_until)
+                if cfg.domain == "faces":
+                    _face(rng, cfg, f, p, b, face_rows, det_rows)  # seen with or without its person
+                if missed:
+                    continue
+            elif rng.random() < cfg.miss_rate * (1 + 2 * cov):
                 continue
             j = rng.normal(0, cfg.jitter * b[3], 4)
             db = b + j
@@ -171,33 +247,72 @@ def simulate(cfg: SimConfig) -> dict:
             det_rows.append((f, *db, conf, CLASS_IDS["person"]))
             seen[p.id].append(f)
             n_true += 1
-            if cfg.domain == "faces":
-                fb = np.array([b[0] + 0.3 * b[2], b[1] + 0.04 * b[3], 0.4 * b[2], 0.14 * b[3]])
-                face_rows.append((f, p.id, *fb))
-                if rng.random() > cfg.miss_rate * 1.5:
-                    fj = fb + rng.normal(0, cfg.jitter * fb[3], 4)
-                    fj[2:] = np.maximum(fj[2:], 3)
-                    det_rows.append((f, *fj, float(np.clip(rng.normal(0.8, 0.1), 0.05, 1)),
-                                     CLASS_IDS["face"]))
-    # false positives: short, low-confidence tracks of nothing
-    n_fp = int(round(cfg.fp_rate * n_true))
-    made = 0
-    while made < n_fp:
-        f0 = int(rng.integers(1, cfg.frames + 1))
-        length = int(rng.integers(1, 4))
-        h = float(rng.uniform(0.12, 0.3) * H)
-        x, y = rng.uniform(0, W - 0.4 * h), rng.uniform(0, H - h)
-        for f in range(f0, min(f0 + length, cfg.frames + 1)):
-            box = np.array([x, y, 0.4 * h, h]) + rng.normal(0, 0.02 * h, 4)
-            box[2:] = np.maximum(box[2:], 4)
-            conf = float(np.clip(rng.normal(0.35, 0.12), 0.01, 0.9))
-            det_rows.append((f, *box, conf, CLASS_IDS["person"]))
-            fp_rows.append((f, fp_id, *box))
-            made += 1
-        fp_id += 1
+            if cfg.hard and rng.random() < DUPLICATE_RATE:
+                fp_id = _duplicate(rng, f, db, det_rows, fp_rows, fp_id)
+            if cfg.domain == "faces" and not cfg.hard:
+                _face(rng, cfg, f, p, b, face_rows, det_rows, false_faces=False)  # with its person
+    _false_detections(rng, cfg, n_true, det_rows, fp_rows, fp_id)
     events = _events(cfg, people, seen, vis, occluded_by, fp_rows)
     return {"people": people, "gt": gt_rows, "det": sorted(det_rows, key=lambda r: r[0]),
             "fp": fp_rows, "faces": face_rows, "events": events}
+
+
+#: --hard: share of true detections with a duplicate box beside them; mean length of a run
+#: of misses; share of false face detections
+DUPLICATE_RATE = 0.03
+MISS_RUN = 6.0
+FALSE_FACES = 0.05
+
+
+def _duplicate(rng, f: int, db: np.ndarray, det_rows: list, fp_rows: list, fp_id: int) -> int:
+    """A second, weaker box beside a true detection (a detector firing twice on one person),
+    a false detection of its own; returns the next false-detection id."""
+    dup = db + np.array([rng.choice([-1, 1]) * 0.35 * db[2], rng.normal(0, 0.1) * db[3], 0.0, 0.0])
+    det_rows.append((f, *dup, float(np.clip(rng.normal(0.5, 0.12), 0.05, 0.95)), CLASS_IDS["person"]))
+    fp_rows.append((f, fp_id, *dup))
+    return fp_id + 1
+
+
+def _pan(rng, cfg: SimConfig, people: list[Person]) -> None:
+    """A camera panning slowly back and forth (its velocity a bounded random walk): every
+    box moves by the camera's offset at its frame."""
+    v, x, offset = 0.0, 0.0, np.zeros(cfg.frames + 2)
+    for f in range(1, cfg.frames + 2):
+        v = float(np.clip(v + rng.normal(0, 0.05), -2.0, 2.0))
+        x += v
+        offset[f] = x
+    for p in people:
+        p.boxes[:, 0] -= offset[np.clip(p.frames, 0, cfg.frames + 1)]
+
+
+def _missed_in_runs(rng, cfg: SimConfig, pid: int, f: int, cov: float,
+                    missing_until: dict[int, int]) -> bool:
+    """Misses in runs of mean ``MISS_RUN`` frames, as often overall as the independent ones
+    (``miss_rate``, more when partly covered)."""
+    if f <= missing_until.get(pid, 0):
+        return True
+    rate = min(cfg.miss_rate * (1 + 2 * cov), 0.9)
+    if rng.random() < rate / (MISS_RUN * (1 - rate)):
+        missing_until[pid] = f + int(rng.geometric(1 / MISS_RUN)) - 1
+        return True
+    return False
+
+
+def _face(rng, cfg: SimConfig, f: int, p: Person, b: np.ndarray, face_rows: list,
+          det_rows: list, false_faces: bool = True) -> None:
+    """A person's face in the upper part of its box and its detection; with ``false_faces``
+    (--hard, where a face is detected with or without its person's box) now and then a
+    false face somewhere."""
+    fb = np.array([b[0] + 0.3 * b[2], b[1] + 0.04 * b[3], 0.4 * b[2], 0.14 * b[3]])
+    face_rows.append((f, p.id, *fb))
+    if rng.random() > cfg.miss_rate * 1.5:
+        fj = fb + rng.normal(0, cfg.jitter * fb[3], 4)
+        fj[2:] = np.maximum(fj[2:], 3)
+        det_rows.append((f, *fj, float(np.clip(rng.normal(0.8, 0.1), 0.05, 1)), CLASS_IDS["face"]))
+    if false_faces and rng.random() < FALSE_FACES:
+        x, y = rng.uniform(0, cfg.width - fb[2]), rng.uniform(0, cfg.height - fb[3])
+        det_rows.append((f, x, y, fb[2], fb[3], float(np.clip(rng.normal(0.45, 0.15), 0.05, 0.95)),
+                         CLASS_IDS["face"]))
 
 
 def _border(b: np.ndarray, W: int, H: int) -> str:
@@ -268,9 +383,20 @@ def _events(cfg, people, seen, vis, occluded_by, fp_rows) -> list[dict]:
             b = _border(box_of[p.id][last], W, H)
             ev.append({"atom": f"exits({b},{p.id},{last})", "type": "exits", "objects": [p.id],
                        "frames": [last, last], "border": b})
+        in_view = set(vis[p.id])
         for t1, t2 in zip(s, s[1:]):
-            if t2 - t1 > 1:
+            if t2 - t1 <= 1:
+                continue
+            if all(f in in_view for f in range(t1 + 1, t2)):
                 ev.extend(_gap_events(p, t1, t2, box_of, occluded_by))
+                continue
+            # out of the image in between (the camera panned away and back): it left and came
+            # back through the border, no gap
+            for t, kind in ((t1, "exits"), (t2, "enters")):
+                if _at_border(box_of[p.id][t], W, H):
+                    b = _border(box_of[p.id][t], W, H)
+                    ev.append({"atom": f"{kind}({b},{p.id},{t})", "type": kind, "objects": [p.id],
+                               "frames": [t, t], "border": b})
     ev.extend(_together(cfg, people, vis))
     for fid in sorted({r[1] for r in fp_rows}):
         fr = [r[0] for r in fp_rows if r[1] == fid]

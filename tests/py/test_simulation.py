@@ -305,3 +305,68 @@ def test_an_occlusion_by_two_people_matches_an_explanation_naming_either(tmp_pat
     nobody = {**by_3, "trk3": 13}
     assert f1(hidden_by_2, [nobody]) == 0.0
     assert f1(hidden_by_2, [nobody, {**in_turn, "trk3": 13}]) == 1.0
+
+
+def test_the_hard_world_is_harder_in_the_ways_it_says():
+    import numpy as np
+
+    from vxp.simulation import SimConfig, simulate
+
+    easy, hard = simulate(SimConfig(seed=7)), simulate(SimConfig(seed=7, hard=True))
+
+    def fp_lengths(scene):
+        ids = [r[1] for r in scene["fp"]]
+        return np.array([ids.count(i) for i in sorted(set(ids))])
+
+    assert fp_lengths(easy).max() <= 3 and fp_lengths(hard).max() >= 10  # persistent ones
+
+    # perspective: a box's height follows its foot row
+    g = np.array([r[2:] for r in hard["gt"]])
+    assert np.corrcoef(g[:, 1] + g[:, 3], g[:, 3])[0, 1] > 0.9
+    ge = np.array([r[2:] for r in easy["gt"]])
+    assert np.corrcoef(ge[:, 1] + ge[:, 3], ge[:, 3])[0, 1] < 0.9
+    # faces are detected with or without their person's box (and some false ones)
+
+    def alone(scene):
+        persons = {}
+        for r in scene["det"]:
+            if r[-1] == 1:
+                persons.setdefault(r[0], []).append(r[1:5])
+        faces = [r for r in scene["det"] if r[-1] == 2]
+        inside = [any(x <= f[1] + f[3] / 2 <= x + w and y <= f[2] + f[4] / 2 <= y + h
+                      for x, y, w, h in persons.get(f[0], [])) for f in faces]
+        return 1 - np.mean(inside)
+
+    assert alone(simulate(SimConfig(seed=7, domain="faces"))) < 0.02
+    assert alone(simulate(SimConfig(seed=7, hard=True, domain="faces"))) > 0.05
+
+
+def test_hard_misses_come_in_runs_at_about_the_same_rate():
+    import numpy as np
+
+    from vxp.simulation import SimConfig, simulate
+
+    def runs_and_rate(scene):
+        detected = {}
+        for r in scene["det"]:
+            detected.setdefault(r[0], []).append(r[1:5])
+        lengths, missed, total = [], 0, 0
+        by_person = {}
+        for r in scene["gt"]:
+            by_person.setdefault(r[1], []).append(r)
+        for rows in by_person.values():
+            run = 0
+            for f, _, x, y, w, h in rows:
+                hit = any(abs(b[0] - x) < 0.3 * w and abs(b[1] - y) < 0.3 * h for b in detected.get(f, []))
+                total += 1
+                if not hit:
+                    missed += 1
+                    run += 1
+                elif run:
+                    lengths.append(run)
+                    run = 0
+        return np.mean(lengths), missed / total
+
+    easy_len, easy_rate = runs_and_rate(simulate(SimConfig(seed=9)))
+    hard_len, hard_rate = runs_and_rate(simulate(SimConfig(seed=9, hard=True)))
+    assert hard_len > 2 * easy_len and abs(hard_rate - easy_rate) < 0.1
