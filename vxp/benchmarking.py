@@ -292,16 +292,24 @@ def _object_owner(objects: dict[int, list[int]], by_id: dict[int, dict], owner: 
 
 
 def predicted_events(expl: dict, owner: dict[int, int], face_owner: dict[int, int]) -> list[dict]:
-    """The explanation's events and beliefs over ground-truth ids (None where unmapped)."""
+    """The explanation's events and beliefs over ground-truth ids (None where unmapped); the
+    events of face tracks are left out (the truth lists people's)."""
     g = owner.get
     objects = {o["id"]: o["tracks"] for o in expl.get("objects", [])}
     by_id = {t["id"]: t for t in expl["tracks"]}
     in_turn = {(r["trk1"], r["trk2"], r["trk3"], r["t1"], r["t2"]): r["trk4"]
                for r in expl["events"] if r["type"] == "occluded_in_turn"}
     vocab = vocabulary.from_dict(expl.get("vocabulary", {}))
+
+    def of_face(r: dict) -> bool:
+        # the truth lists the events of people: those of face tracks are not scored
+        return any(by_id.get(r.get(f), {}).get("class") == "face" for f in ("trk", "trk1"))
+
     out = []
     for r in expl["events"] + expl["beliefs"]:
         k = r["type"]
+        if k != "belongs_to" and of_face(r):
+            continue
         if k in ("enters", "exits"):
             out.append({"type": k, "objects": [g(r["trk"])], "frames": [r["t"], r["t"]]})
         elif k == "occludes":

@@ -370,3 +370,15 @@ def test_hard_misses_come_in_runs_at_about_the_same_rate():
     easy_len, easy_rate = runs_and_rate(simulate(SimConfig(seed=9)))
     hard_len, hard_rate = runs_and_rate(simulate(SimConfig(seed=9, hard=True)))
     assert hard_len > 2 * easy_len and abs(hard_rate - easy_rate) < 0.1
+
+
+def test_events_of_face_tracks_are_not_scored_against_peoples_truth():
+    from vxp.benchmarking import predicted_events
+
+    expl = {"tracks": [{"id": 1, "class": "person"}, {"id": 2, "class": "face"}], "objects": [],
+            "events": [{"type": "enters", "border": "left", "trk": 1, "t": 5},
+                       {"type": "enters", "border": "left", "trk": 2, "t": 6},
+                       {"type": "missing_det", "trk1": 2, "trk2": 2, "t1": 9, "t2": 12}],
+            "beliefs": [{"type": "belongs_to", "face": 2, "person": 1}]}
+    got = predicted_events(expl, {1: 7}, {2: 7})
+    assert [e["type"] for e in got] == ["enters", "belongs_to"] and got[0]["objects"] == [7]
