@@ -166,6 +166,18 @@ def figures() -> str:
 def machine() -> list[str]:
     """Detectors on hand-checked boxes, idle against busy, install and start-up."""
     out: list[str] = []
+    sc = _load("scaling.json")
+    if sc:
+        v = sc["venice"]
+        fr = ", ".join(f"{r['frames']} frames {r['per_frame_ms']:.2f}" for r in sc["frames"])
+        ob = ", ".join(f"{r['objects']} objects {r['seconds']:.1f} s"
+                       f"{'' if r['proven_optimal'] else ' (not proven optimal)'}" for r in sc["objects"])
+        out += ["## Scale (`benchmarks/bench_scaling.py`)", "",
+                f"Venice-2 end to end {v['seconds']:.2f} s (best of 3); doubled (its detections "
+                f"repeated 600 frames on) {v['doubled_seconds']:.2f} s, {v['ratio']:.2f}x. Simulated "
+                f"scenes equally crowded at every length, ms per frame: {fr}. Simulated 600-frame "
+                f"scenes by crowd: {ob}; every window proven optimal: "
+                f"{'yes' if all(r['proven_optimal'] for r in sc['objects']) else 'no'}.", ""]
     dd = _load("detectors.json")
     if dd:
         out += ["## Detectors on hand-checked boxes (`benchmarks/bench_detectors.py`)", "",
