@@ -149,6 +149,14 @@ def figures() -> str:
                        f"{f('missing_det')} | {f('noise')} | {r['solve']['MOTA']:.1f} / "
                        f"{r['solve']['IDF1']:.1f} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} |")
         out.append("")
+    hard = _load("sim_hard.json")
+    if hard:
+        out += ["The harder world (`--hard`: misses in runs, persistent and duplicate false "
+                "detections, perspective, stops and turns, a panning camera), the same seeds. Mean "
+                "F1: " + ", ".join(f"{k} {v:.2f}" for k, v in hard["mean_f1"].items())
+                + f"; MOTA / IDF1 solve {hard['mean']['solve']['MOTA']:.1f} / "
+                f"{hard['mean']['solve']['IDF1']:.1f}, track {hard['mean']['track']['MOTA']:.1f} / "
+                f"{hard['mean']['track']['IDF1']:.1f}.", ""]
     out += online()
     det = _load("detect.json")
     if det:

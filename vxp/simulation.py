@@ -209,6 +209,7 @@ def simulate(cfg: SimConfig) -> dict:
     fp_rows: list = []
     face_rows: list = []
     missing_until: dict[int, int] = {}  # --hard: a run of misses goes on until this frame
+    duplicates: dict[int, tuple[int, int]] = {}  # --hard: person -> (last frame, false id)
     fp_id = FP_ID0
     seen: dict[int, list[int]] = {p.id: [] for p in people}  # frames detected
     vis: dict[int, list[int]] = {p.id: [] for p in people}
@@ -247,8 +248,8 @@ def simulate(cfg: SimConfig) -> dict:
             det_rows.append((f, *db, conf, CLASS_IDS["person"]))
             seen[p.id].append(f)
             n_true += 1
-            if cfg.hard and rng.random() < DUPLICATE_RATE:
-                fp_id = _duplicate(rng, f, db, det_rows, fp_rows, fp_id)
+            if cfg.hard:
+                fp_id = _duplicate(rng, f, p.id, db, det_rows, fp_rows, fp_id, duplicates)
             if cfg.domain == "faces" and not cfg.hard:
                 _face(rng, cfg, f, p, b, face_rows, det_rows, false_faces=False)  # with its person
     _false_detections(rng, cfg, n_true, det_rows, fp_rows, fp_id)
@@ -257,20 +258,32 @@ def simulate(cfg: SimConfig) -> dict:
             "fp": fp_rows, "faces": face_rows, "events": events}
 
 
-#: --hard: share of true detections with a duplicate box beside them; mean length of a run
-#: of misses; share of false face detections
+#: --hard: share of true detections with a duplicate box beside them and the mean length of
+#: a run of them; mean length of a run of misses; share of false face detections
 DUPLICATE_RATE = 0.03
+DUPLICATE_RUN = 5.0
 MISS_RUN = 6.0
 FALSE_FACES = 0.05
 
 
-def _duplicate(rng, f: int, db: np.ndarray, det_rows: list, fp_rows: list, fp_id: int) -> int:
+def _duplicate(rng, f: int, pid: int, db: np.ndarray, det_rows: list, fp_rows: list, fp_id: int,
+               duplicates: dict[int, tuple[int, int]]) -> int:
     """A second, weaker box beside a true detection (a detector firing twice on one person),
-    a false detection of its own; returns the next false-detection id."""
-    dup = db + np.array([rng.choice([-1, 1]) * 0.35 * db[2], rng.normal(0, 0.1) * db[3], 0.0, 0.0])
+    in runs of mean ``DUPLICATE_RUN`` frames, ``DUPLICATE_RATE`` of true detections in all:
+    one false object a run (``duplicates``: person -> (last frame, its id)). Returns the next
+    free false-detection id."""
+    last, did = duplicates.get(pid, (-2, 0))
+    going_on = last == f - 1
+    if not (rng.random() < 1 - 1 / DUPLICATE_RUN if going_on else
+            rng.random() < DUPLICATE_RATE / DUPLICATE_RUN):
+        return fp_id
+    if not going_on:
+        did, fp_id = fp_id, fp_id + 1
+    duplicates[pid] = (f, did)
+    dup = db + np.array([0.35 * db[2] * (1 if did % 2 else -1), 0.05 * db[3], 0.0, 0.0])
     det_rows.append((f, *dup, float(np.clip(rng.normal(0.5, 0.12), 0.05, 0.95)), CLASS_IDS["person"]))
-    fp_rows.append((f, fp_id, *dup))
-    return fp_id + 1
+    fp_rows.append((f, did, *dup))
+    return fp_id
 
 
 def _pan(rng, cfg: SimConfig, people: list[Person]) -> None:
