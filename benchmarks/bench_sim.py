@@ -20,10 +20,13 @@ from pathlib import Path
 from common import RESULTS, write_json
 
 TYPES = ("enters", "exits", "occludes", "missing_det", "noise")
+#: what each domain adds to the primitive events
+EXTRA = {"pedestrians": (), "movies": ("passing_behind", "moving_together"),
+         "faces": ("belongs_to",)}
 
 
 def one(args) -> dict:
-    seed, tmp, hard = args
+    seed, tmp, hard, domain = args
     import logging
 
     logging.disable(logging.WARNING)
@@ -34,20 +37,27 @@ def one(args) -> dict:
     from vxp.scoring import evaluate
     from vxp.simulation import SimConfig, simulate, write_scene
 
-    cfg = SimConfig(seed=seed, frames=600, objects=20, hard=hard)
+    cfg = SimConfig(domain=domain, seed=seed, frames=600, objects=20, hard=hard)
     p = Path(tmp) / f"s{seed}"
-    write_scene(simulate(cfg), cfg, p)
+    scene = simulate(cfg)
+    write_scene(scene, cfg, p)
     seq = read_sequence(p)
-    d = get_domain("pedestrians")
+    d = get_domain(domain)
     run = solve_sequence(seq, d)
     (p / "expl.json").write_text(run.explanation.to_json())
     ev = score_events(p, p / "expl.json")
-    _, s = evaluate([("s", seq.gt, run.corrected, seq.info.length)])
-    _, t = evaluate([("t", seq.gt, track_only(seq, tracker_config(d)), seq.info.length)])
+    # people only: the truth of gt.txt is people's (faces are judged by belongs_to)
+    solved, tracked = run.corrected, track_only(seq, tracker_config(d))
+    _, s = evaluate([("s", seq.gt, solved.subset(solved.cls == 1), seq.info.length)])
+    _, t = evaluate([("t", seq.gt, tracked.subset(tracked.cls == 1), seq.info.length)])
     return {"seed": seed, "solve": {"MOTA": round(s["MOTA"], 2), "IDF1": round(s["IDF1"], 2)},
             "track": {"MOTA": round(t["MOTA"], 2), "IDF1": round(t["IDF1"], 2)},
-            "events": {k: {m: round(float(v[m]), 3) for m in ("precision", "recall", "f1")}
-                       for k, v in ev.items() if k in TYPES},
+            "events": {k: {m: round(float(v[m]), 3) for m in ("precision", "recall", "f1", "accuracy")
+                           if m in v}
+                       for k, v in ev.items() if k in TYPES + EXTRA[domain]},
+            # groups the explanation finds that the truth has not
+            "false_groups": round(ev["moving_together"]["predicted"] * (1 - ev["moving_together"]["precision"]))
+            if "moving_together" in ev else 0,
             "seconds": round(run.timing["total"], 2)}
 
 
@@ -56,19 +66,28 @@ def main() -> None:
     ap.add_argument("--seeds", default="301-310", help="a range a-b or a comma list")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--hard", action="store_true", help="the harder world")
-    ap.add_argument("--out", default=None, help="default results/sim.json (sim_hard.json with --hard)")
+    ap.add_argument("--domain", default="pedestrians", choices=sorted(EXTRA))
+    ap.add_argument("--out", default=None, help="default results/sim[_DOMAIN][_hard].json")
     args = ap.parse_args()
-    args.out = args.out or str(RESULTS / ("sim_hard.json" if args.hard else "sim.json"))
+    name = "sim" + ("" if args.domain == "pedestrians" else f"_{args.domain}") + ("_hard" if args.hard else "")
+    args.out = args.out or str(RESULTS / f"{name}.json")
     if "-" in args.seeds:
         a, b = map(int, args.seeds.split("-"))
         seeds = list(range(a, b + 1))
     else:
         seeds = [int(x) for x in args.seeds.split(",")]
     with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(args.jobs) as pool:
-        rows = list(pool.map(one, [(s, tmp, args.hard) for s in seeds]))
+        rows = list(pool.map(one, [(s, tmp, args.hard, args.domain) for s in seeds]))
+    types = TYPES + EXTRA[args.domain]
     mean = {k: round(sum(r["events"][k]["f1"] for r in rows if k in r["events"]) /
-                     max(sum(k in r["events"] for r in rows), 1), 3) for k in TYPES}
-    report = {"seeds": seeds, "hard": args.hard, "mean_f1": mean,
+                     max(sum(k in r["events"] for r in rows), 1), 3) for k in types}
+    if args.domain == "faces":
+        acc = [r["events"]["belongs_to"]["accuracy"] for r in rows if "belongs_to" in r["events"]]
+        mean["belongs_to_accuracy_min"] = round(min(acc), 3) if acc else None
+        mean["belongs_to_accuracy_mean"] = round(sum(acc) / len(acc), 3) if acc else None
+    if args.domain == "movies":
+        mean["seeds_without_false_groups"] = sum(r["false_groups"] == 0 for r in rows)
+    report = {"seeds": seeds, "domain": args.domain, "hard": args.hard, "mean_f1": mean,
               "mean": {w: {m: round(sum(r[w][m] for r in rows) / len(rows), 2) for m in ("MOTA", "IDF1")}
                        for w in ("solve", "track")},
               "scenes": rows}

@@ -157,6 +157,7 @@ def figures() -> str:
                 + f"; MOTA / IDF1 solve {hard['mean']['solve']['MOTA']:.1f} / "
                 f"{hard['mean']['solve']['IDF1']:.1f}, track {hard['mean']['track']['MOTA']:.1f} / "
                 f"{hard['mean']['track']['IDF1']:.1f}.", ""]
+    out += domain_sims()
     out += online()
     det = _load("detect.json")
     if det:
@@ -222,6 +223,31 @@ def machine() -> list[str]:
                 f"`vxp --help` {ins['help_seconds']} s, importing every stage of `vxp solve` "
                 f"{ins['start_work_seconds']} s, `vxp track` on the bundled example end to end "
                 f"{ins['track_example_seconds']} s.", ""]
+    return out
+
+
+def domain_sims() -> list[str]:
+    """The faces and movies domains on simulated scenes (``bench_sim.py --domain``)."""
+    out: list[str] = []
+    for dom in ("faces", "movies"):
+        for hard_ in (False, True):
+            r = _load(f"sim_{dom}{'_hard' if hard_ else ''}.json")
+            if not r:
+                continue
+            m = dict(r["mean_f1"])
+            extra = []
+            if "belongs_to_accuracy_min" in m:
+                extra.append(f"belongs_to accuracy {m.pop('belongs_to_accuracy_mean'):.2f} on "
+                             f"average, {m.pop('belongs_to_accuracy_min'):.2f} on the worst seed")
+            if "seeds_without_false_groups" in m:
+                extra.append(f"no false moving_together on {m.pop('seeds_without_false_groups')} of "
+                             f"{len(r['seeds'])} seeds")
+            out += [f"The {dom} domain{', harder world' if hard_ else ''}, the same seeds: mean F1 "
+                    + ", ".join(f"{k} {v:.2f}" for k, v in m.items() if v is not None)
+                    + (f"; {'; '.join(extra)}" if extra else "")
+                    + f"; MOTA / IDF1 solve {r['mean']['solve']['MOTA']:.1f} / "
+                    f"{r['mean']['solve']['IDF1']:.1f}, track {r['mean']['track']['MOTA']:.1f} / "
+                    f"{r['mean']['track']['IDF1']:.1f}.", ""]
     return out
 
 
