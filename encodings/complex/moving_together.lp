@@ -5,6 +5,7 @@
 #const together_speed = 35.       % velocities differ by at most this % of box height per second
 #const together_min_speed = 15.   % and both move at least this % of box height per second
 #const together_bridge = 3.       % sampled frames in a row that may fail inside an interval
+#const together_depth = 25.       % side by side: foot rows apart by at most this % of box height
 
 orient_query(at(A,T),at(B,T)) :- co_visible(A,B), sample(A,T), sample(B,T).
 
@@ -15,11 +16,15 @@ step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample_velocity(Trk,T,VX,VY), box(Trk,T,_,Y1
 #defined sample_velocity/4.
 
 %*! together_seen(A,B,T)
-At sampled frame T (and the one before) tracks A and B are near each other and move alike.
+At sampled frame T (and the one before) tracks A and B are near each other, side by side (at
+one depth: their foot rows within together_depth per cent of their height) and move alike.
+Strangers at the same speed a box height apart in the image but at different depths are not
+together.
 *%
 together_seen(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
     near(at(A,T-K),at(B,T-K)),
     step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
+    box(A,T,_,_,_,YA), box(B,T,_,_,_,YB), 200*|YA-YB| <= together_depth*(HA+HB),
     100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
     100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
 

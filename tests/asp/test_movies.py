@@ -44,15 +44,15 @@ def test_passing_behind_an_occluder_the_tracker_cut_in_two(fx):
     fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)", "passing_behind(1,3,80,100)"])
 
 
-def together(dx_b, vb):
+def together(dx_b, vb, dy_b=0):
     lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
              track_facts(1, 1, 200, (100, 300, 180, 500), (100 + 199 * 4, 300, 180 + 199 * 4, 500)),
-             track_facts(2, 1, 200, (100 + dx_b, 300, 180 + dx_b, 500),
-                         (100 + dx_b + 199 * vb, 300, 180 + dx_b + 199 * vb, 500))]
+             track_facts(2, 1, 200, (100 + dx_b, 300 + dy_b, 180 + dx_b, 500 + dy_b),
+                         (100 + dx_b + 199 * vb, 300 + dy_b, 180 + dx_b + 199 * vb, 500 + dy_b))]
     for t in range(5, 201, 5):
         xa, xb = 100 + (t - 1) * 4, 100 + dx_b + (t - 1) * vb
         lines.append(f"sample(1,{t}). box(1,{t},{xa},300,{xa + 80},500). "
-                     f"sample(2,{t}). box(2,{t},{xb},300,{xb + 80},500). "
+                     f"sample(2,{t}). box(2,{t},{xb},{300 + dy_b},{xb + 80},{500 + dy_b}). "
                      f"sample_velocity(1,{t},{4 * 25},0). sample_velocity(2,{t},{vb * 25},0).\n")
     return "".join(lines)
 
@@ -61,6 +61,15 @@ def test_two_people_walking_side_by_side_move_together(fx):
     [m] = fx.assert_optimal(together(90, 4), count=1)
     got = [a for a in m if a.startswith("moving_together(1,2,")]
     assert got == ["moving_together(1,2,5,200)"], sorted(m)
+
+
+def test_strangers_at_one_speed_but_at_different_depths_do_not(fx):
+    # beside each other in the image and as fast, but one's feet a quarter of a height and
+    # more lower: nearer the camera, not at the other's side
+    [m] = fx.assert_optimal(together(90, 4, dy_b=40), count=1)
+    assert any(a.startswith("moving_together(1,2,") for a in m), sorted(m)  # 40 px: one depth
+    for m in fx.optimal(together(90, 4, dy_b=80)):
+        assert not any(a.startswith("moving_together") for a in m), m
 
 
 def test_people_walking_in_opposite_directions_do_not(fx):
