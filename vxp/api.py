@@ -17,7 +17,7 @@ import numpy as np
 from clorm import unify
 
 from vxp import schema
-from vxp.abduction import SolverConfig, require_model, solve
+from vxp.abduction import SolverConfig
 from vxp.confidence import p_true
 from vxp.correction import correct, weave_sightings
 from vxp.cuts import split_tracklets
@@ -27,7 +27,6 @@ from vxp.evidence import EvidenceConfig, SequenceModel, estimate, true_share
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
-from vxp.schema import signatures_used
 from vxp.tracking import Tracker, TrackerConfig, Tracklet, tracklets_from_ids, tracklets_to_boxes
 from vxp.vocabulary import of_modules
 
@@ -99,7 +98,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
     tracker's are (``FactConfig.cuts``: ``facts.split_gaps``, ``split_encounters``,
     ``split_jumps``)."""
-    from vxp.windowing import WindowConfig, plan, solve_windowed
+    from vxp.windowing import WindowConfig, solve_windowed
 
     timing = {}
     t0 = time.perf_counter()
@@ -115,30 +114,16 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     consts = {**domain.constants, **(constants or {})}
     wcfg = WindowConfig.from_dict({**domain.window, **(window_overrides or {})})
     timing["track"] = time.perf_counter() - t0
-    info: dict = {}
-    facts = None
-    if len(plan(tracklets, 1, seq.info.length, wcfg, fcfg.longest_gap)) > 1:
-        w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
-                           domain.class_ids, clingo_args, progress=progress, prior=prior,
-                           model=model)
-        symbols, others, cost = w.atoms, [], w.cost
-        info = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
-                "models_capped": w.capped, "windows": w.windows,
-                "stopped_by": [x["stopped_by"] for x in w.windows]}
-        st = w.timing
-        timing["solve"] = st["total"]
-    else:
-        t1 = time.perf_counter()
-        facts = make_facts(tracklets, seq.info, fcfg, ranks, domain.class_ids, prior=prior,
-                           model=model, uses=signatures_used(tuple(domain.modules)))
-        timing["facts"] = time.perf_counter() - t1
-        result = solve(domain.modules, facts.text, consts, scfg, clingo_args)
-        timing["solve"] = result.timing["total"] or 0.0
-        best = require_model(result)
-        symbols, others, cost = best.symbols, [m.atoms for m in result.models[1:]], best.cost
-        info = {"optimal_models": result.optimal_models, "proven_optimal": result.proven_optimal,
-                "models_capped": result.capped, "stopped_by": [result.stopped_by]}
-        st = result.timing
+    # one orchestration: a sequence is explained window by window, a short one in a single
+    # window, which is the global program (its alternatives and facts kept)
+    w = solve_windowed(tracklets, seq.info, domain.modules, consts, fcfg, scfg, wcfg, ranks,
+                       domain.class_ids, clingo_args, progress=progress, prior=prior, model=model)
+    symbols, others, cost, facts = w.atoms, w.alternatives, w.cost, w.facts
+    info: dict = {"optimal_models": w.optimal_models, "proven_optimal": w.proven_optimal,
+                  "models_capped": w.capped, "windows": w.windows if len(w.windows) > 1 else [],
+                  "stopped_by": [x["stopped_by"] for x in w.windows]}
+    st = w.timing
+    timing["solve"] = st["total"]
     timing["total"] = time.perf_counter() - t0
     info["estimates"] = model.report()
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,

@@ -43,6 +43,10 @@ TRACE = """
 """
 
 
+#: the trace's atoms (not the explanation's)
+_TRACED = ("happens(", "explains(", "links(")
+
+
 @dataclass
 class WindowConfig(Settings):
     """Window sizes (domain YAML ``window:``), in frames; length 0 means one global window."""
@@ -72,6 +76,11 @@ class WindowedResult:
     capped: bool
     cost: list[int]
     timing: dict
+    #: one window (the global program): the other optimal models' shown atoms, its facts
+    #: and how its search ended (more than one: nothing, None, None)
+    alternatives: list[list[str]] = field(default_factory=list)
+    facts: Any = None
+    stopped_by: str | None = None
 
 
 def windows(first: int, last: int, cfg: WindowConfig) -> list[tuple[int, int]]:
@@ -155,6 +164,7 @@ class Committer:
         self.infos: list[dict] = []
         self.proven, self.capped, self.cost = True, False, 0
         self.n_models: int | None = None
+        self.last: tuple | None = None  # the latest window's (result, best model, facts)
 
     def window(self, tracklets: list[Tracklet], a: int, b: int, last: int, nxt: int,
                by_id: dict[int, Tracklet]) -> list[Hypothesis]:
@@ -211,6 +221,7 @@ class Committer:
         self.n_models = res.optimal_models if self.n_models is None else min(self.n_models, res.optimal_models)
         self.capped |= res.capped
         self.cost += best.cost[0] if best.cost else 0
+        self.last = (res, best, facts)
         self.infos.append({"window": [a, b], "tracks": len(sub), "committed": len(new),
                            "ground": res.timing["ground"], "solve": res.timing["total"],
                            "rules": res.stats.get("rules"), "conflicts": res.stats.get("conflicts"),
@@ -223,10 +234,18 @@ class Committer:
                   for h in self.committed for x, y in h.links]
         known = {str(x) for x in atoms}
         atoms += [sym for key, (sym, _) in self.pending.items() if key not in known]
-        return WindowedResult(sorted(set(atoms)), self.infos, self.proven, self.n_models or 0,
-                              self.capped, [self.cost],
-                              {"ground": sum(w["ground"] for w in self.infos), "first_model": None,
-                               "optimum": None, "last_model": None, "total": total})
+        out = WindowedResult(sorted(set(atoms)), self.infos, self.proven, self.n_models or 0,
+                             self.capped, [self.cost],
+                             {"ground": sum(w["ground"] for w in self.infos), "first_model": None,
+                              "optimum": None, "last_model": None, "total": total})
+        if len(self.infos) == 1 and self.last is not None:
+            # one window is the global program: its whole cost, timing and alternatives
+            res, best, facts = self.last
+            out.cost, out.facts, out.stopped_by = list(best.cost), facts, res.stopped_by
+            out.timing = {**res.timing, "total": total}
+            out.alternatives = [[a for a in m.atoms if not a.startswith(_TRACED)]
+                                for m in res.models[1:]]
+        return out
 
 
 def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants: dict,
