@@ -257,7 +257,7 @@ class Tracker:
             idx = np.flatnonzero(dets.cls == c)
             tl, next_id = self._run_class(dets, idx, score, int(c), next_id)
             if self.cfg.refill_gaps > 0:  # from the detections the tracker could have used
-                refill_gaps(tl, dets, idx[score[idx] >= self._low()], self.cfg.refill_gaps)
+                refill_gaps(tl, dets, idx[score[idx] >= self.lowest_score()], self.cfg.refill_gaps)
             out.extend(tl)
             if self.cfg.leftovers:
                 used = np.concatenate([t.det_index for t in tl] + [np.zeros(0, np.int64)])
@@ -273,13 +273,13 @@ class Tracker:
             t.id = n
         return out
 
-    def _low(self) -> float:
+    def lowest_score(self) -> float:
         """The lowest score a detection may have to take part at all."""
         cfg = self.cfg
         return cfg.min_conf if cfg.low_conf is None else min(cfg.low_conf, cfg.min_conf)
 
     def _run_class(self, dets: Boxes, idx: np.ndarray, score: np.ndarray, cls: int, next_id: int):
-        idx = idx[score[idx] >= self._low()]
+        idx = idx[score[idx] >= self.lowest_score()]
         bounds = np.flatnonzero(np.diff(dets.frame[idx])) + 1
         state = ClassState(self, cls)
         for chunk in np.split(idx, bounds) if len(idx) else []:

@@ -360,8 +360,7 @@ class OnlineExplainer:
         if len(self.rows) > start:
             table = self._boxes()
             score = np.asarray(self.scores)
-            low = self.tracker.cfg.min_conf if self.tracker.cfg.low_conf is None else min(
-                self.tracker.cfg.low_conf, self.tracker.cfg.min_conf)
+            low = self.tracker.lowest_score()  # the tracker's own rule
             for c, st in self.states.items():
                 idx = np.arange(start, len(self.rows))
                 idx = idx[(table.cls[idx] == c) & (score[idx] >= low)]
