@@ -61,9 +61,9 @@ class FactConfig(Settings):
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
     gap_detection_iou: float = 0.3
-    #: link candidates to and from leftover tracklets (track_unsure/1): needed by
-    #: costs/unsure.lp, where a leftover may extend an object; beliefs/leftovers.lp forbids
-    #: such links, so a domain using it sets this off (Venice-2: 506 leftover tracklets)
+    #: link candidates to and from leftover tracklets (track_unsure/1), for a domain whose
+    #: modules let a leftover extend an object; beliefs/leftovers.lp forbids such links, so a
+    #: domain using it sets this off (fewer candidates to ground)
     leftover_links: bool = True
     #: an occluder may be unseen itself for this many frames that the tracker carried it over
     #: (a tracker_link across a gap), standing linearly between its pieces; 0: only the pieces
