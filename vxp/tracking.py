@@ -360,6 +360,8 @@ class ClassState:
         self.tracker, self.cfg, self.cls = tracker, tracker.cfg, cls
         self.live: list[_Track] = []
         self.done: list[_Track] = []
+        #: the tracklets of finished tracks, made once (a stream asks for them every step)
+        self._made: dict[int, Tracklet] = {}
 
     def step(self, frame: int, chunk: np.ndarray, dets: Boxes, score: np.ndarray, next_id: int) -> int:
         """Associate the rows ``chunk`` of ``dets`` (all in ``frame``); returns the next free id."""
@@ -418,9 +420,13 @@ class ClassState:
         self.live = [t for t in self.live if t.state is not State.REMOVED]
 
     def tracklets(self) -> list[Tracklet]:
-        out = sorted(self.done + self.live, key=lambda t: t.id)
-        tl = [t.tracklet() for t in out]
-        return tl if self.cfg.keep_tentative else [t for t in tl if t.confirmed]
+        """Every track's tracklet so far, in id order (a finished one's made once)."""
+        for t in self.done:
+            if t.id not in self._made:
+                self._made[t.id] = t.tracklet()
+        out = sorted([self._made[t.id] for t in self.done] + [t.tracklet() for t in self.live],
+                     key=lambda t: t.id)
+        return out if self.cfg.keep_tentative else [t for t in out if t.confirmed]
 
 
 def chains(items, links) -> list[list]:

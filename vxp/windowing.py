@@ -303,6 +303,8 @@ class OnlineExplainer:
         self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
         self.next_id = 1
         self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
+        self.table = np.zeros((0, 8))  # the rows as an array (``_boxes``), grown as they come
+        self.table_rows = 0
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
         self.ranks: list[float] = []  # P(true | score) of each detection when it arrived
         self.model: SequenceModel | None = None  # the sequence's estimates
@@ -336,10 +338,21 @@ class OnlineExplainer:
         return rank
 
     def _boxes(self):
+        """The detections so far as a table: the rows that arrived since the last call are
+        appended to an array that doubles as it fills (rebuilding it from every row at every
+        frame made a stream's cost grow with its length)."""
         from vxp.observations import Boxes
 
-        a = np.array(self.rows, float).reshape(-1, 8)
-        return Boxes(a[:, 0].astype(np.int64), np.full(len(a), -1, np.int64), a[:, 1:5], a[:, 5],
+        n, have = len(self.rows), self.table_rows
+        if n > len(self.table):
+            grown = np.zeros((max(2 * len(self.table), n, 64), 8))
+            grown[:have] = self.table[:have]
+            self.table = grown
+        if n > have:
+            self.table[have:n] = np.array(self.rows[have:n], float).reshape(-1, 8)
+            self.table_rows = n
+        a = self.table[:n]
+        return Boxes(a[:, 0].astype(np.int64), np.full(n, -1, np.int64), a[:, 1:5], a[:, 5],
                      a[:, 6].astype(np.int64), a[:, 7].astype(np.int64))
 
     def push(self, frame: int, dets) -> list[Hypothesis]:
