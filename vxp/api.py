@@ -226,11 +226,14 @@ def track_for_abduction(seq: Sequence, domain: Domain, tracker_overrides: dict |
     return Tracker(tcfg).run(seq.dets, list(domain.class_ids), scores)
 
 
-def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None):
-    """Σ_trk and the facts, as ``solve_sequence`` makes them (for queries and tools), but
-    all of them: a question may read input facts the domain's modules do not."""
+def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None = None,
+                  tracked: list[Tracklet] | None = None):
+    """Σ_trk (or its ``tracked`` tracklets, made already) and the facts, as
+    ``solve_sequence`` makes them (for queries and tools), but all of them: a question may
+    read input facts the domain's modules do not."""
     fcfg = FactConfig.from_dict(domain.facts)
-    tracked = track_for_abduction(seq, domain, tracker_overrides)
+    if tracked is None:
+        tracked = track_for_abduction(seq, domain, tracker_overrides)
     model = sequence_model(seq, domain, tracked, fcfg)
     tracklets, prior = split_tracklets(tracked, **fcfg.cuts)
     facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets, true_share(tracked, seq.dets)),
@@ -251,11 +254,12 @@ def query_sequence(seq: Sequence, domain: Domain, question: str, tracker_overrid
     from vxp.windowing import WindowConfig, plan
 
     consts = {**domain.constants, **(constants or {})}
-    tracklets, facts = prepare_facts(seq, domain, tracker_overrides)
+    tracked = track_for_abduction(seq, domain, tracker_overrides)  # once, for both
+    tracklets, facts = prepare_facts(seq, domain, tracker_overrides, tracked)
     fcfg = FactConfig.from_dict(domain.facts)
     if len(plan(tracklets, 1, seq.info.length, WindowConfig.from_dict(domain.window),
                 fcfg.longest_gap)) > 1:
-        run = solve_sequence(seq, domain, tracker_overrides, constants=constants)
+        run = solve_sequence(seq, domain, tracker_overrides, constants=constants, tracklets=tracked)
         return ask_over(facts.text, run.explanation.to_dict(), question)
     return ask(domain.modules, facts.text, question, consts, SolverConfig.from_dict(domain.solver))
 

@@ -192,6 +192,13 @@ def draw(img: np.ndarray, boxes: Boxes, idx: np.ndarray, lab: list[tuple[int, st
     return img
 
 
+def rows_by_frame(boxes: Boxes):
+    """A function from a frame to the indices of ``boxes``' rows there (sorted once)."""
+    order = np.argsort(boxes.frame, kind="stable")
+    fr = boxes.frame[order]
+    return lambda i: order[np.searchsorted(fr, i):np.searchsorted(fr, i, side="right")]
+
+
 def frame_source(video: str | Path | None, size: tuple[int, int], n: int):
     if video is not None:
         from vxp.detection import frames
@@ -215,9 +222,8 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
     noise_ids = {r["trk"] for r in (expl or {}).get("beliefs", []) if r["type"] == "noise"}
     noise = {t["id"]: t.get("boxes", []) for t in (expl or {}).get("tracks", []) if t["id"] in noise_ids}
     lab = labels(expl, fps)
-    order = np.argsort(tracks.frame, kind="stable")
-    fr = tracks.frame[order]
-    b_order = np.argsort(before.frame, kind="stable") if before is not None else None
+    rows_at = rows_by_frame(tracks)
+    before_at = rows_by_frame(before) if before is not None else None
     suffix = out.suffix.lower()
     if suffix and suffix not in VIDEO_CODECS:
         raise VxpError(f"cannot render to {suffix} (a video: {', '.join(VIDEO_CODECS)}; no suffix: "
@@ -231,13 +237,10 @@ def render(tracks: Boxes, out: str | Path, size: tuple[int, int], n_frames: int,
                 break
             if wanted is not None and i not in wanted:
                 continue
-            a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
-            pic = draw(img.copy(), tracks, order[a:z], lab.get(i, []), noise if expl else None, i,
+            pic = draw(img.copy(), tracks, rows_at(i), lab.get(i, []), noise if expl else None, i,
                        f"frame {i}" + (" - explained" if before is not None else ""), key=True)
-            if before is not None:
-                bf = before.frame[b_order]
-                a2, z2 = np.searchsorted(bf, i), np.searchsorted(bf, i, side="right")
-                left = draw(img.copy(), before, b_order[a2:z2], [], None, i, f"frame {i} - tracker",
+            if before is not None and before_at is not None:
+                left = draw(img.copy(), before, before_at(i), [], None, i, f"frame {i} - tracker",
                             key=True)
                 pic = np.hstack([left, pic])
             if progress:

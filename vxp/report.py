@@ -22,7 +22,7 @@ from vxp.errors import VxpError
 from vxp.explanation import Explanation, Sentence
 from vxp.files import atomic_write
 from vxp.observations import Boxes
-from vxp.render import draw, frame_source, labels, timeline_bytes
+from vxp.render import draw, frame_source, labels, rows_by_frame, timeline_bytes
 
 #: key frames at most, and the width of their thumbnails (pixels)
 KEY_FRAMES = 12
@@ -86,8 +86,7 @@ def _pictures(shots: list[Shot], expl: dict, tracks: Boxes, size: tuple[int, int
         return
     scale = min(THUMB_WIDTH / max(size[0], 1), 1.0)
     small = replace(tracks, box=tracks.box * scale)
-    order = np.argsort(small.frame, kind="stable")
-    fr = small.frame[order]
+    rows_at = rows_by_frame(small)
     lab = labels(expl, fps)
     got: dict[int, str] = {}
     for i, img in frame_source(video, size, max(want)):
@@ -95,8 +94,7 @@ def _pictures(shots: list[Shot], expl: dict, tracks: Boxes, size: tuple[int, int
             if scale < 1:
                 img = cv2.resize(img, (round(img.shape[1] * scale), round(img.shape[0] * scale)),
                                  interpolation=cv2.INTER_AREA)
-            a, z = np.searchsorted(fr, i), np.searchsorted(fr, i, side="right")
-            got[i] = _jpeg_b64(draw(img.copy(), small, order[a:z], lab.get(i, []), None, i,
+            got[i] = _jpeg_b64(draw(img.copy(), small, rows_at(i), lab.get(i, []), None, i,
                                     f"frame {i}"))
         if i >= max(want):
             break
