@@ -181,7 +181,7 @@ class Explanation:
             span = vocabulary.frames(w, r)
             if span is None:  # a belief about tracks: when the last of them has begun
                 starts = [info[v]["start"] for a, v in vocabulary.values(w, r).items()
-                          if a.startswith(("Trk", "Face", "Person", "L")) and isinstance(v, int)
+                          if a not in ("T", "T1", "T2") and isinstance(v, int)
                           and "start" in info.get(v, {})]
                 span = (max(starts), max(starts)) if starts else None
             told.append(Sentence(span[0] if span else None, span[1] if span else None,
