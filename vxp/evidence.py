@@ -630,7 +630,7 @@ def new_object_log_density(model: SequenceModel, cls: int, box: np.ndarray) -> f
     if cls in model.plane:
         a, b, sigma, weight = model.plane[cls]
         fit = max(a * (box[1] + box[3]) + b, 1.0)
-        p = weight * normal(lh - math.log(fit), max(sigma, spread * 0.1)) + (1 - weight) * p
+        p = weight * normal(lh - math.log(fit), sigma) + (1 - weight) * p
     return pos + math.log(max(p, 1e-12))
 
 

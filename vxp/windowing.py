@@ -76,11 +76,10 @@ class WindowedResult:
     capped: bool
     cost: list[int]
     timing: dict
-    #: one window (the global program): the other optimal models' shown atoms, its facts
-    #: and how its search ended (more than one: nothing, None, None)
+    #: one window (the global program): the other optimal models' shown atoms and its facts
+    #: (more than one window: none)
     alternatives: list[list[str]] = field(default_factory=list)
     facts: Any = None
-    stopped_by: str | None = None
 
 
 def windows(first: int, last: int, cfg: WindowConfig) -> list[tuple[int, int]]:
@@ -241,7 +240,7 @@ class Committer:
         if len(self.infos) == 1 and self.last is not None:
             # one window is the global program: its whole cost, timing and alternatives
             res, best, facts = self.last
-            out.cost, out.facts, out.stopped_by = list(best.cost), facts, res.stopped_by
+            out.cost, out.facts = list(best.cost), facts
             out.timing = {**res.timing, "total": total}
             out.alternatives = [[a for a in m.atoms if not a.startswith(_TRACED)]
                                 for m in res.models[1:]]
