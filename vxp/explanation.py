@@ -204,10 +204,10 @@ class Explanation:
         """One sentence per event or belief, in time order (:meth:`sentences`)."""
         return [s.text for s in self.sentences()]
 
-    def stories(self) -> list[tuple[dict, list["Sentence"]]]:
+    def stories(self, told: list["Sentence"] | None = None) -> list[tuple[dict, list["Sentence"]]]:
         """Per object, in order of first sight: the object and what is told of it, in time
-        order (every sentence about it or naming it)."""
-        told = self.sentences()
+        order (every sentence about it or naming it); ``told``: :meth:`sentences`, if made."""
+        told = self.sentences() if told is None else told
         out = []
         for o in sorted(self.objects, key=lambda o: (o["start"], o["id"])):
             name = re.compile(rf"\bobject {o['id']}\b")

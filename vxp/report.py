@@ -136,9 +136,9 @@ def report(expl: dict, tracks: Boxes, out: str | Path, size: tuple[int, int], n_
     told = e.sentences()
     shots = key_frames(told, n_frames)
     _pictures(shots, expl, tracks, size, n_frames, video, fps)
-    stories = e.stories()
+    stories = e.stories(told)
     in_story = {id(s) for _, ss in stories for s in ss}
-    others = [s for s in told if id(s) not in in_story]
+    others = [s for s in told if id(s) not in in_story]  # the same objects: told once
     noise = sum(1 for b in e.beliefs if b["type"] == "noise")
     c = e.counts()
     events = sum(v for k, v in c.items() if k not in ("noise", "same_object", "continues"))

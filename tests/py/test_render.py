@@ -84,6 +84,10 @@ def test_report_is_self_contained(scene):
     assert "Scores against the ground truth" in page and "Each object's story" in page
     assert "data:image/jpeg;base64," in page and "data:image/png;base64," in page  # frames, timeline
     assert "missed by the detector" in page and "{" not in page.split("<pre>")[0].split("</style>")[1]
+    # what an object's story tells is not told again among the other findings
+    stories = page.split("Each object's story")[1].split("How sure")[0]
+    gap = [li for li in stories.split("<li>") if "missed by the detector" in li][0].split("</li>")[0]
+    assert stories.count(gap) == 1
     assert "http://" not in page and "https://" not in page and "src='/" not in page
     assert len(page) < 2_000_000
 
