@@ -69,7 +69,7 @@ def score(found: dict[int, list], truth: dict, cls: int, key: str) -> dict:
 def main() -> None:
     import cv2
 
-    from vxp.detection import _detect, detectors_for
+    from vxp.detection import detect_frame, detectors_for
     from vxp.observations import CLASS_IDS
 
     truth = json.loads(TRUTH.read_text())
@@ -91,7 +91,7 @@ def main() -> None:
     for name, names in RUNS.items():
         dets = detectors_for([], upscale=1.5, names=names)
         t0 = time.perf_counter()
-        found = {k: _detect(dets, 0.4, k, img) for k, img in frames.items()}
+        found = {k: detect_frame(dets, 0.4, k, img) for k, img in frames.items()}
         report["detectors"][name] = {
             "person": score(found, truth, CLASS_IDS["person"], "persons"),
             "face": score(found, truth, CLASS_IDS["face"], "faces"),

@@ -262,12 +262,13 @@ def _start_worker(detectors: list[Detector], nms_iou: float) -> None:
     _WORKER.update(detectors=detectors, nms_iou=nms_iou)
 
 
-def _detect(detectors: list[Detector], nms_iou: float, i: int, frame: np.ndarray) -> list[Detection]:
+def detect_frame(detectors: list[Detector], nms_iou: float, i: int, frame: np.ndarray) -> list[Detection]:
+    """Every detector's boxes on one frame (``i``, 1-based), with per-class NMS."""
     return nms([d for det in detectors for d in det.detect(frame, i)], nms_iou)
 
 
 def _detect_in_worker(i: int, frame: np.ndarray) -> tuple[int, list[Detection]]:
-    return i, _detect(_WORKER["detectors"], _WORKER["nms_iou"], i, frame)
+    return i, detect_frame(_WORKER["detectors"], _WORKER["nms_iou"], i, frame)
 
 
 def _numbered(video, max_frames):
@@ -288,7 +289,7 @@ def detect_video(video: str | Path, detectors: list[Detector], out: str | Path,
     found: dict[int, list[Detection]] = {}
     if jobs <= 1:
         for i, frame in _numbered(video, max_frames):
-            found[i] = _detect(detectors, nms_iou, i, frame)
+            found[i] = detect_frame(detectors, nms_iou, i, frame)
             if progress:
                 progress(i)
     else:
