@@ -36,11 +36,15 @@ class SolverConfig(Settings):
     is only a guard, and when it fires the result says so (``SolveResult.stopped_by``)."""
 
     max_models: int = 20  #: cap on enumerated optimal models (0: all)
-    #: conflicts of plain core-guided search (clasp ``usc``); unfinished, its cores are then
-    #: shrunk (``--opt-usc-shrink=min``), which is dearer on easy problems and many times
-    #: faster on crowded ones (a MOT17-13 window: unproven after 59k conflicts plain, proven
-    #: in 4.6k shrunk)
+    #: conflicts of plain core-guided search (clasp ``usc``); unfinished, it goes on
+    #: stratified (``usc,stratify``: cores of the heaviest costs first), which is dearer on
+    #: easy problems and faster on a window full of leftovers (Venice-2's first: 1.4 s
+    #: against 3.4 s shrunk, 21 s plain)
     plain_conflicts: int = 5000
+    #: conflicts of the stratified stage; unfinished, its cores are then also shrunk
+    #: (``--opt-usc-shrink=min``), many times faster on crowded windows (a MOT17-13 window:
+    #: unproven after 59k conflicts plain, proven in 4.6k shrunk)
+    stratified_conflicts: int = 20000
     #: conflicts of the whole search (all stages); then the best model so far, unproven
     conflicts: int = 400000
     time_limit: float = 600.0  #: seconds: a last guard against a runaway search
@@ -201,12 +205,25 @@ def _run(ctl: clingo.Control, on_model, budget: int, deadline: float):
     return res, timed_out
 
 
+def _stages(cfg: SolverConfig, staged: bool) -> list[tuple[str | None, str | None, int]]:
+    """The search's stages (strategy, shrink, conflicts), each going on from the last's
+    learnt nogoods; one stage as the user's options say where they choose (``staged``
+    False)."""
+    if not staged:
+        return [(None, None, cfg.conflicts)]
+    plain = min(cfg.plain_conflicts, cfg.conflicts)
+    strat = min(cfg.stratified_conflicts, cfg.conflicts - plain)
+    stages = [(None, "no", plain), ("usc,stratify", "no", strat),
+              ("usc,stratify", "min", cfg.conflicts - plain - strat)]
+    return [s for s in stages if s[2] > 0]
+
+
 def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) -> SolveResult:
     """Optimise and enumerate on a grounded Control, in stages decided by conflict budgets.
 
     Stage 1 is plain core-guided search; if it ends its budget without a proven optimum,
-    stage 2 shrinks the cores (learnt nogoods are kept on the Control) for the rest of
-    ``cfg.conflicts``. A stage ends with the optimum proven, the model cap, its budget or the
+    stage 2 stratifies it and stage 3 also shrinks the cores (learnt nogoods are kept on the
+    Control) for the rest of ``cfg.conflicts``. A stage ends with the optimum proven, the model cap, its budget or the
     wall-clock guard; only the last depends on the machine's speed, and it is reported."""
     models: list[Model] = []
     seen_first: list[float] = []
@@ -234,13 +251,13 @@ def _search(ctl: clingo.Control, cfg: SolverConfig, t0: float, t_ground: float) 
     conf: Any = ctl.configuration  # clingo's stubs type its groups as str | Configuration | None
     user_shrink = str(conf.solver.opt_usc_shrink) not in ("", "no", "0")
     core = str(conf.solver.opt_strategy).startswith("usc")
-    plain = min(cfg.plain_conflicts, cfg.conflicts)
-    stages = [(None, cfg.conflicts)] if user_shrink or not core or plain >= cfg.conflicts else \
-        [("no", plain), ("min", cfg.conflicts - plain)]
+    stages = _stages(cfg, core and not user_shrink and "stratify" not in str(conf.solver.opt_strategy))
     stopped_by = "conflicts"
     used = 0
     res = None
-    for shrink, budget in stages:
+    for strategy, shrink, budget in stages:
+        if strategy is not None:
+            conf.solver.opt_strategy = strategy
         if shrink is not None:
             conf.solver.opt_usc_shrink = shrink
         models.clear()  # a stage enumerates afresh; only the last stage's models count

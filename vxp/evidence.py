@@ -162,7 +162,8 @@ class SequenceModel:
     #: per class: where its boxes are (the position a new object is likely to start at)
     where: dict[int, Density] = field(default_factory=dict)
     config: EvidenceConfig = field(default_factory=EvidenceConfig)
-    #: track_evidence per track, once for all the windows that see it
+    #: what the windows that see a track (or a gap) would each work out again: its
+    #: evidence, a link's motion, the leftovers on a gap's path (``facts``)
     memo: dict = field(default_factory=dict, repr=False, compare=False)
 
     def report(self) -> dict:

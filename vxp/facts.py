@@ -207,20 +207,44 @@ def _on_path(tracklets: list[Tracklet], inside: np.ndarray, hidden: np.ndarray, 
     return (n > 0) & (mean >= min_iou)
 
 
+def _inside(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int, cls: int,
+            unsure_only: bool) -> np.ndarray:
+    """Indices of the tracklets of class ``cls`` strictly inside the gap (t1, t2)."""
+    m = (s.start > t1) & (s.end < t2) & (s.cls == cls)
+    return np.flatnonzero(m & s.unsure if unsure_only else m)
+
+
+def _on_path_memo(tracklets: list[Tracklet], s: "TrackSummary", inside: np.ndarray,
+                  hidden: np.ndarray, t1: int, min_iou: float, memo: dict | None,
+                  path_key) -> np.ndarray:
+    """``_on_path``, remembered per path (``path_key`` names what the path is made of) and
+    tracklets inside it: the windows overlap, so each gap is asked about in two or three."""
+    if memo is None or path_key is None:
+        return _on_path(tracklets, inside, hidden, t1, min_iou)
+    key = ("on_path", path_key, min_iou, s.ids[inside].tobytes(), s.start[inside].tobytes(),
+           s.end[inside].tobytes())
+    if key not in memo:
+        memo[key] = _on_path(tracklets, inside, hidden, t1, min_iou)
+    return memo[key]
+
+
 def _seen_on_path(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
-                  hidden: np.ndarray, cls: int, min_iou: float) -> bool:
+                  hidden: np.ndarray, cls: int, min_iou: float, memo: dict | None = None,
+                  path_key=None) -> bool:
     """Whether any tracklet, confident or leftover, lies strictly inside the gap (t1, t2) on
     the hidden object's path: the object may have been seen there."""
-    inside = np.flatnonzero((s.start > t1) & (s.end < t2) & (s.cls == cls))
-    return bool(_on_path(tracklets, inside, hidden, t1, min_iou).any())
+    inside = _inside(tracklets, s, t1, t2, cls, False)
+    return bool(_on_path_memo(tracklets, s, inside, hidden, t1, min_iou, memo, path_key).any())
 
 
 def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
-               hidden: np.ndarray, cls: int, min_iou: float) -> list[Tracklet]:
+               hidden: np.ndarray, cls: int, min_iou: float, memo: dict | None = None,
+               path_key=None) -> list[Tracklet]:
     """Leftover tracklets lying strictly inside the gap (t1, t2) on the hidden object's path
     (``_on_path``)."""
-    inside = np.flatnonzero(s.unsure & (s.start > t1) & (s.end < t2) & (s.cls == cls))
-    return [tracklets[k] for k in inside[_on_path(tracklets, inside, hidden, t1, min_iou)]]
+    inside = _inside(tracklets, s, t1, t2, cls, True)
+    on = _on_path_memo(tracklets, s, inside, hidden, t1, min_iou, memo, path_key)
+    return [tracklets[k] for k in inside[on]]
 
 
 def _dominated(tracklets: list[Tracklet], i: int, j: int, motion: int, alone: dict,
@@ -643,6 +667,21 @@ class _Links:
     occluders: _Occluders
 
 
+def _sighting_fit(u: Tracklet, path: np.ndarray, t1: int, t2: int, p_true: np.ndarray,
+                  model: SequenceModel, path_key) -> int:
+    """``sighting_fit`` of leftover ``u`` on the gap (t1, t2), once for all windows."""
+    key = ("sighting", path_key, u.id, u.start, u.end, id(p_true))
+    if key not in model.memo:
+        model.memo[key] = sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start), p_true,
+                                       model)
+    return model.memo[key]
+
+
+def _link_key(a: Tracklet, b: Tracklet) -> tuple:
+    """What a link's gap path and motion are made of (a track of the online explainer grows)."""
+    return (a.id, a.start, a.end, b.id, b.start, b.end)
+
+
 def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactConfig,
                 p_true: np.ndarray, model: SequenceModel, alone: dict,
                 prior: list[tuple[int, int]]) -> _Links:
@@ -650,10 +689,16 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
     continued, jumps = tracker_continuations(tracklets, prior, index)
     occluders = _Occluders.of(tracklets, continued, index, cfg.occluder_gaps)
 
+    memo = model.memo
+
     def hidden_throughout(i: int, j: int) -> bool:
         a, b = tracklets[i], tracklets[j]
-        return occluders.throughout(a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end, b.start,
-                                    a.cls, {i, j})
+        # the occluders of a gap are tracks spanning it: in every window that holds its ends
+        key = ("hidden", _link_key(a, b))
+        if key not in memo:
+            memo[key] = occluders.throughout(a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end,
+                                             b.start, a.cls, {i, j})
+        return memo[key]
 
     links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None,
                             model)
@@ -673,9 +718,11 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
         a, b = tracklets[i], tracklets[j]
         paths[i, j] = _gap_path(a, b)
         seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
-                                cfg.gap_detection_iou)
-        motion[i, j] = link_motion(a, b, s.v_end[i], model, cfg.link_gate, (a.id, b.id) in tracked,
-                                   s.v_start[j])
+                                cfg.gap_detection_iou, memo, _link_key(a, b))
+        key = ("motion", _link_key(a, b), (a.id, b.id) in tracked)
+        if key not in memo:
+            memo[key] = link_motion(a, b, s.v_end[i], model, cfg.link_gate, key[2], s.v_start[j])
+        motion[i, j] = memo[key]
     links = [(i, j, x) for i, j, x in links if not _dominated(
         tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
     return _Links(links, paths, seen, motion, continued, index, occluders)
@@ -694,8 +741,10 @@ def _gap_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCon
             o.add(schema.InnerGap, t.id, t1, t2)
             before, after = t.boxes[t1 - t.start], t.boxes[t2 - t.start]
             path = t.boxes[t1 - t.start + 1:t2 - t.start]
-            for u in _sightings(tracklets, s, t1, t2, path, t.cls, cfg.gap_detection_iou):
-                fit = sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start), p_true, model)
+            gap_key = ("gap", t.id, t.start, t1, t2)
+            for u in _sightings(tracklets, s, t1, t2, path, t.cls, cfg.gap_detection_iou,
+                                model.memo, gap_key):
+                fit = _sighting_fit(u, path, t1, t2, p_true, model, gap_key)
                 o.add(schema.GapDetection, t.id, t.id, u.id)
                 o.add(schema.SightingFit, t.id, t.id, u.id, fit)
             o.box(t.id, t1, before)
@@ -707,7 +756,7 @@ def _gap_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCon
                 o.occluder(c, d, t1, t2, c1, c2)
                 o.n_occ += 1
             if pairs and not _seen_on_path(tracklets, s, t1, t2, path, t.cls,
-                                           cfg.gap_detection_iou):
+                                           cfg.gap_detection_iou, model.memo, gap_key):
                 for c, d, c1, c2, p in lk.occluders.pairs(tracklets, before, after, path, t1, t2,
                                                           t.cls, {i}):
                     o.add(schema.GapOccluderPair, t.id, t1, c.id, d.id, p)
@@ -726,7 +775,7 @@ def _candidate_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: F
         t1, t2 = a.end, b.start
         hidden = lk.paths[i, j]
         for u in lk.seen[i, j]:
-            fit = sighting_fit(u, hidden, t1, min(u.start - t1, t2 - u.start), p_true, model)
+            fit = _sighting_fit(u, hidden, t1, t2, p_true, model, _link_key(a, b))
             o.add(schema.GapDetection, a.id, b.id, u.id)
             o.add(schema.SightingFit, a.id, b.id, u.id, fit)
         for c, d, c1, c2, p in lk.occluders.find(tracklets, a.boxes[-1], b.boxes[0], hidden,
@@ -737,7 +786,7 @@ def _candidate_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: F
             o.occluder(c, d, t1, t2, c1, c2)
             o.n_occ += 1
         if pairs and not _seen_on_path(tracklets, s, t1, t2, hidden, a.cls,
-                                       cfg.gap_detection_iou):
+                                       cfg.gap_detection_iou, model.memo, _link_key(a, b)):
             for c, d, c1, c2, p in lk.occluders.pairs(tracklets, a.boxes[-1], b.boxes[0],
                                                       hidden, t1, t2, a.cls, {i, j}):
                 o.add(schema.OccluderPair, a.id, b.id, c.id, d.id, p)
