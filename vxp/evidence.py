@@ -147,6 +147,65 @@ class Density:
 
 
 @dataclass
+class Camera:
+    """The image motion all objects share (a camera that pans, turns or shakes), estimated
+    from the tracks alone: in each frame, the median shift of the box centres of the
+    tracks seen in it and in the frame before (0 with fewer than ``CAMERA_MIN_TRACKS``),
+    summed into an offset per frame. A static camera's is the detector's jitter and the
+    crowd's common motion, which cost nothing to carry. It moves a prediction: an object
+    keeps its own velocity (its image velocity less the camera's) and the camera moves on
+    as it did (``offset``), so a link across a pan is judged where the object went."""
+
+    first: int
+    offset: np.ndarray  #: (frames, 2) pixels, at frame ``first + i``
+
+    @classmethod
+    def still(cls) -> "Camera":
+        return cls(0, np.zeros((1, 2)))
+
+    @classmethod
+    def of(cls, tracks: list[Tracklet], first: int, last: int) -> "Camera":
+        n = max(last - first + 1, 1)
+        shifts: list[list[np.ndarray]] = [[] for _ in range(n)]
+        for t in tracks:
+            c = _centres(t)
+            ok = t.observed[1:] & t.observed[:-1]
+            for k in np.flatnonzero(ok):
+                f = int(t.frames[k + 1]) - first
+                if 0 <= f < n:
+                    shifts[f].append(c[k + 1] - c[k])
+        step = np.zeros((n, 2))
+        for f, d in enumerate(shifts):
+            if len(d) >= CAMERA_MIN_TRACKS:
+                step[f] = np.median(np.array(d), axis=0)
+        return cls(first, np.cumsum(step, axis=0))
+
+    def at(self, f) -> np.ndarray:
+        i = np.clip(np.asarray(f, np.int64) - self.first, 0, len(self.offset) - 1)
+        return self.offset[i]
+
+    def velocity(self, f) -> np.ndarray:
+        """The camera's image velocity (px/frame) over the ``FIT_FRAMES`` frames up to f."""
+        return (self.at(f) - self.at(np.asarray(f) - FIT_FRAMES)) / FIT_FRAMES
+
+    def predict(self, centre, v, f1, f2) -> np.ndarray:
+        """Where an object at ``centre`` in frame f1 moving at image velocity ``v`` is in
+        frame f2 (arrays broadcast: one row per pair)."""
+        g = np.asarray(f2) - np.asarray(f1)
+        return (np.asarray(centre) + (np.asarray(v) - self.velocity(f1)) * np.asarray(g)[..., None]
+                + self.at(f2) - self.at(f1))
+
+    def moved(self) -> float:
+        """Median image shift per frame (px): what the report says of the camera."""
+        d = np.diff(self.offset, axis=0)
+        return float(np.median(np.hypot(d[:, 0], d[:, 1]))) if len(d) else 0.0
+
+
+#: tracks seen in two frames running whose median shift is the camera's
+CAMERA_MIN_TRACKS = 5
+
+
+@dataclass
 class SequenceModel:
     """What one sequence's observations say, for the costs (per class of object)."""
 
@@ -161,6 +220,7 @@ class SequenceModel:
     plane: dict[int, tuple[float, float, float, float]] = field(default_factory=dict)
     #: per class: where its boxes are (the position a new object is likely to start at)
     where: dict[int, Density] = field(default_factory=dict)
+    camera: Camera = field(default_factory=Camera.still)
     config: EvidenceConfig = field(default_factory=EvidenceConfig)
     #: what the windows that see a track (or a gap) would each work out again: its
     #: evidence, a link's motion, the leftovers on a gap's path (``facts``)
@@ -180,7 +240,8 @@ class SequenceModel:
                                            "velocity_x": [r(v) for v in m.vx],
                                            "velocity_y": [r(v) for v in m.vy]}
                          if (m := self.motion.get(c)) else None,
-                         "ground_plane_weight": r(self.plane[c][3]) if c in self.plane else 0.0}
+                         "ground_plane_weight": r(self.plane[c][3]) if c in self.plane else 0.0,
+                         "camera_shift_px_per_frame": r(self.camera.moved())}
                 for c in sorted(set(self.rates) | set(self.motion) | set(self.starts))}
 
     def band(self) -> tuple[int, int]:
@@ -225,9 +286,11 @@ def t_log_density(z: float) -> float:
     return _T_PEAK - (T_DOF + 1) / 2 * math.log1p(z * z / T_DOF)
 
 
-def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
+def estimate_motion(tracks: list[Tracklet], heights: np.ndarray, camera: Camera | None = None) -> Motion:
     """The tracker's own prediction errors at each lag of ``LAGS``: a velocity fitted on
-    ``FIT_FRAMES`` observed frames, carried k frames on, against the box seen there."""
+    ``FIT_FRAMES`` observed frames, carried k frames on (with the ``camera``), against the
+    box seen there."""
+    cam = camera or Camera.still()
     errs: dict[int, list[tuple[float, float, float]]] = {k: [] for k in LAGS}
     dvs: dict[int, list[tuple[float, float]]] = {k: [] for k in LAGS}
     speeds = []
@@ -242,16 +305,18 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray) -> Motion:
                 continue
             i = past[-1]
             v = _fit_v(fr[past].astype(float), c[past])
-            speeds.append(float(np.hypot(*(v / h[i]))))
+            own = v - cam.velocity(fr[i])  # the object's velocity, the camera's taken off
+            speeds.append(float(np.hypot(*(own / h[i]))))
             pos = {int(o): q for q, o in enumerate(obs)}
             for k in LAGS:
                 j = i + k
                 if j < len(t) and t.observed[j]:
-                    e = (c[i] + v * k - c[j]) / h[i]
+                    e = (cam.predict(c[i], v, fr[i], fr[j]) - c[j]) / h[i]
                     errs[k].append((e[0], e[1], math.log(h[j] / h[i])))
                     ahead = obs[pos[j]:pos[j] + FIT_FRAMES]
                     if len(ahead) == FIT_FRAMES and fr[ahead[-1]] - fr[ahead[0]] <= 2 * FIT_FRAMES:
-                        dv = (_fit_v(fr[ahead].astype(float), c[ahead]) - v) / h[i]
+                        later = _fit_v(fr[ahead].astype(float), c[ahead]) - cam.velocity(fr[ahead[-1]])
+                        dv = (later - own) / h[i]
                         dvs[k].append((dv[0], dv[1]))
     m = Motion()
     got = [k for k in LAGS if len(errs[k]) >= 20]
@@ -417,11 +482,12 @@ def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
     model = SequenceModel(width, height, config=config,
                           plane=ground_plane([t for t in tracklets if t.confirmed]))
     band = model.band()
-    for c in sorted({t.cls for t in tracklets} | set(np.unique(dets.cls).tolist() if len(dets) else [])):
+    classes = sorted({t.cls for t in tracklets} | set(np.unique(dets.cls).tolist() if len(dets) else []))
+    model.camera, model.motion = _motion_models(tracklets, dets, classes, first, last)
+    for c in classes:
         tracks = [t for t in tracklets if t.cls == c and t.confirmed and not t.unsure]
         boxes = dets.box[dets.cls == c]
         heights = boxes[:, 3] if len(boxes) else np.zeros(0)
-        model.motion[c] = estimate_motion(tracks, heights)
         if len(boxes):
             model.where[c] = Density.of(boxes[:, :2] + boxes[:, 2:] / 2, heights, width, height)
         model.rates[c] = estimate_rates(tracks)
@@ -438,6 +504,32 @@ def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
         model.ends[c] = estimate_priors(tracks, "end", first, last, width, height, band, share,
                                         fresh_e)
     return model
+
+
+def _motion_models(tracklets: list[Tracklet], dets, classes: list[int], first: int,
+                   last: int) -> tuple[Camera, dict[int, Motion]]:
+    """The camera's motion and each class's prediction spreads: with the camera's motion
+    taken into account where that predicts the sequence's own tracks better (smaller
+    spreads over the lags, summed in log: a likelihood ratio of the two motion models),
+    else a still camera (the shared motion of a few people walking is not the camera's)."""
+    confirmed = [t for t in tracklets if t.confirmed and not t.unsure]
+    moving = Camera.of(confirmed, first, last)
+    fits = {}
+    for cam in (Camera.still(), moving):
+        table = {}
+        for c in classes:
+            boxes = dets.box[dets.cls == c]
+            table[c] = estimate_motion([t for t in confirmed if t.cls == c],
+                                       boxes[:, 3] if len(boxes) else np.zeros(0), cam)
+        fits[cam is moving] = table
+
+    def score(table: dict[int, Motion]) -> float:
+        return sum(float(np.log(m.x).sum() + np.log(m.y).sum()) for m in table.values())
+
+    common = all(fits[True][c].lags == fits[False][c].lags for c in classes)
+    if common and score(fits[True]) < score(fits[False]):
+        return moving, fits[True]
+    return Camera.still(), fits[False]
 
 
 #: ground-plane fit: at least this many observed boxes of a class, from tracks of at least
@@ -588,11 +680,15 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
     ca = a.boxes[-1, :2] + a.boxes[-1, 2:] / 2
     cb = b.boxes[0, :2] + b.boxes[0, 2:] / 2
     sx, sy, sh = float(m.sigma(g, "x")), float(m.sigma(g, "y")), float(m.sigma(g, "h"))
+    cam = model.camera
     if va is None or not np.isfinite(va).all():
-        va = np.zeros(2)
+        va = cam.velocity(a.end)  # standing still where it is, as far as anyone knows
         sx = math.hypot(sx, m.speed * g)
         sy = math.hypot(sy, m.speed * g)
-    d = (ca + va * g - cb) / h
+        known = False
+    else:
+        known = True
+    d = (cam.predict(ca, va, a.end, b.start) - cb) / h
     r = math.log(b.boxes[0, 3] / a.boxes[-1, 3])
     # the continuation's density (per pixel, per unit of log height; a spread no wider than
     # the image or the heights it shows) against a new object's: starting where the boxes
@@ -602,12 +698,14 @@ def link_motion(a: Tracklet, b: Tracklet, va: np.ndarray | None, model: Sequence
     llr = (t_log_density(d[0] / sx) - math.log(sxh) + t_log_density(d[1] / sy) - math.log(syh)
            + t_log_density(r / sh) - math.log(sh)
            - new_object_log_density(model, a.cls, b.boxes[0]))
-    if vb is not None and np.isfinite(vb).all() and np.isfinite(va).all() and va.any():
+    if vb is not None and np.isfinite(vb).all() and known and va.any():
         # the velocity b starts with: near the one a ended with (the spread of velocity
-        # changes over g frames), against any velocity the sequence's tracks show
-        dv, sp = (vb - va) / h, max(m.speed, 1e-3)
-        for z, sv, u in ((dv[0] / float(m.sigma(g, "vx")), float(m.sigma(g, "vx")), vb[0] / h),
-                         (dv[1] / float(m.sigma(g, "vy")), float(m.sigma(g, "vy")), vb[1] / h)):
+        # changes over g frames), against any velocity the sequence's tracks show (each
+        # the object's own, the camera's taken off)
+        own_a, own_b = va - cam.velocity(a.end), vb - cam.velocity(b.start)
+        dv, sp = (own_b - own_a) / h, max(m.speed, 1e-3)
+        for z, sv, u in ((dv[0] / float(m.sigma(g, "vx")), float(m.sigma(g, "vx")), own_b[0] / h),
+                         (dv[1] / float(m.sigma(g, "vy")), float(m.sigma(g, "vy")), own_b[1] / h)):
             llr += (t_log_density(z) - math.log(sv)) - (t_log_density(u / sp) - math.log(sp))
     extra = -model.config.tracker_weight if tracker_link else 0.0
     return nats(min(max(-llr, -20.0), 50.0) + extra)

@@ -16,6 +16,7 @@ from scipy.ndimage import uniform_filter1d
 from vxp import schema
 from vxp.evidence import (
     PSEUDO,
+    Camera,
     Motion,
     Rates,
     SequenceModel,
@@ -149,8 +150,10 @@ def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
     ce = s.end_box[:, :2] + s.end_box[:, 2:] / 2
     cs = s.start_box[:, :2] + s.start_box[:, 2:] / 2
     known = np.isfinite(s.v_end).all(axis=1)[:, None]
-    v = np.nan_to_num(s.v_end)
-    pred = ce[:, None, :] + v[:, None, :] * gap[:, :, None]
+    cam = model.camera if model else Camera.still()
+    # no velocity: standing still in the scene (the camera's own motion)
+    v = np.where(known, np.nan_to_num(s.v_end), cam.velocity(s.end))
+    pred = cam.predict(ce[:, None, :], v[:, None, :], s.end[:, None], s.start[None, :])
     h = (he + hs) / 2
     g = np.maximum(gap, 1).astype(float)
     dist = np.full(gap.shape, np.inf)

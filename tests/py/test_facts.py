@@ -452,3 +452,51 @@ def test_a_gap_longer_than_max_gap_is_linked_only_behind_an_occluder_throughout(
     assert "link_candidate(1,3)." not in make_facts([before, moves, after], info, long).text
     assert FactConfig(max_gap=45, occluded_max_gap=90).longest_gap == 90
     assert FactConfig(max_gap=45, occluded_max_gap=30).longest_gap == 45
+
+
+# ------------------------------------------------------------------ the camera's motion
+
+def _walkers(pan: bool, seed: int = 0):
+    """Eight people walking straight at their own speeds for 200 frames, boxes jittered
+    by a pixel; with ``pan`` the camera sways (the image shifts by up to 60 px)."""
+    rng = np.random.default_rng(seed)
+    shift = 60 * np.sin(np.arange(200) / 15) if pan else np.zeros(200)
+    out = []
+    for k in range(8):
+        vx = rng.uniform(-1.5, 1.5)
+        rows = [[100 + 50 * k + vx * f + shift[f] + rng.normal(0, 1), 200 + rng.normal(0, 1), 40, 100]
+                for f in range(200)]
+        out.append(_track(k + 1, 1, rows, [True] * 200))
+    return out
+
+
+def test_a_camera_that_pans_is_found_and_followed_and_a_still_one_left_still():
+    from types import SimpleNamespace
+
+    from vxp.evidence import SequenceModel, _motion_models, estimate_motion, link_motion
+
+    for pan in (True, False):
+        tracks = _walkers(pan)
+        dets = SimpleNamespace(box=np.concatenate([t.boxes for t in tracks]),
+                               cls=np.ones(sum(len(t) for t in tracks), int))
+        camera, motion = _motion_models(tracks, dets, [1], 1, 200)
+        assert (camera.moved() > 1.0) == pan
+        if not pan:
+            continue
+        still, still_motion = _motion_models(tracks[:0], dets, [1], 1, 200)
+        # one walker unseen for 20 frames while the camera swings: the same person after the
+        # gap is a far likelier continuation under the camera's motion than under none
+        t = tracks[0]
+        a = _track(1, 1, t.boxes[:90], [True] * 90)
+        b = _track(2, 111, t.boxes[110:], [True] * 90)
+        c = t.boxes[:, :2] + t.boxes[:, 2:] / 2
+        va = (c[89] - c[80]) / 9
+        follow = SequenceModel(640, 480, motion=motion, camera=camera)
+        ignore = SequenceModel(640, 480, motion={1: estimate_motion(tracks, dets.box[:, 3])})
+        assert motion[1].x[-1] < ignore.motion[1].x[-1] / 2  # the pan is no one's own motion
+        other = _track(3, 111, tracks[1].boxes[110:], [True] * 90)  # the next walker
+        # the right continuation is likelier, and told from the wrong one by more
+        right, wrong = link_motion(a, b, va, follow), link_motion(a, other, va, follow)
+        assert right < link_motion(a, b, va, ignore)
+        assert wrong - right > link_motion(a, other, va, ignore) - link_motion(a, b, va, ignore) + 20
+        assert still.moved() == 0
