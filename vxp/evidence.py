@@ -166,19 +166,27 @@ class Camera:
     @classmethod
     def of(cls, tracks: list[Tracklet], first: int, last: int) -> "Camera":
         n = max(last - first + 1, 1)
-        shifts: list[list[np.ndarray]] = [[] for _ in range(n)]
+        frames, shifts = [np.zeros(0, np.int64)], [np.zeros((0, 2))]
         for t in tracks:
-            c = _centres(t)
             ok = t.observed[1:] & t.observed[:-1]
-            for k in np.flatnonzero(ok):
-                f = int(t.frames[k + 1]) - first
-                if 0 <= f < n:
-                    shifts[f].append(c[k + 1] - c[k])
+            c = _centres(t)
+            frames.append(t.frames[1:][ok] - first)
+            shifts.append((c[1:] - c[:-1])[ok])
+        f, d = np.concatenate(frames), np.concatenate(shifts)
+        keep = (f >= 0) & (f < n)
+        f, d = f[keep], d[keep]
+        order = np.argsort(f, kind="stable")
+        f, d = f[order], d[order]
         step = np.zeros((n, 2))
-        for f, d in enumerate(shifts):
-            if len(d) >= CAMERA_MIN_TRACKS:
-                step[f] = np.median(np.array(d), axis=0)
+        cut = np.flatnonzero(np.diff(f)) + 1
+        for lo, hi in zip(np.r_[0, cut], np.r_[cut, len(f)]):
+            if hi - lo >= CAMERA_MIN_TRACKS:
+                step[f[lo]] = np.median(d[lo:hi], axis=0)
         return cls(first, np.cumsum(step, axis=0))
+
+    @property
+    def is_still(self) -> bool:
+        return not self.offset.any()
 
     def at(self, f) -> np.ndarray:
         i = np.clip(np.asarray(f, np.int64) - self.first, 0, len(self.offset) - 1)
@@ -290,7 +298,7 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray, camera: Camera 
     """The tracker's own prediction errors at each lag of ``LAGS``: a velocity fitted on
     ``FIT_FRAMES`` observed frames, carried k frames on (with the ``camera``), against the
     box seen there."""
-    cam = camera or Camera.still()
+    cam = camera if camera is not None and not camera.is_still else None
     errs: dict[int, list[tuple[float, float, float]]] = {k: [] for k in LAGS}
     dvs: dict[int, list[tuple[float, float]]] = {k: [] for k in LAGS}
     speeds = []
@@ -299,23 +307,26 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray, camera: Camera 
         if len(obs) < FIT_FRAMES + 2:
             continue
         c, h, fr = _centres(t), t.boxes[:, 3], t.frames
+        # the camera at each frame of the track: its offset and velocity
+        off = cam.at(fr) if cam else np.zeros((len(t), 2))
+        cv = cam.velocity(fr) if cam else np.zeros((len(t), 2))
+        pos = {int(o): q for q, o in enumerate(obs)}
         for n in range(FIT_FRAMES - 1, len(obs) - 1, 5):  # anchors every 5 observed frames
             past = obs[n - FIT_FRAMES + 1:n + 1]
             if fr[past[-1]] - fr[past[0]] > 2 * FIT_FRAMES:
                 continue
             i = past[-1]
             v = _fit_v(fr[past].astype(float), c[past])
-            own = v - cam.velocity(fr[i])  # the object's velocity, the camera's taken off
+            own = v - cv[i]  # the object's velocity, the camera's taken off
             speeds.append(float(np.hypot(*(own / h[i]))))
-            pos = {int(o): q for q, o in enumerate(obs)}
             for k in LAGS:
                 j = i + k
                 if j < len(t) and t.observed[j]:
-                    e = (cam.predict(c[i], v, fr[i], fr[j]) - c[j]) / h[i]
+                    e = (c[i] + own * k + off[j] - off[i] - c[j]) / h[i]
                     errs[k].append((e[0], e[1], math.log(h[j] / h[i])))
                     ahead = obs[pos[j]:pos[j] + FIT_FRAMES]
                     if len(ahead) == FIT_FRAMES and fr[ahead[-1]] - fr[ahead[0]] <= 2 * FIT_FRAMES:
-                        later = _fit_v(fr[ahead].astype(float), c[ahead]) - cam.velocity(fr[ahead[-1]])
+                        later = _fit_v(fr[ahead].astype(float), c[ahead]) - cv[ahead[-1]]
                         dv = (later - own) / h[i]
                         dvs[k].append((dv[0], dv[1]))
     m = Motion()
@@ -515,7 +526,7 @@ def _motion_models(tracklets: list[Tracklet], dets, classes: list[int], first: i
     confirmed = [t for t in tracklets if t.confirmed and not t.unsure]
     moving = Camera.of(confirmed, first, last)
     fits = {}
-    for cam in (Camera.still(), moving):
+    for cam in (Camera.still(), moving) if not moving.is_still else (moving,):
         table = {}
         for c in classes:
             boxes = dets.box[dets.cls == c]
@@ -526,6 +537,8 @@ def _motion_models(tracklets: list[Tracklet], dets, classes: list[int], first: i
     def score(table: dict[int, Motion]) -> float:
         return sum(float(np.log(m.x).sum() + np.log(m.y).sum()) for m in table.values())
 
+    if moving.is_still:
+        return moving, fits[True]
     common = all(fits[True][c].lags == fits[False][c].lags for c in classes)
     if common and score(fits[True]) < score(fits[False]):
         return moving, fits[True]

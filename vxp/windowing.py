@@ -301,14 +301,14 @@ class OnlineExplainer:
         self.scfg = SolverConfig.from_dict(domain.solver)
         self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
         self.next_id = 1
-        self.rows: list[tuple] = []  # (frame, x, y, w, h, conf, cls, line)
-        self.table = np.zeros((0, 8))  # the rows as an array (``_boxes``), grown as they come
+        #: (frame, x, y, w, h, conf, cls, line, the tracker's score, P(true | score) when it
+        #: arrived) of each detection so far
+        self.rows: list[tuple] = []
+        self.table = np.zeros((0, 10))  # the rows as an array (``_boxes``), grown as they come
         self.table_rows = 0
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
-        self.ranks: list[float] = []  # P(true | score) of each detection when it arrived
         self.model: SequenceModel | None = None  # the sequence's estimates
         self.modelled = 0  # from how many tracks
-        self.scores: list[float] = []  # what the tracker's thresholds saw
         self.mixture: dict[int, tuple[int, Any]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
         self.done = False  # the stream has ended (finish): every encounter is over
@@ -336,6 +336,18 @@ class OnlineExplainer:
                 return float(model.score(np.array([conf]))[0])
         return rank
 
+    @property
+    def scores(self) -> np.ndarray:
+        """The tracker's score of each detection so far (what its thresholds saw)."""
+        self._boxes()
+        return self.table[:len(self.rows), 8]
+
+    @property
+    def ranks(self) -> np.ndarray:
+        """P(true | score) of each detection so far, as the stream had it when it arrived."""
+        self._boxes()
+        return self.table[:len(self.rows), 9]
+
     def _boxes(self):
         """The detections so far as a table: the rows that arrived since the last call are
         appended to an array that doubles as it fills (rebuilding it from every row at every
@@ -344,11 +356,11 @@ class OnlineExplainer:
 
         n, have = len(self.rows), self.table_rows
         if n > len(self.table):
-            grown = np.zeros((max(2 * len(self.table), n, 64), 8))
+            grown = np.zeros((max(2 * len(self.table), n, 64), 10))
             grown[:have] = self.table[:have]
             self.table = grown
         if n > have:
-            self.table[have:n] = np.array(self.rows[have:n], float).reshape(-1, 8)
+            self.table[have:n] = np.array(self.rows[have:n], float).reshape(-1, 10)
             self.table_rows = n
         a = self.table[:n]
         return Boxes(a[:, 0].astype(np.int64), np.full(n, -1, np.int64), a[:, 1:5], a[:, 5],
@@ -364,14 +376,14 @@ class OnlineExplainer:
             pos = int(np.searchsorted(seen, c, side="right"))
             self.seen[k_cls] = seen = np.insert(seen, pos, c)
             rank = (pos + 1) / len(seen)
-            self.scores.append(self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture"
-                                           else rank, self.tracker.cfg.confidence))
-            self.ranks.append(self._score(k_cls, c, 0.5, "mixture"))
-            self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k])))
+            score = self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture" else rank,
+                                self.tracker.cfg.confidence)
+            self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k]), score,
+                              self._score(k_cls, c, 0.5, "mixture")))
         self.frame = frame
         if len(self.rows) > start:
             table = self._boxes()
-            score = np.asarray(self.scores)
+            score = self.table[:len(self.rows), 8]
             low = self.tracker.lowest_score()  # the tracker's own rule
             for c, st in self.states.items():
                 idx = np.arange(start, len(self.rows))
@@ -415,7 +427,7 @@ class OnlineExplainer:
         last = self.frame
         # decide from the first frame not yet final: windows stay delay + step frames long
         a = self.boundary
-        self.committer.conf_rank = np.asarray(self.ranks)
+        self.committer.conf_rank = self.ranks
         self._estimate()
         nxt = last + 1 if final else max(last - self.delay + 1, a)
         new = self.committer.window(tl, a, last, last, nxt, {t.id: t for t in tl})
