@@ -376,14 +376,14 @@ class OnlineExplainer:
             pos = int(np.searchsorted(seen, c, side="right"))
             self.seen[k_cls] = seen = np.insert(seen, pos, c)
             rank = (pos + 1) / len(seen)
-            score = self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture" else rank,
-                                self.tracker.cfg.confidence)
-            self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k]), score,
+            seen_as = self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture" else rank,
+                                  self.tracker.cfg.confidence)
+            self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k]), seen_as,
                               self._score(k_cls, c, 0.5, "mixture")))
         self.frame = frame
         if len(self.rows) > start:
             table = self._boxes()
-            score = self.table[:len(self.rows), 8]
+            score = self.scores
             low = self.tracker.lowest_score()  # the tracker's own rule
             for c, st in self.states.items():
                 idx = np.arange(start, len(self.rows))
