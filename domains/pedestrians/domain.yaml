@@ -50,7 +50,7 @@ abduction_tracker:
   # noise or as sightings of hidden objects (beliefs/seen_in_gap)
   leftovers: true
 evidence:
-  detection_weight: 0.7
+  detection_weight: 0.3
   tracker_weight: 4.0
 facts:
   max_gap: 60
