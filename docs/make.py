@@ -266,6 +266,12 @@ def online() -> list[str]:
         out.append(f"| {k} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} | "
                    f"{r['solve']['MOTA']:.1f} / {r['solve']['IDF1']:.1f} | "
                    f"{r['online']['MOTA']:.1f} / {r['online']['IDF1']:.1f} | {r['online_ms_per_frame']} |")
+    lat = _load("online_latency.json")
+    if lat:
+        out += ["", f"Latency over a simulated stream of {lat['frames']} frames (1000-frame scenes "
+                "of 33 people one after another; `--latency`): "
+                f"{lat['early_ms_per_frame']:.1f} ms a frame at frames 1001-2000, "
+                f"{lat['late_ms_per_frame']:.1f} over the last 1000 (x{lat['ratio']:.2f})."]
     return out + [""]
 
 

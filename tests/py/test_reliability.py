@@ -154,8 +154,8 @@ def test_video_that_cannot_be_opened(tmp_path):
 
 
 def test_staged_core_search_reaches_the_same_optimum(tmp_path):
-    # plain cores only, shrunk cores from the start, and the staged default must agree on
-    # the optimum; the user's --opt-usc-shrink replaces the staging
+    # plain cores only, stratified or shrunk cores from the start, and the staged default
+    # must agree on the optimum; the user's --opt-usc-shrink replaces the staging
     from vxp.abduction import SolverConfig, solve
     from vxp.api import prepare_facts
 
@@ -164,9 +164,11 @@ def test_staged_core_search_reaches_the_same_optimum(tmp_path):
     d = get_domain("pedestrians")
     _, facts = prepare_facts(read_sequence(tmp_path / "s"), d)
     costs = set()
-    for plain, user in ((5000, []), (10**9, []), (0, []), (0, ["--opt-usc-shrink=bin"])):
+    for plain, strat, user in ((5000, 20000, []), (10**9, 0, []), (0, 10**9, []), (0, 0, []),
+                               (0, 0, ["--opt-usc-shrink=bin"])):
         res = solve(d.modules, facts.text, d.constants,
-                    SolverConfig(plain_conflicts=plain, conflicts=10**6), user)
+                    SolverConfig(plain_conflicts=plain, stratified_conflicts=strat,
+                                 conflicts=10**6), user)
         assert res.proven_optimal and res.stopped_by in ("exhausted", "models")
         costs.add(tuple(res.best.cost))
     assert len(costs) == 1
