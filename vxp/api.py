@@ -107,7 +107,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     thresholds = Tracker(tcfg).scores(seq.dets)  # fitted once, for tracking and accounting
     if tracklets is None:
         tracklets = track_for_abduction(seq, domain, tracker_overrides, thresholds)
-    ranks = p_true(seq.dets, true_share(tracklets, seq.dets))
+    ranks = p_true(seq.dets, true_share(tracklets, seq.dets), tracklets)
     model = sequence_model(seq, domain, tracklets, fcfg)
     tracklets, prior = split_tracklets(tracklets, **fcfg.cuts)
     scfg = SolverConfig.from_dict({**domain.solver, **(solver_overrides or {})})
@@ -236,7 +236,7 @@ def prepare_facts(seq: Sequence, domain: Domain, tracker_overrides: dict | None 
         tracked = track_for_abduction(seq, domain, tracker_overrides)
     model = sequence_model(seq, domain, tracked, fcfg)
     tracklets, prior = split_tracklets(tracked, **fcfg.cuts)
-    facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets, true_share(tracked, seq.dets)),
+    facts = make_facts(tracklets, seq.info, fcfg, p_true(seq.dets, true_share(tracked, seq.dets), tracked),
                        domain.class_ids,
                        prior=prior, model=model)
     return tracklets, facts

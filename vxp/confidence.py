@@ -175,11 +175,13 @@ def detections_scale(dets, mode: str) -> np.ndarray:
     return confidence_scale(dets.conf, dets.cls, mode, dets.line, dets.path)
 
 
-def p_true(dets, prior: dict[int, float] | None = None) -> np.ndarray:
+def p_true(dets, prior: dict[int, float] | None = None, tracks=None) -> np.ndarray:
     """P(true | score) of every detection: its upper-mode probability under its class's
-    mixture in the sequence. Where a class has too few or only equal scores for a fit, the
-    score says nothing and the detection gets its class's ``prior`` (P(true) without a
-    score: ``vxp.evidence.true_share``, the share the tracker confirms), else 0.5."""
+    mixture in the sequence, or, given the tracker's ``tracks`` (tracklets of any kind,
+    leftovers too), under the latent classes of those tracks (``TrackClasses``), which the
+    mixture starts. Where a class has too few or only equal scores for a fit, the score says
+    nothing and the detection gets its class's ``prior`` (P(true) without a score:
+    ``vxp.evidence.true_share``, the share the tracker confirms), else 0.5."""
     out = np.array([(prior or {}).get(int(c), 0.5) for c in dets.cls], float)
     for c in np.unique(dets.cls) if len(dets) else []:
         m = dets.cls == c
@@ -187,4 +189,66 @@ def p_true(dets, prior: dict[int, float] | None = None) -> np.ndarray:
         if model is not None:
             _report_outliers(dets.conf[m], model, dets.line[m], dets.path)
             out[m] = model.score(dets.conf[m])
+            if tracks is not None:
+                out[m] = TrackClasses.fit(dets.conf[m], np.flatnonzero(m),
+                                          [t for t in tracks if t.cls == c], out[m]).posterior
     return out
+
+
+class TrackClasses:
+    """A detector's scores as two latent classes of whole tracks, real objects and false
+    responses, each with its own distribution of scores (over the sequence's score deciles,
+    add-one smoothed), fitted by EM over the tracker's tracks and the detections no track
+    took (each a track of its own); a track's detections share its class. Started from the
+    score mixture's posterior. The two modes of a detector's scores need not be its two
+    classes: on MOT17, 38-95 % of the detections the mixture puts in the lower mode belong
+    to real people's tracks (whose scores dip where they are half hidden), which the tracks
+    show and the scores alone do not. ``posterior``: P(true | score) per detection; the real
+    class is the one whose scores lie higher.
+
+    Written out (20 lines of numpy) rather than taken from a library: a two-class mixture
+    of multinomials over groups is in none of this project's dependencies."""
+
+    BINS = 10  #: score deciles (fewer where scores heap on one value)
+    ITERATIONS = 100
+
+    def __init__(self, posterior: np.ndarray, share: float):
+        self.posterior, self.share = posterior, share
+
+    @classmethod
+    def fit(cls, conf: np.ndarray, rows: np.ndarray, tracks, start: np.ndarray) -> "TrackClasses":
+        edges = np.unique(np.quantile(conf, np.linspace(0, 1, cls.BINS + 1)[1:-1]))
+        nb = len(edges) + 1
+        if nb < 2:
+            return cls(start, float(start.mean()))
+        b = np.searchsorted(edges, conf, side="right")
+        where = np.full(int(rows.max()) + 1 if len(rows) else 0, -1, np.int64)
+        where[rows] = np.arange(len(rows))
+        units, taken = [], np.zeros(len(rows), bool)
+        for t in tracks:
+            k = t.det_index[t.observed]
+            k = where[k[(k >= 0) & (k < len(where))]]
+            k = k[k >= 0]
+            if len(k):
+                units.append(k)
+                taken[k] = True
+        units += [np.array([k]) for k in np.flatnonzero(~taken)]
+        counts = np.zeros((len(units), nb))
+        for u, k in enumerate(units):
+            np.add.at(counts[u], b[k], 1.0)
+        r1 = np.array([start[k].mean() for k in units])
+        r = np.c_[1 - r1, r1]
+        theta = np.full((2, nb), 1.0 / nb)
+        for _ in range(cls.ITERATIONS):
+            prior = np.clip(r.mean(0), 1e-6, 1 - 1e-6)
+            theta = r.T @ counts + 1.0
+            theta /= theta.sum(1, keepdims=True)
+            ll = np.log(prior) + counts @ np.log(theta).T
+            r = np.exp(ll - ll.max(1, keepdims=True))
+            r /= r.sum(1, keepdims=True)
+        n = counts.sum(1)
+        share = float((r[:, 1] * n).sum() / n.sum())  # of the detections, in real tracks
+        if (theta[1] * np.arange(nb)).sum() < (theta[0] * np.arange(nb)).sum():
+            theta, share = theta[::-1], 1 - share
+        post = share * theta[1] / (share * theta[1] + (1 - share) * theta[0])
+        return cls(post[b], share)

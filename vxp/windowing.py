@@ -309,6 +309,7 @@ class OnlineExplainer:
         self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
         self.model: SequenceModel | None = None  # the sequence's estimates
         self.modelled = 0  # from how many tracks
+        self.refined = np.zeros(0)  # P(true | score) of the detections at the last estimate
         self.mixture: dict[int, tuple[int, Any]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
         self.done = False  # the stream has ended (finish): every encounter is over
@@ -407,6 +408,7 @@ class OnlineExplainer:
     def _estimate(self) -> None:
         """The sequence's estimates (vxp.evidence) from the stream so far, made again as the
         tracker's tracks grow by a quarter (so estimating stays linear overall)."""
+        from vxp.confidence import p_true
         from vxp.evidence import EvidenceConfig, estimate
         from vxp.facts import fresh_shares
 
@@ -414,11 +416,15 @@ class OnlineExplainer:
         if self.model is not None and len(tl) < 1.25 * self.modelled:
             return
         n = self.frame
-        self.model = estimate(tl, self._boxes(), 1, n, self.info.width, self.info.height,
+        boxes = self._boxes()
+        self.model = estimate(tl, boxes, 1, n, self.info.width, self.info.height,
                               EvidenceConfig.from_dict(self.domain.evidence),
                               links=lambda ts, m: fresh_shares(ts, self.fcfg, 1, n, m))
         self.modelled = len(tl)
         self.committer.model = self.model
+        # P(true | score) of the detections so far, under the latent classes of the tracks
+        # so far (as offline); newer detections keep the mixture's until the next estimate
+        self.refined = p_true(boxes, None, tl)
 
     def _explain(self, final: bool) -> list[Hypothesis]:
         tl = self._tracklets()
@@ -427,8 +433,9 @@ class OnlineExplainer:
         last = self.frame
         # decide from the first frame not yet final: windows stay delay + step frames long
         a = self.boundary
-        self.committer.conf_rank = self.ranks
         self._estimate()
+        ranks = self.ranks
+        self.committer.conf_rank = np.r_[self.refined, ranks[len(self.refined):]]
         nxt = last + 1 if final else max(last - self.delay + 1, a)
         new = self.committer.window(tl, a, last, last, nxt, {t.id: t for t in tl})
         self.boundary = nxt
