@@ -146,6 +146,46 @@ def test_confidence_mixture_finds_the_false_mode_whatever_the_scale():
         assert ConfidenceMixture.fit(no) is None and np.all(mixture_confidence(no) == 1.0)
 
 
+def test_tracks_tell_real_people_in_the_lower_score_mode_from_false_responses():
+    # MOT17's way: real people score 1.0 mostly but dip (half hidden) into a lower mode
+    # that false responses share; a false response is a short track of low scores alone
+    from vxp.confidence import p_true
+    from vxp.observations import Boxes
+    from vxp.tracking import Tracklet
+
+    rng = np.random.default_rng(5)
+    conf, tracks, real = [], [], []
+    for k in range(20):  # 20 people, 60 frames each, a fifth of their scores in the dip
+        n = 60
+        c = np.where(rng.random(n) < 0.2, rng.uniform(0.05, 0.8, n), 1.0)
+        tracks.append((len(conf), n))
+        conf += c.tolist()
+        real += [True] * n
+    for k in range(60):  # false responses: 1-3 frames of low scores
+        n = int(rng.integers(1, 4))
+        tracks.append((len(conf), n))
+        conf += rng.uniform(0.05, 0.8, n).tolist()
+        real += [False] * n
+    conf, real = np.array(conf), np.array(real)
+    n = len(conf)
+    dets = Boxes(np.zeros(n, np.int64), np.full(n, -1, np.int64), np.zeros((n, 4)), conf,
+                 np.ones(n, np.int64), np.arange(n))
+    made = [Tracklet(i + 1, np.arange(n), np.zeros((n, 4)), conf[a:a + n], np.ones(n, bool),
+                     np.arange(a, a + n)) for i, (a, n) in enumerate(tracks)]
+    scores_only, with_tracks = p_true(dets), p_true(dets, None, made)
+    dip = conf < 1.0
+    # the mixture calls the dip false; with the tracks, P(true) in the dip is the share of
+    # real people's detections there (a score alone tells no more)
+    assert scores_only[dip & real].mean() < 0.2
+    assert abs(with_tracks[dip].mean() - real[dip].mean()) < 0.1
+    assert with_tracks[~dip].min() > 0.9
+    # and the log-likelihood of the truth is higher
+    def ll(p):
+        p = np.clip(p, 0.02, 0.98)
+        return float(np.where(real, np.log(p), np.log(1 - p)).mean())
+    assert ll(with_tracks) > ll(scores_only) + 0.1
+
+
 def test_mixture_thresholds_track_and_stream():
     from vxp.api import solve_online, track_only, tracker_config
     from vxp.domains import get_domain
