@@ -156,41 +156,48 @@ class Camera:
     keeps its own velocity (its image velocity less the camera's) and the camera moves on
     as it did (``offset``), so a link across a pan is judged where the object went."""
 
-    first: int
-    offset: np.ndarray  #: (frames, 2) pixels, at frame ``first + i``
+    frames: np.ndarray  #: (k,) the frames the image shifted at, ascending
+    offset: np.ndarray  #: (k, 2) pixels: the image's shift from the start up to each
+    length: int = 1  #: frames the estimate spans (the others shifted by nothing)
 
     @classmethod
     def still(cls) -> "Camera":
-        return cls(0, np.zeros((1, 2)))
+        return cls(np.zeros(0, np.int64), np.zeros((0, 2)))
 
     @classmethod
     def of(cls, tracks: list[Tracklet], first: int, last: int) -> "Camera":
-        n = max(last - first + 1, 1)
         frames, shifts = [np.zeros(0, np.int64)], [np.zeros((0, 2))]
         for t in tracks:
             ok = t.observed[1:] & t.observed[:-1]
             c = _centres(t)
-            frames.append(t.frames[1:][ok] - first)
+            frames.append(t.frames[1:][ok])
             shifts.append((c[1:] - c[:-1])[ok])
         f, d = np.concatenate(frames), np.concatenate(shifts)
-        keep = (f >= 0) & (f < n)
+        keep = (f >= first) & (f <= last)
         f, d = f[keep], d[keep]
         order = np.argsort(f, kind="stable")
         f, d = f[order], d[order]
-        step = np.zeros((n, 2))
+        at, step = [], []
         cut = np.flatnonzero(np.diff(f)) + 1
         for lo, hi in zip(np.r_[0, cut], np.r_[cut, len(f)]):
             if hi - lo >= CAMERA_MIN_TRACKS:
-                step[f[lo]] = np.median(d[lo:hi], axis=0)
-        return cls(first, np.cumsum(step, axis=0))
+                at.append(int(f[lo]))
+                step.append(np.median(d[lo:hi], axis=0))
+        # sparse in frames: a video's frame numbers may run to 10^9 with few of them used
+        return cls(np.array(at, np.int64), np.cumsum(np.array(step).reshape(-1, 2), axis=0),
+                   max(last - first + 1, 1))
 
     @property
     def is_still(self) -> bool:
         return not self.offset.any()
 
     def at(self, f) -> np.ndarray:
-        i = np.clip(np.asarray(f, np.int64) - self.first, 0, len(self.offset) - 1)
-        return self.offset[i]
+        """The image's shift (px) from the start up to frame(s) f."""
+        f = np.asarray(f, np.int64)
+        if not len(self.frames):
+            return np.zeros((*f.shape, 2))
+        i = np.searchsorted(self.frames, f, side="right") - 1
+        return np.where((i >= 0)[..., None], self.offset[np.maximum(i, 0)], 0.0)
 
     def velocity(self, f) -> np.ndarray:
         """The camera's image velocity (px/frame) over the ``FIT_FRAMES`` frames up to f."""
@@ -205,8 +212,12 @@ class Camera:
 
     def moved(self) -> float:
         """Median image shift per frame (px): what the report says of the camera."""
-        d = np.diff(self.offset, axis=0)
-        return float(np.median(np.hypot(d[:, 0], d[:, 1]))) if len(d) else 0.0
+        d = np.diff(np.r_[np.zeros((1, 2)), self.offset], axis=0)
+        mags = np.hypot(d[:, 0], d[:, 1])
+        still = self.length - len(mags)  # frames with no shift
+        if still > len(mags):
+            return 0.0
+        return float(np.median(np.r_[np.zeros(max(still, 0)), mags]))
 
 
 #: tracks seen in two frames running whose median shift is the camera's
