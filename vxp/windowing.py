@@ -158,6 +158,7 @@ class Committer:
         self.clingo_args, self.prior, self.first = clingo_args, prior, first
         self.uses = signatures_used(tuple(modules), TRACE)
         self.committed: list[Hypothesis] = []
+        self.by_track: dict[int, list[int]] = {}  # track -> its committed hypotheses (indices)
         self.done_terms: set[str] = set()
         self.pending: dict[str, tuple[clingo.Symbol, set[int]]] = {}
         self.infos: list[dict] = []
@@ -177,8 +178,8 @@ class Committer:
         sub = [t for t in tracklets if t.end >= lo and t.start <= hi]
         ids = {t.id for t in sub}
         facts = make_facts(sub, self.info, fcfg, self.conf_rank, self.class_names, self.first, last,
-                           window=(a, horizon), extra=_committed_facts(self.committed, ids),
-                           prior=self.prior, decided_gaps=_committed_gaps(self.committed, ids),
+                           window=(a, horizon), extra=_committed_facts(self._touching(ids), ids),
+                           prior=self.prior, decided_gaps=_committed_gaps(self._touching(ids), ids),
                            model=self.model, uses=self.uses)
         res: SolveResult = solve(self.modules, facts.text + TRACE, self.constants, self.scfg,
                                  self.clingo_args)
@@ -205,6 +206,8 @@ class Committer:
             if not times or min(times) < nxt:
                 h.shown = key in shown_keys
                 self.committed.append(h)
+                for t in {t for _, t in h.explains} | {x for pair in h.links for x in pair}:
+                    self.by_track.setdefault(t, []).append(len(self.committed) - 1)
                 self.done_terms.add(key)
                 new.append(h)
         # other shown atoms (complex events, part-whole beliefs): an atom of the previous
@@ -226,6 +229,10 @@ class Committer:
                            "rules": res.stats.get("rules"), "conflicts": res.stats.get("conflicts"),
                            "proven_optimal": res.proven_optimal, "stopped_by": res.stopped_by})
         return new
+
+    def _touching(self, ids: set[int]) -> list[Hypothesis]:
+        """The committed hypotheses that name a track of ``ids``, in the order committed."""
+        return [self.committed[k] for k in sorted({k for t in ids for k in self.by_track.get(t, [])})]
 
     def result(self, total: float) -> WindowedResult:
         atoms = [h.term for h in self.committed if h.shown]
@@ -395,12 +402,20 @@ class OnlineExplainer:
             return self._explain(final=False)
         return []
 
-    def _tracklets(self) -> list[Tracklet]:
-        """The tracker's tracklets so far, cut as the offline pipeline cuts them (with ids that
-        stay stable as the stream grows); the tracker's own links become the prior."""
+    def _tracklets(self, whole: bool = False) -> list[Tracklet]:
+        """The tracker's tracklets so far (``whole``; else those the next window can need),
+        cut as the offline pipeline cuts them (with ids that stay stable as the stream
+        grows); the tracker's own links become the prior."""
         from vxp.cuts import split_tracklets
 
         tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
+        if not whole:
+            # the window looks no further back than the longest link: older tracks matter
+            # only where they overlap a recent one (a cut where they met), so the work per
+            # step does not grow with the stream
+            recent = [t for t in tl if t.end >= self.boundary - self.fcfg.longest_gap]
+            since = min((t.start for t in recent), default=self.frame)
+            tl = [t for t in tl if t.end >= since]
         tl, self.committer.prior = split_tracklets(tl, **self.fcfg.cuts, stable_ids=True,
                                                    until=None if self.done else self.frame)
         return tl
@@ -445,4 +460,4 @@ class OnlineExplainer:
         """Explain what is left; the tracklets and the whole explanation."""
         self.done = True
         self._explain(final=True)
-        return self._tracklets(), self.committer.result(time.perf_counter() - self.t0)
+        return self._tracklets(whole=True), self.committer.result(time.perf_counter() - self.t0)
