@@ -8,9 +8,10 @@ chosen offline on these runs (benchmarks/tune_cv.py).
     python benchmarks/bench_online.py --latency 20000   # latency over a long stream only
                                                         # (online_latency.json)
 
-The latency run streams a simulated scene of that many frames (1000-frame scenes of 33
-people one after another, as bench_scaling's, so that every stretch is equally crowded) and
-times each block of 1000 frames: per-frame latency late in the stream against early.
+The latency run streams a simulated scene of that many frames (one 1000-frame scene of 33
+people, seed 7, over and over, so that every stretch holds the same work) and times each
+block of 1000 frames: per-frame latency late in the stream against early (the second
+block: the first also fills the estimates).
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ def latency(frames: int, out: str) -> None:
     from vxp.windowing import OnlineExplainer
 
     with tempfile.TemporaryDirectory() as tmp:
-        seq = read_sequence(tiled(frames, Path(tmp) / "stream"))
+        seq = read_sequence(tiled(frames, Path(tmp) / "stream", same=True))
     ox = OnlineExplainer(get_domain("pedestrians"), seq.info)
     order = np.argsort(seq.dets.frame, kind="stable")
     at = seq.dets.frame[order]

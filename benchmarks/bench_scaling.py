@@ -61,13 +61,13 @@ def doubled(src: Path, dst: Path) -> Path:
     return dst
 
 
-def tiled(n: int, dst: Path, block: int = 1000) -> Path:
+def tiled(n: int, dst: Path, block: int = 1000, same: bool = False) -> Path:
     """A simulated scene of n frames made of independent 1000-frame scenes (33 objects each,
-    seeds 7, 8, ...) one after the other: equally crowded at every length, which one long
-    simulation is not (its first frames hold fewer people)."""
+    seeds 7, 8, ..., or seed 7 each time with ``same``) one after the other: equally crowded
+    at every length, which one long simulation is not (its first frames hold fewer people)."""
     rows = []
     for i in range(n // block):
-        cfg = SimConfig(seed=7 + i, frames=block, objects=33)
+        cfg = SimConfig(seed=7 if same else 7 + i, frames=block, objects=33)
         rows += [(f + i * block, *rest) for f, *rest in simulate(cfg)["det"]]
     cfg = SimConfig(seed=7, frames=n, objects=33 * n // block)
     return write_scene({"det": rows, "gt": [], "fp": [], "faces": [], "events": []}, cfg, dst)

@@ -268,8 +268,8 @@ def online() -> list[str]:
                    f"{r['online']['MOTA']:.1f} / {r['online']['IDF1']:.1f} | {r['online_ms_per_frame']} |")
     lat = _load("online_latency.json")
     if lat:
-        out += ["", f"Latency over a simulated stream of {lat['frames']} frames (1000-frame scenes "
-                "of 33 people one after another; `--latency`): "
+        out += ["", f"Latency over a simulated stream of {lat['frames']} frames (one 1000-frame "
+                "scene of 33 people over and over; `--latency`): "
                 f"{lat['early_ms_per_frame']:.1f} ms a frame at frames 1001-2000, "
                 f"{lat['late_ms_per_frame']:.1f} over the last 1000 (x{lat['ratio']:.2f})."]
     return out + [""]

@@ -279,6 +279,11 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
     return c.result(time.perf_counter() - t0)
 
 
+#: frames of the stream's past the online estimates are made from (two minutes at 25 fps):
+#: a long stream's estimates cost the same at every step, and follow a scene that changes
+ESTIMATE_FRAMES = 3000
+
+
 class OnlineExplainer:
     """Explanations of a live stream, final after a bounded delay.
 
@@ -317,6 +322,7 @@ class OnlineExplainer:
         self.model: SequenceModel | None = None  # the sequence's estimates
         self.modelled = 0  # from how many tracks
         self.refined = np.zeros(0)  # P(true | score) of the detections at the last estimate
+        self.estimated_at = 0  # the frame of the last estimate
         self.mixture: dict[int, tuple[int, Any]] = {}  # class -> (scores fitted on, model)
         self.frame = 0
         self.done = False  # the stream has ended (finish): every encounter is over
@@ -421,25 +427,36 @@ class OnlineExplainer:
         return tl
 
     def _estimate(self) -> None:
-        """The sequence's estimates (vxp.evidence) from the stream so far, made again as the
-        tracker's tracks grow by a quarter (so estimating stays linear overall)."""
+        """The sequence's estimates (vxp.evidence) from the last ``ESTIMATE_FRAMES`` of the
+        stream, made again as the tracker's tracks grow by a quarter or half that many frames
+        have passed: each estimate then costs the same however long the stream."""
+        from dataclasses import replace
+
         from vxp.confidence import p_true
         from vxp.evidence import EvidenceConfig, estimate
         from vxp.facts import fresh_shares
 
         tl = [t for st in self.states.values() for t in st.tracklets()]
-        if self.model is not None and len(tl) < 1.25 * self.modelled:
+        if (self.model is not None and len(tl) < 1.25 * self.modelled
+                and self.frame - self.estimated_at < ESTIMATE_FRAMES // 2):
             return
         n = self.frame
+        lo = max(n - ESTIMATE_FRAMES + 1, 1)
         boxes = self._boxes()
-        self.model = estimate(tl, boxes, 1, n, self.info.width, self.info.height,
+        k0 = int(np.searchsorted(boxes.frame, lo))  # rows arrive in frame order
+        recent = boxes.subset(slice(k0, None))
+        # the tracks seen since, their detections counted from there
+        tracks = [replace(t, det_index=np.where(t.det_index >= k0, t.det_index - k0, -1))
+                  for t in tl if t.end >= lo]
+        self.model = estimate(tracks, recent, lo, n, self.info.width, self.info.height,
                               EvidenceConfig.from_dict(self.domain.evidence),
-                              links=lambda ts, m: fresh_shares(ts, self.fcfg, 1, n, m))
-        self.modelled = len(tl)
+                              links=lambda ts, m: fresh_shares(ts, self.fcfg, lo, n, m))
+        self.modelled, self.estimated_at = len(tl), n
         self.committer.model = self.model
-        # P(true | score) of the detections so far, under the latent classes of the tracks
-        # so far (as offline); newer detections keep the mixture's until the next estimate
-        self.refined = p_true(boxes, None, tl)
+        # P(true | score) of those detections under the latent classes of those tracks (as
+        # offline); older ones keep theirs, newer ones the mixture's until the next estimate
+        before = np.r_[self.refined, self.ranks[len(self.refined):]][:k0]
+        self.refined = np.r_[before, p_true(recent, None, tracks)]
 
     def _explain(self, final: bool) -> list[Hypothesis]:
         tl = self._tracklets()
