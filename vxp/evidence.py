@@ -151,7 +151,7 @@ class Camera:
     """The image motion all objects share (a camera that pans, turns or shakes), estimated
     from the tracks alone: in each frame, the median shift of the box centres of the
     tracks seen in it and in the frame before (0 with fewer than ``CAMERA_MIN_TRACKS``),
-    summed into an offset per frame. A static camera's is the detector's jitter and the
+    summed into the image's offset since the start. A static camera's is the detector's jitter and the
     crowd's common motion, which cost nothing to carry. It moves a prediction: an object
     keeps its own velocity (its image velocity less the camera's) and the camera moves on
     as it did (``offset``), so a link across a pan is judged where the object went."""
