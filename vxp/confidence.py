@@ -224,19 +224,21 @@ class TrackClasses:
         b = np.searchsorted(edges, conf, side="right")
         where = np.full(int(rows.max()) + 1 if len(rows) else 0, -1, np.int64)
         where[rows] = np.arange(len(rows))
-        units, taken = [], np.zeros(len(rows), bool)
+        unit = np.full(len(rows), -1, np.int64)  # each detection's track (its unit)
+        n_units = 0
         for t in tracks:
             k = t.det_index[t.observed]
             k = where[k[(k >= 0) & (k < len(where))]]
             k = k[k >= 0]
             if len(k):
-                units.append(k)
-                taken[k] = True
-        units += [np.array([k]) for k in np.flatnonzero(~taken)]
-        counts = np.zeros((len(units), nb))
-        for u, k in enumerate(units):
-            np.add.at(counts[u], b[k], 1.0)
-        r1 = np.array([start[k].mean() for k in units])
+                unit[k] = n_units
+                n_units += 1
+        alone = unit < 0  # detections no track took: a unit each
+        unit[alone] = n_units + np.arange(int(alone.sum()))
+        n_units += int(alone.sum())
+        counts = np.zeros((n_units, nb))
+        np.add.at(counts, (unit, b), 1.0)
+        r1 = np.bincount(unit, weights=start, minlength=n_units) / counts.sum(1)
         r = np.c_[1 - r1, r1]
         theta = np.full((2, nb), 1.0 / nb)
         for _ in range(cls.ITERATIONS):
