@@ -245,6 +245,13 @@ class SequenceModel:
     #: evidence, a link's motion, the leftovers on a gap's path (``facts``)
     memo: dict = field(default_factory=dict, repr=False, compare=False)
 
+    def remember(self, key, make):
+        """``make()``, worked out once per ``key`` for all the windows that ask
+        (``functools.cache`` would key on the arguments, which are arrays here)."""
+        if key not in self.memo:
+            self.memo[key] = make()
+        return self.memo[key]
+
     def report(self) -> dict:
         """The estimates, for the explanation JSON (probabilities and spreads)."""
         def r(x):
@@ -535,25 +542,26 @@ def _motion_models(tracklets: list[Tracklet], dets, classes: list[int], first: i
     spreads over the lags, summed in log: a likelihood ratio of the two motion models),
     else a still camera (the shared motion of a few people walking is not the camera's)."""
     confirmed = [t for t in tracklets if t.confirmed and not t.unsure]
-    moving = Camera.of(confirmed, first, last)
-    fits = {}
-    for cam in (Camera.still(), moving) if not moving.is_still else (moving,):
-        table = {}
+
+    def fit(cam: Camera) -> dict[int, Motion]:
+        out = {}
         for c in classes:
-            boxes = dets.box[dets.cls == c]
-            table[c] = estimate_motion([t for t in confirmed if t.cls == c],
-                                       boxes[:, 3] if len(boxes) else np.zeros(0), cam)
-        fits[cam is moving] = table
+            heights = dets.box[dets.cls == c, 3]
+            out[c] = estimate_motion([t for t in confirmed if t.cls == c], heights, cam)
+        return out
 
     def score(table: dict[int, Motion]) -> float:
         return sum(float(np.log(m.x).sum() + np.log(m.y).sum()) for m in table.values())
 
+    still, moving = Camera.still(), Camera.of(confirmed, first, last)
+    at_rest = fit(still)
     if moving.is_still:
-        return moving, fits[True]
-    common = all(fits[True][c].lags == fits[False][c].lags for c in classes)
-    if common and score(fits[True]) < score(fits[False]):
-        return moving, fits[True]
-    return Camera.still(), fits[False]
+        return still, at_rest
+    panning = fit(moving)
+    comparable = all(panning[c].lags == at_rest[c].lags for c in classes)
+    if comparable and score(panning) < score(at_rest):
+        return moving, panning
+    return still, at_rest
 
 
 #: ground-plane fit: at least this many observed boxes of a class, from tracks of at least
@@ -621,12 +629,8 @@ def track_evidence(t: Tracklet, p_true: np.ndarray, model: SequenceModel) -> flo
     detections' log-odds (clipped, weighted by ``detection_weight``) plus, where the
     sequence has a ground plane, how well its boxes' heights fit it (weighted by the fit's
     quality)."""
-    key = (id(p_true), t.id, t.start, t.end, int(t.observed.sum()))
-    if key in model.memo:
-        return model.memo[key]
-    e = _track_evidence(t, p_true, model)
-    model.memo[key] = e
-    return e
+    return model.remember(("evidence", id(p_true), t.id, t.start, t.end, int(t.observed.sum())),
+                          lambda: _track_evidence(t, p_true, model))
 
 
 def _track_evidence(t: Tracklet, p_true: np.ndarray, model: SequenceModel) -> float:

@@ -210,43 +210,40 @@ def _on_path(tracklets: list[Tracklet], inside: np.ndarray, hidden: np.ndarray, 
     return (n > 0) & (mean >= min_iou)
 
 
-def _inside(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int, cls: int,
-            unsure_only: bool) -> np.ndarray:
+def _inside(s: "TrackSummary", t1: int, t2: int, cls: int, unsure_only: bool) -> np.ndarray:
     """Indices of the tracklets of class ``cls`` strictly inside the gap (t1, t2)."""
     m = (s.start > t1) & (s.end < t2) & (s.cls == cls)
     return np.flatnonzero(m & s.unsure if unsure_only else m)
 
 
 def _on_path_memo(tracklets: list[Tracklet], s: "TrackSummary", inside: np.ndarray,
-                  hidden: np.ndarray, t1: int, min_iou: float, memo: dict | None,
+                  hidden: np.ndarray, t1: int, min_iou: float, model: SequenceModel | None,
                   path_key) -> np.ndarray:
     """``_on_path``, remembered per path (``path_key`` names what the path is made of) and
     tracklets inside it: the windows overlap, so each gap is asked about in two or three."""
-    if memo is None or path_key is None:
+    if model is None or path_key is None:
         return _on_path(tracklets, inside, hidden, t1, min_iou)
-    key = ("on_path", path_key, min_iou, s.ids[inside].tobytes(), s.start[inside].tobytes(),
-           s.end[inside].tobytes())
-    if key not in memo:
-        memo[key] = _on_path(tracklets, inside, hidden, t1, min_iou)
-    return memo[key]
+    return model.remember(("on_path", path_key, min_iou, s.ids[inside].tobytes(),
+                           s.start[inside].tobytes(), s.end[inside].tobytes()),
+                          lambda: _on_path(tracklets, inside, hidden, t1, min_iou))
 
 
 def _seen_on_path(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
-                  hidden: np.ndarray, cls: int, min_iou: float, memo: dict | None = None,
-                  path_key=None) -> bool:
+                  hidden: np.ndarray, cls: int, min_iou: float,
+                  model: SequenceModel | None = None, path_key=None) -> bool:
     """Whether any tracklet, confident or leftover, lies strictly inside the gap (t1, t2) on
     the hidden object's path: the object may have been seen there."""
-    inside = _inside(tracklets, s, t1, t2, cls, False)
-    return bool(_on_path_memo(tracklets, s, inside, hidden, t1, min_iou, memo, path_key).any())
+    inside = _inside(s, t1, t2, cls, False)
+    return bool(_on_path_memo(tracklets, s, inside, hidden, t1, min_iou, model, path_key).any())
 
 
 def _sightings(tracklets: list[Tracklet], s: "TrackSummary", t1: int, t2: int,
-               hidden: np.ndarray, cls: int, min_iou: float, memo: dict | None = None,
-               path_key=None) -> list[Tracklet]:
+               hidden: np.ndarray, cls: int, min_iou: float,
+               model: SequenceModel | None = None, path_key=None) -> list[Tracklet]:
     """Leftover tracklets lying strictly inside the gap (t1, t2) on the hidden object's path
     (``_on_path``)."""
-    inside = _inside(tracklets, s, t1, t2, cls, True)
-    on = _on_path_memo(tracklets, s, inside, hidden, t1, min_iou, memo, path_key)
+    inside = _inside(s, t1, t2, cls, True)
+    on = _on_path_memo(tracklets, s, inside, hidden, t1, min_iou, model, path_key)
     return [tracklets[k] for k in inside[on]]
 
 
@@ -673,11 +670,9 @@ class _Links:
 def _sighting_fit(u: Tracklet, path: np.ndarray, t1: int, t2: int, p_true: np.ndarray,
                   model: SequenceModel, path_key) -> int:
     """``sighting_fit`` of leftover ``u`` on the gap (t1, t2), once for all windows."""
-    key = ("sighting", path_key, u.id, u.start, u.end, id(p_true))
-    if key not in model.memo:
-        model.memo[key] = sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start), p_true,
-                                       model)
-    return model.memo[key]
+    return model.remember(("sighting", path_key, u.id, u.start, u.end, id(p_true)),
+                          lambda: sighting_fit(u, path, t1, min(u.start - t1, t2 - u.start),
+                                               p_true, model))
 
 
 def _link_key(a: Tracklet, b: Tracklet) -> tuple:
@@ -692,16 +687,11 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
     continued, jumps = tracker_continuations(tracklets, prior, index)
     occluders = _Occluders.of(tracklets, continued, index, cfg.occluder_gaps)
 
-    memo = model.memo
-
     def hidden_throughout(i: int, j: int) -> bool:
         a, b = tracklets[i], tracklets[j]
         # the occluders of a gap are tracks spanning it: in every window that holds its ends
-        key = ("hidden", _link_key(a, b))
-        if key not in memo:
-            memo[key] = occluders.throughout(a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end,
-                                             b.start, a.cls, {i, j})
-        return memo[key]
+        return model.remember(("hidden", _link_key(a, b)), lambda: occluders.throughout(
+            a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end, b.start, a.cls, {i, j}))
 
     links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None,
                             model)
@@ -721,11 +711,10 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
         a, b = tracklets[i], tracklets[j]
         paths[i, j] = _gap_path(a, b)
         seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
-                                cfg.gap_detection_iou, memo, _link_key(a, b))
-        key = ("motion", _link_key(a, b), (a.id, b.id) in tracked)
-        if key not in memo:
-            memo[key] = link_motion(a, b, s.v_end[i], model, cfg.link_gate, key[2], s.v_start[j])
-        motion[i, j] = memo[key]
+                                cfg.gap_detection_iou, model, _link_key(a, b))
+        mine = (a.id, b.id) in tracked
+        motion[i, j] = model.remember(("motion", _link_key(a, b), mine), lambda: link_motion(
+            a, b, s.v_end[i], model, cfg.link_gate, mine, s.v_start[j]))
     links = [(i, j, x) for i, j, x in links if not _dominated(
         tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
     return _Links(links, paths, seen, motion, continued, index, occluders)
@@ -746,7 +735,7 @@ def _gap_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCon
             path = t.boxes[t1 - t.start + 1:t2 - t.start]
             gap_key = ("gap", t.id, t.start, t1, t2)
             for u in _sightings(tracklets, s, t1, t2, path, t.cls, cfg.gap_detection_iou,
-                                model.memo, gap_key):
+                                model, gap_key):
                 fit = _sighting_fit(u, path, t1, t2, p_true, model, gap_key)
                 o.add(schema.GapDetection, t.id, t.id, u.id)
                 o.add(schema.SightingFit, t.id, t.id, u.id, fit)
@@ -759,7 +748,7 @@ def _gap_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCon
                 o.occluder(c, d, t1, t2, c1, c2)
                 o.n_occ += 1
             if pairs and not _seen_on_path(tracklets, s, t1, t2, path, t.cls,
-                                           cfg.gap_detection_iou, model.memo, gap_key):
+                                           cfg.gap_detection_iou, model, gap_key):
                 for c, d, c1, c2, p in lk.occluders.pairs(tracklets, before, after, path, t1, t2,
                                                           t.cls, {i}):
                     o.add(schema.GapOccluderPair, t.id, t1, c.id, d.id, p)
@@ -789,7 +778,7 @@ def _candidate_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: F
             o.occluder(c, d, t1, t2, c1, c2)
             o.n_occ += 1
         if pairs and not _seen_on_path(tracklets, s, t1, t2, hidden, a.cls,
-                                       cfg.gap_detection_iou, model.memo, _link_key(a, b)):
+                                       cfg.gap_detection_iou, model, _link_key(a, b)):
             for c, d, c1, c2, p in lk.occluders.pairs(tracklets, a.boxes[-1], b.boxes[0],
                                                       hidden, t1, t2, a.cls, {i, j}):
                 o.add(schema.OccluderPair, a.id, b.id, c.id, d.id, p)

@@ -455,7 +455,7 @@ class OnlineExplainer:
         self.committer.model = self.model
         # P(true | score) of those detections under the latent classes of those tracks (as
         # offline); older ones keep theirs, newer ones the mixture's until the next estimate
-        before = np.r_[self.refined, self.ranks[len(self.refined):]][:k0]
+        before = np.r_[self.refined[:k0], self.ranks[len(self.refined):k0]]
         self.refined = np.r_[before, p_true(recent, None, tracks)]
 
     def _explain(self, final: bool) -> list[Hypothesis]:
