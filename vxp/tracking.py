@@ -19,6 +19,7 @@ the box was observed or predicted (gap frames bridged by the filter).
 
 from __future__ import annotations
 
+import bisect
 import enum
 from dataclasses import dataclass, replace
 
@@ -359,9 +360,12 @@ class ClassState:
     def __init__(self, tracker: Tracker, cls: int):
         self.tracker, self.cfg, self.cls = tracker, tracker.cfg, cls
         self.live: list[_Track] = []
-        self.done: list[_Track] = []
-        #: the tracklets of finished tracks, made once (a stream asks for them every step)
-        self._made: dict[int, Tracklet] = {}
+        #: the tracklets of finished tracks, made once as they finish (a stream asks for them
+        #: every step), with the frame each finished in (non-decreasing): a track finished
+        #: before frame f ended before it, so a stream's recent tracks are found without
+        #: scanning its whole past
+        self.done: list[Tracklet] = []
+        self.finished_at: list[int] = []
 
     def step(self, frame: int, chunk: np.ndarray, dets: Boxes, score: np.ndarray, next_id: int) -> int:
         """Associate the rows ``chunk`` of ``dets`` (all in ``frame``); returns the next free id."""
@@ -373,7 +377,7 @@ class ClassState:
             t.lost = frame - t.frames[-1] - 1
             if t.lost > cfg.max_lost:
                 t.state = State.REMOVED
-        self._retire()
+        self._retire(frame)
         live = self.live
         preds = np.array([t.predict(frame) for t in live]).reshape(-1, 4)
         unmatched_t = list(range(len(live)))
@@ -412,21 +416,29 @@ class ClassState:
                 live.append(_Track(next_id, frame, boxes[d], float(dets.conf[chunk[d]]),
                                    int(chunk[d]), self.cls, cfg))
                 next_id += 1
-        self._retire()
+        self._retire(frame)
         return next_id
 
-    def _retire(self) -> None:
-        self.done.extend(t for t in self.live if t.state is State.REMOVED)
+    def _retire(self, frame: int) -> None:
+        for t in self.live:
+            if t.state is State.REMOVED:
+                self.done.append(t.tracklet())
+                self.finished_at.append(frame)
         self.live = [t for t in self.live if t.state is not State.REMOVED]
 
-    def tracklets(self) -> list[Tracklet]:
-        """Every track's tracklet so far, in id order (a finished one's made once)."""
-        for t in self.done:
-            if t.id not in self._made:
-                self._made[t.id] = t.tracklet()
-        out = sorted([self._made[t.id] for t in self.done] + [t.tracklet() for t in self.live],
-                     key=lambda t: t.id)
+    def tracklets(self, since: int | None = None) -> list[Tracklet]:
+        """Every track's tracklet so far (``since``: those ending at that frame or later), in
+        id order."""
+        first = 0 if since is None else bisect.bisect_left(self.finished_at, since)
+        out = self.done[first:] + [t.tracklet() for t in self.live]
+        if since is not None:
+            out = [t for t in out if t.end >= since]
+        out.sort(key=lambda t: t.id)
         return out if self.cfg.keep_tentative else [t for t in out if t.confirmed]
+
+    def count(self) -> int:
+        """How many tracks (finished or live) there are so far."""
+        return len(self.done) + len(self.live)
 
 
 def chains(items, links) -> list[list]:

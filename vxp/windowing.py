@@ -21,6 +21,7 @@ they mention.
 
 from __future__ import annotations
 
+import bisect
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -317,8 +318,10 @@ class OnlineExplainer:
         #: arrived) of each detection so far
         self.rows: list[tuple] = []
         self.table = np.zeros((0, 10))  # the rows as an array (``_boxes``), grown as they come
+        self.ints = np.zeros((0, 4), np.int64)  # and their integer columns
         self.table_rows = 0
-        self.seen: dict[int, np.ndarray] = {}  # confidences seen so far, sorted, per class
+        self.seen: dict[int, list[float]] = {}  # confidences seen so far, per class
+        self.ordered: dict[int, list[float]] = {}  # and sorted (for ranks)
         self.model: SequenceModel | None = None  # the sequence's estimates
         self.modelled = 0  # from how many tracks
         self.refined = np.zeros(0)  # P(true | score) of the detections at the last estimate
@@ -344,7 +347,7 @@ class OnlineExplainer:
             seen = self.seen[cls]
             n, model = self.mixture.get(cls, (0, None))
             if len(seen) >= max(ConfidenceMixture.MIN_SCORES, 1.25 * n):
-                model = ConfidenceMixture.fit(seen)
+                model = ConfidenceMixture.fit(np.sort(np.array(seen)))
                 self.mixture[cls] = (len(seen), model)
             if model is not None:
                 return float(model.score(np.array([conf]))[0])
@@ -364,34 +367,44 @@ class OnlineExplainer:
 
     def _boxes(self):
         """The detections so far as a table: the rows that arrived since the last call are
-        appended to an array that doubles as it fills (rebuilding it from every row at every
-        frame made a stream's cost grow with its length)."""
+        appended to arrays that double as they fill, and the table is views of them
+        (rebuilding or converting every row at every frame made a stream's cost grow with
+        its length)."""
         from vxp.observations import Boxes
 
         n, have = len(self.rows), self.table_rows
         if n > len(self.table):
-            grown = np.zeros((max(2 * len(self.table), n, 64), 10))
+            size = max(2 * len(self.table), n, 64)
+            grown = np.zeros((size, 10))
             grown[:have] = self.table[:have]
-            self.table = grown
+            ints = np.full((size, 4), -1, np.int64)  # frame, id (-1), class, line
+            ints[:have] = self.ints[:have]
+            self.table, self.ints = grown, ints
         if n > have:
-            self.table[have:n] = np.array(self.rows[have:n], float).reshape(-1, 10)
+            new = np.array(self.rows[have:n], float).reshape(-1, 10)
+            self.table[have:n] = new
+            self.ints[have:n, 0] = new[:, 0]
+            self.ints[have:n, 2:] = new[:, 6:8]
             self.table_rows = n
-        a = self.table[:n]
-        return Boxes(a[:, 0].astype(np.int64), np.full(n, -1, np.int64), a[:, 1:5], a[:, 5],
-                     a[:, 6].astype(np.int64), a[:, 7].astype(np.int64))
+        a, i = self.table[:n], self.ints[:n]
+        return Boxes(i[:, 0], i[:, 1], a[:, 1:5], a[:, 5], i[:, 2], i[:, 3])
 
     def push(self, frame: int, dets) -> list[Hypothesis]:
         """One frame's detections (a Boxes table of that frame); returns newly final hypotheses."""
         start = len(self.rows)
+        mode = self.tracker.cfg.confidence
         for k in range(len(dets)):
             c, k_cls = float(dets.conf[k]), int(dets.cls[k])
-            # rank among its class seen so far, ties high, as rank_confidence does offline
-            seen = self.seen.get(k_cls, np.zeros(0))
-            pos = int(np.searchsorted(seen, c, side="right"))
-            self.seen[k_cls] = seen = np.insert(seen, pos, c)
-            rank = (pos + 1) / len(seen)
-            seen_as = self._score(k_cls, c, 1.0 if self.tracker.cfg.confidence == "mixture" else rank,
-                                  self.tracker.cfg.confidence)
+            self.seen.setdefault(k_cls, []).append(c)
+            if mode == "rank":
+                # rank among its class seen so far, ties high, as rank_confidence does
+                # offline (insertion into a sorted list: a memmove, fast at any length met)
+                order = self.ordered.setdefault(k_cls, [])
+                bisect.insort_right(order, c)
+                rank = bisect.bisect_right(order, c) / len(order)
+            else:
+                rank = 1.0
+            seen_as = self._score(k_cls, c, rank, mode)
             self.rows.append((frame, *dets.box[k], c, int(dets.cls[k]), int(dets.line[k]), seen_as,
                               self._score(k_cls, c, 0.5, "mixture")))
         self.frame = frame
@@ -414,14 +427,18 @@ class OnlineExplainer:
         grows); the tracker's own links become the prior."""
         from vxp.cuts import split_tracklets
 
-        tl = sorted((t for st in self.states.values() for t in st.tracklets()), key=lambda t: t.id)
-        if not whole:
+        def tracks(since=None):
+            return sorted((t for st in self.states.values() for t in st.tracklets(since)),
+                          key=lambda t: t.id)
+
+        if whole:
+            tl = tracks()
+        else:
             # the window looks no further back than the longest link: older tracks matter
             # only where they overlap a recent one (a cut where they met), so the work per
             # step does not grow with the stream
-            recent = [t for t in tl if t.end >= self.boundary - self.fcfg.longest_gap]
-            since = min((t.start for t in recent), default=self.frame)
-            tl = [t for t in tl if t.end >= since]
+            recent = tracks(self.boundary - self.fcfg.longest_gap)
+            tl = tracks(min((t.start for t in recent), default=self.frame))
         tl, self.committer.prior = split_tracklets(tl, **self.fcfg.cuts, stable_ids=True,
                                                    until=None if self.done else self.frame)
         return tl
@@ -436,22 +453,23 @@ class OnlineExplainer:
         from vxp.evidence import EvidenceConfig, estimate
         from vxp.facts import fresh_shares
 
-        tl = [t for st in self.states.values() for t in st.tracklets()]
-        if (self.model is not None and len(tl) < 1.25 * self.modelled
+        count = sum(st.count() for st in self.states.values())
+        if (self.model is not None and count < 1.25 * self.modelled
                 and self.frame - self.estimated_at < ESTIMATE_FRAMES // 2):
             return
         n = self.frame
         lo = max(n - ESTIMATE_FRAMES + 1, 1)
+        tl = [t for st in self.states.values() for t in st.tracklets(lo)]
         boxes = self._boxes()
         k0 = int(np.searchsorted(boxes.frame, lo))  # rows arrive in frame order
         recent = boxes.subset(slice(k0, None))
         # the tracks seen since, their detections counted from there
         tracks = [replace(t, det_index=np.where(t.det_index >= k0, t.det_index - k0, -1))
-                  for t in tl if t.end >= lo]
+                  for t in tl]
         self.model = estimate(tracks, recent, lo, n, self.info.width, self.info.height,
                               EvidenceConfig.from_dict(self.domain.evidence),
                               links=lambda ts, m: fresh_shares(ts, self.fcfg, lo, n, m))
-        self.modelled, self.estimated_at = len(tl), n
+        self.modelled, self.estimated_at = count, n
         self.committer.model = self.model
         # P(true | score) of those detections under the latent classes of those tracks (as
         # offline); older ones keep theirs, newer ones the mixture's until the next estimate
