@@ -11,7 +11,9 @@ chosen offline on these runs (benchmarks/tune_cv.py).
 The latency run streams a simulated scene of that many frames (one 1000-frame scene of 33
 people, seed 7, over and over, so that every stretch holds the same work) and times each
 block of 1000 frames: per-frame latency late in the stream against early (the second
-block: the first also fills the estimates).
+block: the first also fills the estimates), on the clock and in this process's CPU time
+(which other work on the machine moves less), with the windows' mean size (tracks, ground
+rules), which says whether the work itself grew.
 """
 
 from __future__ import annotations
@@ -67,22 +69,38 @@ def latency(frames: int, out: str) -> None:
     ox = OnlineExplainer(get_domain("pedestrians"), seq.info)
     order = np.argsort(seq.dets.frame, kind="stable")
     at = seq.dets.frame[order]
-    blocks, t = [], time.perf_counter()
+    blocks, t, c, seen = [], time.perf_counter(), time.process_time(), 0
     for f in range(1, seq.info.length + 1):
         a, z = np.searchsorted(at, f), np.searchsorted(at, f, side="right")
         ox.push(f, seq.dets.subset(order[a:z]))
         if f % 1000 == 0:
-            now = time.perf_counter()
+            now, cpu = time.perf_counter(), time.process_time()
+            # the windows solved in the block: their size says whether the work grew (the
+            # clock also moves with what else the machine does)
+            ws = ox.committer.infos[seen:]
+            seen = len(ox.committer.infos)
             # seconds per 1000 frames are milliseconds per frame
-            blocks.append({"frames": [f - 999, f], "ms_per_frame": round(now - t, 3)})
-            t = now
+            blocks.append({"frames": [f - 999, f], "ms_per_frame": round(now - t, 3),
+                           "cpu_ms_per_frame": round(cpu - c, 3),
+                           "tracks_per_window": round(float(np.mean([w["tracks"] for w in ws])), 1)
+                           if ws else 0.0,
+                           "rules_per_window": round(float(np.mean([w["rules"] or 0 for w in ws])))
+                           if ws else 0})
+            t, c = now, cpu
             print(blocks[-1], flush=True)
     # the first block fills the scene (no one is there at frame 1): the second is "early"
-    early, late = blocks[1]["ms_per_frame"], blocks[-1]["ms_per_frame"]
-    write_json(out, {"frames": frames, "blocks": blocks, "early_ms_per_frame": early,
-                     "late_ms_per_frame": late, "ratio": round(late / early, 3)})
-    print(f"online latency: {early:.1f} ms/frame at frames 1001-2000, {late:.1f} at the last "
-          f"1000 (x{late / early:.2f})")
+    e, z = blocks[1], blocks[-1]
+    write_json(out, {"frames": frames, "blocks": blocks, "early_ms_per_frame": e["ms_per_frame"],
+                     "late_ms_per_frame": z["ms_per_frame"],
+                     "ratio": round(z["ms_per_frame"] / e["ms_per_frame"], 3),
+                     "early_cpu_ms_per_frame": e["cpu_ms_per_frame"],
+                     "late_cpu_ms_per_frame": z["cpu_ms_per_frame"],
+                     "cpu_ratio": round(z["cpu_ms_per_frame"] / e["cpu_ms_per_frame"], 3),
+                     "rules_ratio": round(z["rules_per_window"] / max(e["rules_per_window"], 1), 3)})
+    print(f"online latency: {e['ms_per_frame']:.1f} ms/frame at frames 1001-2000, "
+          f"{z['ms_per_frame']:.1f} at the last 1000 (x{z['ms_per_frame'] / e['ms_per_frame']:.2f}); "
+          f"CPU {e['cpu_ms_per_frame']:.1f} -> {z['cpu_ms_per_frame']:.1f}; rules a window "
+          f"{e['rules_per_window']} -> {z['rules_per_window']}")
 
 
 def main() -> None:

@@ -271,7 +271,13 @@ def online() -> list[str]:
         out += ["", f"Latency over a simulated stream of {lat['frames']} frames (one 1000-frame "
                 "scene of 33 people over and over; `--latency`): "
                 f"{lat['early_ms_per_frame']:.1f} ms a frame at frames 1001-2000, "
-                f"{lat['late_ms_per_frame']:.1f} over the last 1000 (x{lat['ratio']:.2f})."]
+                f"{lat['late_ms_per_frame']:.1f} over the last 1000 (x{lat['ratio']:.2f}); "
+                f"in CPU time {lat['early_cpu_ms_per_frame']:.1f} and "
+                f"{lat['late_cpu_ms_per_frame']:.1f} (x{lat['cpu_ratio']:.2f}); ground rules a "
+                f"window x{lat['rules_ratio']:.2f}. Blocks of the same work range "
+                f"{min(b['ms_per_frame'] for b in lat['blocks'][1:]):.1f}-"
+                f"{max(b['ms_per_frame'] for b in lat['blocks'][1:]):.1f} ms a frame on this "
+                "machine."]
     return out + [""]
 
 
