@@ -69,17 +69,19 @@ def error_analysis(run, gt) -> dict:
     noise = {r["trk"] for r in run.explanation.beliefs if r["type"] == "noise"}
     right = sum(1 for a, b in links if a in owner and owner.get(a) == owner.get(b))
     wrong = sum(1 for a, b in links if owner.get(a) != owner.get(b) or a not in owner)
-    # missed: consecutive kept fragments of one target left unlinked
-    linked = set(links)
+    # missed: consecutive kept fragments of one target left in different objects (a
+    # leftover seen in a gap is part of the link or track whose gap it is, not a fragment)
+    sightings = {r["trk"] for r in run.explanation.beliefs if r["type"] == "seen_in_gap"}
+    object_of = {t: o["id"] for o in run.explanation.objects for t in o["tracks"]}
     by_gt: dict[int, list[Tracklet]] = {}
     for t in run.tracklets:
-        if t.id in owner and t.id not in noise:
+        if t.id in owner and t.id not in noise and t.id not in sightings:
             by_gt.setdefault(owner[t.id], []).append(t)
     missed = 0
     for ts in by_gt.values():
         ts.sort(key=lambda t: t.start)
         for a, b in zip(ts, ts[1:]):
-            if b.start > a.end and (a.id, b.id) not in linked:
+            if b.start > a.end and object_of.get(a.id, -a.id) != object_of.get(b.id, -b.id):
                 missed += 1
     index = _GroundTruth(gt)
     by_id = {t.id: t for t in run.tracklets}

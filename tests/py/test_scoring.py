@@ -91,3 +91,34 @@ def test_clear_matches_agree_with_trackeval_idsw_on_real_data():
     pred = track_only(seq, TrackerConfig(confidence="rank", min_conf=0.2, hits_to_confirm=1))
     _, c = evaluate([("s", seq.gt, pred, seq.info.length)])
     assert table2(seq.gt, pred, seq.info.length)["mismatches"] == c["IDSW"] > 0
+
+
+def test_error_analysis_counts_a_missed_link_by_the_objects_and_not_a_sighting():
+    from types import SimpleNamespace
+
+    from vxp.benchmarking import error_analysis
+    from vxp.tracking import Tracklet
+
+    def tracklet(tid, frames, x, unsure=False):
+        f = np.arange(frames[0], frames[1] + 1)
+        boxes = np.array([[x + 2 * k, 50, 20, 60] for k in range(len(f))], float)
+        return Tracklet(tid, f, boxes, np.ones(len(f)), np.ones(len(f), bool),
+                        np.arange(len(f)) + 100 * tid, unsure=unsure)
+
+    # one target walking right over frames 1-30, seen as four fragments: 1 and 2 joined, 3 a
+    # leftover seen in the gap between 2 and 4, 4 left apart as an object of its own
+    parts = [tracklet(1, (1, 8), 0), tracklet(2, (10, 15), 18), tracklet(3, (17, 18), 32, True),
+             tracklet(4, (20, 30), 38)]
+    rows = [(f, 2 * (f - 1)) for f in range(1, 31)]
+    gt = Boxes(np.array([f for f, _ in rows]), np.ones(30, np.int64),
+               np.array([[x, 50, 20, 60] for _, x in rows], float), np.ones(30),
+               np.ones(30, np.int64), np.arange(30))
+    expl = SimpleNamespace(
+        beliefs=[{"type": "same_object", "trk1": 1, "trk2": 2},
+                 {"type": "seen_in_gap", "trk": 3, "trk1": 2, "trk2": 4}],
+        objects=[{"id": 1, "tracks": [1, 2]}, {"id": 4, "tracks": [4]}])
+    res = error_analysis(SimpleNamespace(tracklets=parts, explanation=expl), gt)
+    assert res["links"] == 1 and res["links_right"] == 1
+    assert res["links_missed"] == 1  # 2 -> 4; the sighting is no fragment of its own
+    expl.objects = [{"id": 1, "tracks": [1, 2, 4]}]
+    assert error_analysis(SimpleNamespace(tracklets=parts, explanation=expl), gt)["links_missed"] == 0
