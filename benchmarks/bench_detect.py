@@ -1,6 +1,8 @@
 """Detection speed: OpenCV's HOG people detector (`vxp detect`, upscale 2) on the first 60
 frames of PETS09's vtest.avi (768x576) with one process and with two (`--jobs 2`), frames
-per second and whether the detections are identical.
+per second and whether the detections are identical; then `vxp solve --video vtest.avi
+--jobs 2` end to end on all 795 frames (detection, tracking, abduction, the tracks written),
+its frames per second and its accuracy against the PETS09-S2L1 ground truth (TrackEval).
 
     python benchmarks/bench_detect.py   # writes benchmarks/results/detect.json
 """
@@ -13,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from common import DATA, RESULTS, need
+from common import DATA, RESULTS, need, write_json
 
 FRAMES = 60
 
@@ -35,9 +37,34 @@ def main() -> None:
             out["runs"][str(jobs)] = {"detections": n, "seconds": round(dt, 2),
                                       "frames_per_s": round(FRAMES / dt, 2)}
     out["identical"] = texts[1] == texts[2]
-    RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "detect.json").write_text(json.dumps(out, indent=1))
+    out["end_to_end"] = end_to_end(video)
+    write_json(RESULTS / "detect.json", out)
     print(json.dumps(out))
+
+
+def end_to_end(video: Path) -> dict:
+    """``vxp solve --video`` as a user runs it, timed from outside, scored on PETS09-S2L1."""
+    import subprocess
+    import sys
+
+    from vxp.detection import video_info
+    from vxp.observations import read_groundtruth, read_tracks
+    from vxp.scoring import evaluate
+
+    gt_path = DATA / "mot15" / "PETS09-S2L1" / "gt" / "gt.txt"
+    n = video_info(video)[2]
+    with tempfile.TemporaryDirectory() as tmp:
+        res = Path(tmp) / "vtest.txt"
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "vxp", "solve", "--video", str(video), "--jobs", "2",
+                        "--out", str(res)], check=True, stdout=subprocess.DEVNULL)
+        dt = time.perf_counter() - t0
+        out = {"frames": n, "jobs": 2, "seconds": round(dt, 1), "frames_per_s": round(n / dt, 2)}
+        if gt_path.is_file():
+            per, _ = evaluate([("PETS09-S2L1", read_groundtruth(gt_path), read_tracks(res), n)])
+            out.update({k: round(float(per[0][k]), 2) for k in ("MOTA", "IDF1", "HOTA")})
+    print(out, file=sys.stderr)
+    return out
 
 
 if __name__ == "__main__":

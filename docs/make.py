@@ -168,6 +168,12 @@ def figures() -> str:
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
                 f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
                 "HOG over the cores, so a second process gains nothing on two of them.", ""]
+        e2e = det.get("end_to_end")
+        if e2e:
+            out += [f"`vxp solve --video vtest.avi --jobs 2` end to end ({e2e['frames']} frames: "
+                        f"detection, tracking, abduction): {e2e['seconds']} s, "
+                        f"{e2e['frames_per_s']} frames/s; against the PETS09-S2L1 ground truth "
+                        f"MOTA {e2e['MOTA']:.1f}, IDF1 {e2e['IDF1']:.1f}, HOTA {e2e['HOTA']:.1f}.", ""]
     out += machine()
     return "\n".join(out)
 
