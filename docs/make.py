@@ -212,6 +212,19 @@ def machine() -> list[str]:
                     "has no person for a face to belong to there.", ""]
         else:
             out += ["", f"The best built-in person recall is {best:.2f}.", ""]
+    dom = _load("domains.json")
+    truth = {n: r for n, r in dom.items() if "truth" in r} if dom else {}
+    if truth:
+        out += ["## Bundled scenes against hand-checked events (`benchmarks/bench_domains.py`)", "",
+                "Each domain's default scene explained as it is; where the scene lists its true "
+                "events by hand (`gt/events.json`), their precision and recall (`vxp bench events`, "
+                "frames within 5; a walk together matched by a temporal IoU of 0.5):", "",
+                "| domain | scene | event | precision | recall | predicted | true |", "|---|---|---|---|---|---|---|"]
+        for n, r in truth.items():
+            for k, x in r["truth"].items():
+                out.append(f"| {n} | {r['scene']} | {k} | {x['precision']:.2f} | {x['recall']:.2f} | "
+                           f"{x['predicted']} | {x['true']} |")
+        out.append("")
     det2 = _load("determinism.json")
     if det2:
         out += ["## Idle and busy (`benchmarks/bench_determinism.py`)", "",

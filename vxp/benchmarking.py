@@ -449,6 +449,9 @@ class _Judged:
     owner: dict[int, int]
     face_owner: dict[int, int]
     pred: list[dict]
+    #: the types the truth lists completely (a hand-checked annotation may list only some);
+    #: None: all (a simulated scene's)
+    types: list[str] | None = None
 
 
 def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
@@ -456,11 +459,14 @@ def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
     sim = Path(sim_dir)
     ev_path = sim / "gt" / "events.json"
     try:
-        true = json.loads(ev_path.read_text(encoding="utf-8"))["events"]
+        doc = json.loads(ev_path.read_text(encoding="utf-8"))
+        true, types = doc["events"], doc.get("types")
     except FileNotFoundError:
         raise VxpError("no gt/events.json: not a simulated scene (vxp simulate writes one)", ev_path) from None
-    except (ValueError, KeyError) as e:
+    except (ValueError, KeyError, TypeError) as e:
         raise VxpError(f"not an events file: {e}", ev_path) from None
+    if types is not None and not (isinstance(types, list) and all(isinstance(t, str) for t in types)):
+        raise VxpError("'types' must be a list of event type names", ev_path)
     try:
         expl = json.loads(Path(expl_path).read_text(encoding="utf-8"))
         expl["events"], expl["beliefs"], expl["tracks"]
@@ -476,11 +482,13 @@ def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
     if faces and (sim / "gt" / "faces.txt").is_file():
         face_owner = _owners(faces, read_groundtruth(sim / "gt" / "faces.txt"))
     return _Judged(true, expl, gt, persons, faces, owner, face_owner,
-                   predicted_events(expl, owner, face_owner))
+                   predicted_events(expl, owner, face_owner), types)
 
 
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
-    """Precision, recall and F1 per event and belief type of an explanation of a simulated scene."""
+    """Precision, recall and F1 per event and belief type of an explanation of a scene with
+    true events (``gt/events.json``: a simulated scene's, or a hand-checked annotation, which
+    names in ``types`` the types it lists completely; only those are scored)."""
     return _scores(_judge(sim_dir, expl_path), tol)
 
 
@@ -511,7 +519,7 @@ def _scores(j: _Judged, tol: int) -> dict:
     owner, face_owner, pred = j.owner, j.face_owner, j.pred
     out = {}
     for k in sorted({e["type"] for e in true} | {e["type"] for e in pred}):
-        if k == "belongs_to":
+        if k == "belongs_to" or (j.types is not None and k not in j.types):
             continue
         p = [e for e in pred if e["type"] == k]
         t = [e for e in true if e["type"] == k]

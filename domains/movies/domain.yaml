@@ -1,6 +1,6 @@
 description: People in film scenes - few targets, long occlusions; complex events passing_behind and moving_together over objects.
 classes: [person]
-example: ../../examples/megamind-movie
+example: ../../examples/pets09-movie
 modules:
   - core/observations
   - core/hypotheses

@@ -1,12 +1,14 @@
 """The simulator's invariants, and the event scorer on hand-made cases."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from helpers import vxp
 from vxp.benchmarking import _match, occlusion_errors, score_events
+from vxp.errors import VxpError
 from vxp.simulation import SimConfig, _coverage, simulate
 
 
@@ -142,6 +144,37 @@ def test_score_events_on_a_hand_made_explanation(tmp_path):
     res = score_events(sim, tmp_path / "e.json")
     assert res["exits"]["f1"] == 1.0 and res["noise"]["f1"] == 1.0
     assert res["enters"]["precision"] == 0.0 and res["enters"]["true"] == 0
+    # a hand-checked truth that lists only some types is scored on those alone
+    doc = json.loads((sim / "gt" / "events.json").read_text())
+    (sim / "gt" / "events.json").write_text(json.dumps({**doc, "types": ["exits"]}))
+    assert set(score_events(sim, tmp_path / "e.json")) == {"exits"}
+    (sim / "gt" / "events.json").write_text(json.dumps({**doc, "types": "exits"}))
+    with pytest.raises(VxpError, match="'types' must be a list"):
+        score_events(sim, tmp_path / "e.json")
+
+
+def test_the_bundled_movies_scene_truth_names_people_seen_then():
+    # every hand-checked event names ground-truth people present in its frames, the one
+    # behind covered at least half by the nearer one somewhere in them
+    from vxp.observations import read_groundtruth
+
+    root = Path(__file__).resolve().parents[2] / "examples" / "pets09-movie"
+    doc = json.loads((root / "gt" / "events.json").read_text())
+    gt = read_groundtruth(root / "gt" / "gt.txt")
+    assert set(doc["types"]) == {e["type"] for e in doc["events"]} == {"passing_behind", "moving_together"}
+    at = {(int(f), int(i)): b for f, i, b in zip(gt.frame, gt.ids, gt.box)}
+    for e in doc["events"]:
+        a, b = e["objects"]
+        frames = range(e["frames"][0], e["frames"][1] + 1)
+        assert all((f, a) in at and (f, b) in at for f in frames), e
+        if e["type"] == "passing_behind":
+            def cover(f):
+                p, q = at[f, a], at[f, b]
+                w = min(p[0] + p[2], q[0] + q[2]) - max(p[0], q[0])
+                h = min(p[1] + p[3], q[1] + q[3]) - max(p[1], q[1])
+                return max(w, 0) * max(h, 0) / (p[2] * p[3])
+            assert max(cover(f) for f in frames) >= 0.5, e
+            assert all(at[f, b][1] + at[f, b][3] > at[f, a][1] + at[f, a][3] for f in frames), e
 
 
 def test_occlusion_errors_say_what_became_of_each_missed_and_false_occlusion(tmp_path):
