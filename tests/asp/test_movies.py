@@ -44,6 +44,23 @@ def test_passing_behind_an_occluder_the_tracker_cut_in_two(fx):
     fx.assert_optimal(facts, contains=["occludes(1,2,3,80,100)", "passing_behind(1,3,80,100)"])
 
 
+def test_sides_judged_where_the_two_are_apart_within_a_second(fx):
+    # track 2 is seen again at frame 100 while still half behind the occluder (its centre
+    # left of the occluder's: no change of sides at the gap's ends); a sampled frame later
+    # (105, within a second at 25 fps) it is beside it on the right, where track 1 was beside
+    # it on the left at 75: it passed behind
+    before = "sample(1,75). sample(3,75). box(1,75,500,300,580,500). box(3,75,600,280,700,520).\n"
+    facts = behind(560, 600) + before + ("sample(2,105). sample(3,105). box(2,105,720,300,800,500). "
+                                         "box(3,105,600,280,700,520).\n")
+    fx.assert_optimal(facts, contains=["passing_behind(1,3,80,100)"])
+    # without that frame the gap's ends decide, and they show no change
+    fx.assert_optimal(behind(560, 600), excludes=["passing_behind(1,3,80,100)"])
+    # beside it only two seconds later: too late to say it is the same passing
+    late = behind(560, 600) + before + ("sample(2,150). sample(3,150). box(2,150,720,300,800,500). "
+                               "box(3,150,600,280,700,520).\n")
+    fx.assert_optimal(late, excludes=["passing_behind(1,3,80,100)"])
+
+
 def together(dx_b, vb, dy_b=0):
     lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
              track_facts(1, 1, 200, (100, 300, 180, 500), (100 + 199 * 4, 300, 180 + 199 * 4, 500)),
