@@ -446,7 +446,8 @@ class OnlineExplainer:
     def _estimate(self) -> None:
         """The sequence's estimates (vxp.evidence) from the last ``ESTIMATE_FRAMES`` of the
         stream, made again as the tracker's tracks grow by a quarter or half that many frames
-        have passed: each estimate then costs the same however long the stream."""
+        have passed (each estimate then costs the same however long the stream), and once
+        more when the stream ends."""
         from dataclasses import replace
 
         from vxp.confidence import p_true
@@ -454,7 +455,9 @@ class OnlineExplainer:
         from vxp.facts import fresh_shares
 
         count = sum(st.count() for st in self.states.values())
-        if (self.model is not None and count < 1.25 * self.modelled
+        # once the stream has ended (finish), what is left is decided on estimates from
+        # all of its last frames
+        if (self.model is not None and not self.done and count < 1.25 * self.modelled
                 and self.frame - self.estimated_at < ESTIMATE_FRAMES // 2):
             return
         n = self.frame
