@@ -18,6 +18,7 @@ modules:
   - beliefs/same_object
   - beliefs/continues
   - beliefs/noise
+  - beliefs/leftovers
   - beliefs/objects
   - complex/passing_behind
   - complex/moving_together
@@ -43,8 +44,12 @@ tracker:
   refill_gaps: 0.3
   hits_to_confirm: 3
   max_lost: 30
+abduction_tracker:
+  # the detections the tracks leave are tracked too and explained (beliefs/leftovers)
+  leftovers: true
 facts:
   max_gap: 150
+  leftover_links: false  # beliefs/leftovers forbids them
   sample_every: 5
 solver:
   max_models: 20
