@@ -633,7 +633,9 @@ def build_parser() -> argparse.ArgumentParser:
     bm.add_argument("--seqs", nargs="*", metavar="SEQ", help="only these sequences")
     _add_domain_flags(bm)
     bm.set_defaults(func=cmd_bench_mot)
-    be = bsub.add_parser("events", help="precision/recall/F1 of an explanation of a simulated scene")
+    be = bsub.add_parser("events", help="precision/recall/F1 of an explanation against a scene's "
+                                        "true events (a simulated scene's, or hand-checked: "
+                                        "examples/pets09-movie)")
     be.add_argument("sim_dir", metavar="SIM_DIR")
     be.add_argument("explanation", metavar="EXPL.json")
     be.add_argument("--tolerance", type=int, default=5, help="frames (default 5)")
