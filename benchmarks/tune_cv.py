@@ -32,7 +32,7 @@ GRID = {
     "evidence.tracker_weight": [0.0, 4.0],
     "facts.split_gaps": [0, 3],
     "facts.split_encounters": [0.0, 0.3],
-    "facts.split_jumps": [0.0, 0.25],
+    "facts.max_links_per_track": [4, 8],
 }
 CACHE = RESULTS / "cache" / "tune_cv"
 

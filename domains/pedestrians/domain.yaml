@@ -28,7 +28,7 @@ modules:
   - costs/tracker_prior
 # Ten free parameters, chosen by grid searches with leave-one-sequence-out cross-validation:
 # tracker.{min_conf, low_conf, gate, hits_to_confirm, max_lost} (benchmarks/tune_tracker.py),
-# evidence.{detection_weight, tracker_weight} and facts.{split_gaps, split_encounters, split_jumps}
+# evidence.{detection_weight, tracker_weight} and facts.{split_gaps, split_encounters, max_links_per_track}
 # (benchmarks/tune_cv.py). Every cost is estimated per sequence (vxp.evidence); the other
 # values below are definitions, documented where they are declared (docs/tuning.md).
 constants:
