@@ -136,11 +136,13 @@ def summarise(tracklets: list[Tracklet], cfg: FactConfig) -> TrackSummary:
 
 
 def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
-                    model: SequenceModel | None = None) -> list[tuple[int, int, float]]:
+                    model: SequenceModel | None = None,
+                    ranked: bool = True) -> list[tuple[int, int, float]]:
     """Pairs (i, j) of track indices where j may continue i, with their gating distance (in
     standard deviations of the sequence's prediction spread, ``model.motion``). Gaps longer
     than ``max_gap`` (up to ``occluded_max_gap``) only where ``hidden_throughout(i, j)`` says
-    an occluder covers the gap."""
+    an occluder covers the gap. ``ranked``: only the ``max_links_per_track`` nearest of each
+    end and start (``nearest``; else all that pass the gates)."""
     if len(s.ids) < 2:
         return []
     gap = s.start[None, :] - s.end[:, None]  # (i ends) -> (j starts)
@@ -174,20 +176,24 @@ def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
         ok[i, j] = hidden_throughout(int(i), int(j))
     ii, jj = np.nonzero(ok)
     d = dist[ii, jj]
-    # keep the best few per end and per start: bounded branching for the solver; confident
-    # and leftover (unsure) partners are ranked apart, so that leftovers take no confident
-    # track's candidates
+    keep = nearest(ii, jj, d, s.unsure, cfg.max_links_per_track) if ranked else np.ones(len(ii), bool)
+    return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
+
+
+def nearest(ii: np.ndarray, jj: np.ndarray, cost: np.ndarray, unsure: np.ndarray, k: int) -> np.ndarray:
+    """Which links (ii -> jj) are among the ``k`` cheapest of their end and of their start:
+    bounded branching for the solver. Confident and leftover (unsure) partners are ranked
+    apart, so that leftovers take no confident track's candidates."""
     keep = np.ones(len(ii), bool)
-    k = cfg.max_links_per_track
-    for idx in (2 * ii + s.unsure[jj], 2 * jj + s.unsure[ii]):
-        order = np.lexsort((d, idx))
+    for idx in (2 * ii + unsure[jj], 2 * jj + unsure[ii]):
+        order = np.lexsort((cost, idx))
         rank = np.empty(len(order), np.int64)
         sorted_idx = idx[order]
         firsts = np.r_[0, np.flatnonzero(np.diff(sorted_idx)) + 1]
         counts = np.diff(np.r_[firsts, len(order)])
         rank[order] = np.arange(len(order)) - np.repeat(firsts, counts)
         keep &= rank < k
-    return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
+    return keep
 
 
 def _on_path(tracklets: list[Tracklet], inside: np.ndarray, hidden: np.ndarray, t1: int,
@@ -694,7 +700,7 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
             a.boxes[-1], b.boxes[0], _gap_path(a, b), a.end, b.start, a.cls, {i, j}))
 
     links = link_candidates(s, cfg, hidden_throughout if cfg.occluded_max_gap > cfg.max_gap else None,
-                            model)
+                            model, ranked=False)
     have = {(i, j) for i, j, _ in links}
     tracked = set(continued)
     for a, b in continued:
@@ -715,6 +721,15 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
         mine = (a.id, b.id) in tracked
         motion[i, j] = model.remember(("motion", _link_key(a, b), mine), lambda: link_motion(
             a, b, s.v_end[i], model, cfg.link_gate, mine, s.v_start[j]))
+    # the likeliest few per end and per start (the tracker's own continuations always):
+    # ranked by the link's cost, not by the gates' distance, which in a crowd (or at a low
+    # frame rate, where spreads are wide) puts the right continuation behind nearer pieces
+    if links:
+        ii, jj = np.array([x[0] for x in links]), np.array([x[1] for x in links])
+        cost = np.array([motion[i, j] for i, j, _ in links], float)
+        keep = nearest(ii, jj, cost, s.unsure, cfg.max_links_per_track)
+        links = [x for x, kk in zip(links, keep)
+                 if kk or (tracklets[x[0]].id, tracklets[x[1]].id) in tracked]
     links = [(i, j, x) for i, j, x in links if not _dominated(
         tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
     return _Links(links, paths, seen, motion, continued, index, occluders)
