@@ -500,3 +500,22 @@ def test_a_camera_that_pans_is_found_and_followed_and_a_still_one_left_still():
         assert right < link_motion(a, b, va, ignore)
         assert wrong - right > link_motion(a, other, va, ignore) - link_motion(a, b, va, ignore) + 20
         assert still.moved() == 0
+
+
+def test_each_end_keeps_its_likeliest_continuations_not_the_nearest():
+    # track 1 walks right; track 2 starts just where it was headed but walks back, track 3
+    # a little further on and walks on: the nearer by the gates is the less likely
+    # continuation, and with one candidate per end the likelier one is kept
+    a = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    b = _track(2, 13, [[160 - 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    c = _track(3, 13, [[180 + 5 * k, 200, 40, 100] for k in range(10)], [True] * 10)
+    tl, info = [a, b, c], SeqInfo("s", 640, 480, 40)
+    from vxp.facts import link_candidates, summarise
+
+    near = link_candidates(summarise(tl, FactConfig()), FactConfig(), ranked=False)
+    assert sorted(near, key=lambda x: x[2])[0][:2] == (0, 1)  # track 2 is the nearer
+    text = make_facts(tl, info, FactConfig(max_links_per_track=1)).text
+    assert "link_candidate(1,3)" in text and "link_candidate(1,2)" not in text
+    # the tracker's own continuation stays a candidate whatever its rank
+    text = make_facts(tl, info, FactConfig(max_links_per_track=1), prior=[(1, 2)]).text
+    assert "link_candidate(1,2)" in text and "link_candidate(1,3)" in text
