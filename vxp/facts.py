@@ -47,8 +47,8 @@ class FactConfig(Settings):
     link_gate: float = 10.0
     velocity_frames: int = 10  #: observed frames used to fit start and end velocities
     min_velocity_frames: int = 3  #: fewer observed frames: no velocity estimate
-    #: keep only the best candidates per track end and start: on KITTI-13 (216 tracklets in a
-    #: window) 4 gave the same optimum as 8 in 0.16 s, where 8 found none in 10 s
+    #: the likeliest candidate links kept per track end and start (by the link's cost; the
+    #: tracker's own always): bounded branching for the solver
     max_links_per_track: int = 4
     sample_every: int = 5  #: frames between sampled boxes of co-visible pairs
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
