@@ -711,13 +711,11 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
     # piece too short for a velocity fact would bridge two people at no velocity cost
     for a, b in jumps:
         o.add(schema.TrackerJump, a, b)
-    # each candidate link's gap path, the leftovers seen on it and its motion, once
+    # each candidate link's motion, then, for those kept, its gap path and the leftovers seen
+    # on it, once
     paths, seen, motion = {}, {}, {}
     for i, j, _ in links:
         a, b = tracklets[i], tracklets[j]
-        paths[i, j] = _gap_path(a, b)
-        seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
-                                cfg.gap_detection_iou, model, _link_key(a, b))
         mine = (a.id, b.id) in tracked
         motion[i, j] = model.remember(("motion", _link_key(a, b), mine), lambda: link_motion(
             a, b, s.v_end[i], model, cfg.link_gate, mine, s.v_start[j]))
@@ -730,6 +728,11 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
         keep = nearest(ii, jj, cost, s.unsure, cfg.max_links_per_track)
         links = [x for x, kk in zip(links, keep)
                  if kk or (tracklets[x[0]].id, tracklets[x[1]].id) in tracked]
+    for i, j, _ in links:
+        a, b = tracklets[i], tracklets[j]
+        paths[i, j] = _gap_path(a, b)
+        seen[i, j] = _sightings(tracklets, s, a.end, b.start, paths[i, j], a.cls,
+                                cfg.gap_detection_iou, model, _link_key(a, b))
     links = [(i, j, x) for i, j, x in links if not _dominated(
         tracklets, i, j, motion[i, j], alone, model, seen[i, j], p_true)]
     return _Links(links, paths, seen, motion, continued, index, occluders)
