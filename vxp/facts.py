@@ -148,34 +148,36 @@ def link_candidates(s: TrackSummary, cfg: FactConfig, hidden_throughout=None,
     gap = s.start[None, :] - s.end[:, None]  # (i ends) -> (j starts)
     longest = cfg.longest_gap if hidden_throughout else cfg.max_gap
     ok = (gap >= 1) & (gap <= longest) & (s.cls[:, None] == s.cls[None, :])
-    he, hs = s.end_box[:, 3][:, None], s.start_box[:, 3][None, :]
-    ce = s.end_box[:, :2] + s.end_box[:, 2:] / 2
-    cs = s.start_box[:, :2] + s.start_box[:, 2:] / 2
-    known = np.isfinite(s.v_end).all(axis=1)[:, None]
-    cam = model.camera if model else Camera.still()
-    # no velocity: standing still in the scene (the camera's own motion)
-    v = np.where(known, np.nan_to_num(s.v_end), cam.velocity(s.end))
-    pred = cam.predict(ce[:, None, :], v[:, None, :], s.end[:, None], s.start[None, :])
-    h = (he + hs) / 2
-    g = np.maximum(gap, 1).astype(float)
-    dist = np.full(gap.shape, np.inf)
-    for c in np.unique(s.cls):
-        m = (model.motion.get(int(c)) if model else None) or Motion()
-        rows = s.cls == c
-        sx, sy, sh = m.sigma(g[rows], "x"), m.sigma(g[rows], "y"), m.sigma(g[rows], "h")
-        extra = np.where(known[rows], 0.0, m.speed * g[rows])  # no velocity: any heading
-        sx, sy = np.hypot(sx, extra), np.hypot(sy, extra)
-        d = pred[rows] - cs[None, :, :]
-        dx, dy = np.abs(d[..., 0] / (h[rows] * sx)), np.abs(d[..., 1] / (h[rows] * sy))
-        dh = np.abs(np.log(hs / he[rows])) / sh
-        dist[rows] = np.maximum(np.maximum(dx, dy), dh)
-    ok &= dist <= cfg.link_gate
     if not cfg.leftover_links:
         ok &= ~s.unsure[:, None] & ~s.unsure[None, :]
-    for i, j in zip(*np.nonzero(ok & (gap > cfg.max_gap))):
-        ok[i, j] = hidden_throughout(int(i), int(j))
+    # the gate's distance only for the pairs near in time (of n^2, a few per track end)
     ii, jj = np.nonzero(ok)
-    d = dist[ii, jj]
+    g = gap[ii, jj]
+    he, hs = s.end_box[ii, 3], s.start_box[jj, 3]
+    ce = s.end_box[ii, :2] + s.end_box[ii, 2:] / 2
+    cs = s.start_box[jj, :2] + s.start_box[jj, 2:] / 2
+    known = np.isfinite(s.v_end[ii]).all(axis=1)
+    cam = model.camera if model else Camera.still()
+    # no velocity: standing still in the scene (the camera's own motion)
+    v = np.where(known[:, None], np.nan_to_num(s.v_end[ii]), cam.velocity(s.end[ii]))
+    pred = cam.predict(ce, v, s.end[ii], s.start[jj])
+    h = (he + hs) / 2
+    gf = np.maximum(g, 1).astype(float)
+    dist = np.full(len(ii), np.inf)
+    for c in np.unique(s.cls[ii]):
+        m = (model.motion.get(int(c)) if model else None) or Motion()
+        rows = s.cls[ii] == c
+        sx, sy, sh = m.sigma(gf[rows], "x"), m.sigma(gf[rows], "y"), m.sigma(gf[rows], "h")
+        extra = np.where(known[rows], 0.0, m.speed * gf[rows])  # no velocity: any heading
+        sx, sy = np.hypot(sx, extra), np.hypot(sy, extra)
+        d = pred[rows] - cs[rows]
+        dx, dy = np.abs(d[:, 0] / (h[rows] * sx)), np.abs(d[:, 1] / (h[rows] * sy))
+        dh = np.abs(np.log(hs[rows] / he[rows])) / sh
+        dist[rows] = np.maximum(np.maximum(dx, dy), dh)
+    near = dist <= cfg.link_gate
+    for k in np.flatnonzero(near & (g > cfg.max_gap)):
+        near[k] = hidden_throughout(int(ii[k]), int(jj[k]))
+    ii, jj, d = ii[near], jj[near], dist[near]
     keep = nearest(ii, jj, d, s.unsure, cfg.max_links_per_track) if ranked else np.ones(len(ii), bool)
     return [(int(i), int(j), float(x)) for i, j, x, kk in zip(ii, jj, d, keep) if kk]
 

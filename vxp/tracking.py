@@ -186,7 +186,16 @@ class _Track:
 
     def update(self, frame: int, box: np.ndarray, conf: float, det: int) -> None:
         r = (self.cfg.std_pos * box[3]) ** 2
-        self.kf.update(_to_z(box), R=np.diag(np.full(4, r)))
+        # filterpy's KalmanFilter.update, written out with the same arithmetic (Joseph form):
+        # its bookkeeping (the measurement deep-copied, the posterior copied twice) cost as
+        # much as the update itself, on every detection a track takes
+        kf, R = self.kf, np.diag(np.full(4, r))
+        y = _to_z(box)[:, None] - np.dot(kf.H, kf.x)
+        pht = np.dot(kf.P, kf.H.T)
+        gain = np.dot(pht, np.linalg.inv(np.dot(kf.H, pht) + R))
+        kf.x = kf.x + np.dot(gain, y)
+        i_kh = kf._I - np.dot(gain, kf.H)
+        kf.P = np.dot(np.dot(i_kh, kf.P), i_kh.T) + np.dot(np.dot(gain, R), gain.T)
         # bridge a gap with the filter's predictions, marked as predicted
         last = self.frames[-1]
         if frame - last > 1:
