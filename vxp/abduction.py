@@ -38,9 +38,9 @@ class SolverConfig(Settings):
     max_models: int = 20  #: cap on enumerated optimal models (0: all)
     #: conflicts of plain core-guided search (clasp ``usc``); unfinished, it goes on
     #: stratified (``usc,stratify``: cores of the heaviest costs first), which is dearer on
-    #: easy problems and faster on a window full of leftovers (Venice-2's first: 0.8 s
-    #: after 1000 plain conflicts, 1.4 s after 5000, 3.4 s shrunk, 21 s plain)
-    plain_conflicts: int = 1000
+    #: easy problems and faster on a window full of leftovers (Venice-2's first window:
+    #: proven in 2.3k conflicts, 0.9 s, going on after 300 plain ones; 22k, 3.9 s, after 1000)
+    plain_conflicts: int = 300
     #: conflicts of the stratified stage; unfinished, its cores are then also shrunk
     #: (``--opt-usc-shrink=min``), many times faster on crowded windows (a MOT17-13 window:
     #: unproven after 59k conflicts plain, proven in 4.6k shrunk)
