@@ -218,3 +218,28 @@ def test_refill_gaps_gives_a_bridged_gap_the_detection_the_online_tracker_missed
     assert not t.observed[t.frames == 18].any()
 
 
+
+
+def test_kalman_update_written_out_matches_filterpy():
+    """The tracker's update does filterpy's arithmetic without its bookkeeping: the same state
+    and covariance after predictions, updates and a gap."""
+    from filterpy.kalman import KalmanFilter
+
+    from vxp.tracking import _Track, _to_z
+
+    rng = np.random.default_rng(3)
+    cfg = TrackerConfig()
+    box = np.array([100.0, 50.0, 40.0, 100.0])
+    mine = _Track(1, 1, box, 0.9, 0, 1, cfg)
+    ref = KalmanFilter(dim_x=8, dim_z=4)
+    ref.F, ref.H, ref.x, ref.P = mine.kf.F.copy(), mine.kf.H.copy(), mine.kf.x.copy(), mine.kf.P.copy()
+    frame = 1
+    for step in (1, 1, 3, 1, 7, 1):
+        frame += step
+        mine.predict(frame)
+        ref.x, ref.P = mine.kf.x.copy(), mine.kf.P.copy()  # predict is checked elsewhere
+        box = box + np.r_[rng.normal(0, 3, 2), rng.normal(0, 1, 2)]
+        mine.update(frame, box, 0.9, frame)
+        ref.update(_to_z(box), R=np.diag(np.full(4, (cfg.std_pos * box[3]) ** 2)))
+        assert np.allclose(mine.kf.x, ref.x, rtol=1e-12, atol=1e-9)
+        assert np.allclose(mine.kf.P, ref.P, rtol=1e-12, atol=1e-9)
