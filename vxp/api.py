@@ -96,8 +96,7 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     ``tracklets``: Σ_trk's output made elsewhere (another tracker, or the truth of a simulated
     scene: :func:`with_tracks`) to abduce over instead of the domain's
     abduction tracker's; their ``det_index`` must point into ``seq.dets``. They are cut as the
-    tracker's are (``FactConfig.cuts``: ``facts.split_gaps``, ``split_encounters``,
-    ``split_jumps``)."""
+    tracker's are (``FactConfig.cuts``: ``facts.split_gaps``, ``split_encounters``)."""
     from vxp.windowing import WindowConfig, solve_windowed
 
     timing = {}

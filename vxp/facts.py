@@ -54,10 +54,6 @@ class FactConfig(Settings):
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
-    #: cut a track where its observed box meets what its motion predicts by less than this
-    #: IoU, the boxes after stay with the jump and another track is seen on the path it
-    #: left: the tracker took another object's detections (cuts.jump_cuts; 0: never)
-    split_jumps: float = 0.0
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
@@ -78,8 +74,7 @@ class FactConfig(Settings):
     @property
     def cuts(self) -> dict:
         """``split_tracklets``'s keyword arguments: where to cut the tracker's tracks."""
-        return {"min_gap": self.split_gaps, "encounter_iou": self.split_encounters,
-                "jump_iou": self.split_jumps}
+        return {"min_gap": self.split_gaps, "encounter_iou": self.split_encounters}
 
     @property
     def longest_gap(self) -> int:
@@ -351,7 +346,7 @@ class _Occluders:
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
            index: dict[int, int], max_gap: int = 0) -> "_Occluders":
         """``prior``: the tracker's continuations among ``tracklets`` (track ids, as
-        ``tracker_continuations`` gives them); ``index``: track id -> index."""
+        both in ``index``); ``index``: track id -> index."""
         joined = [(index[a], index[b]) for a, b in prior
                   if 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
         # leftovers hide nothing
@@ -499,18 +494,6 @@ def fresh_shares(tracks: list[Tracklet], cfg: FactConfig, first: int, last: int,
             float(np.clip(share(ends, has_after), 0.02, 0.98)))
 
 
-def tracker_continuations(tracklets: list[Tracklet], prior: list[tuple[int, int]],
-                          index: dict[int, int]):
-    """``prior`` (the tracker's continuations, track ids) split, among the tracks in ``index``
-    (id -> position), into the tracker's own continuations, a prior for the links
-    (``tracker_link/2``) which also joins the occluders' chains, and those into a piece that
-    began where its boxes jumped (``Tracklet.jumped``: ``tracker_jump/2``), neither: there the
-    tracker went on with someone else."""
-    pairs = [(a, b) for a, b in prior if a in index and b in index]
-    return ([(a, b) for a, b in pairs if not tracklets[index[b]].jumped],
-            [(a, b) for a, b in pairs if tracklets[index[b]].jumped])
-
-
 def crossed_occluders(o: "_Out", tracklets: list[Tracklet], links, paths: dict,
                       prior: list[tuple[int, int]], index: dict[int, int], occluders: _Occluders,
                       cfg: FactConfig) -> None:
@@ -520,7 +503,7 @@ def crossed_occluders(o: "_Out", tracklets: list[Tracklet], links, paths: dict,
     explanation can make the occluder one object (events/occludes_crossed requires it), and
     where A's last box is not the occluder's (the tracker then made a duplicate of the
     occluder, and which of the two was swapped is not to be told)."""
-    nxt = dict(prior)  # the tracker's continuations (tracker_continuations)
+    nxt = dict(prior)  # the tracker's continuations
     prv = {b: a for a, b in nxt.items()}
     linked = {(tracklets[i].id, tracklets[j].id) for i, j, _ in links}
     for i, j, _ in links:
@@ -692,7 +675,7 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
                 p_true: np.ndarray, model: SequenceModel, alone: dict,
                 prior: list[tuple[int, int]]) -> _Links:
     index = {t.id: i for i, t in enumerate(tracklets)}
-    continued, jumps = tracker_continuations(tracklets, prior, index)
+    continued = [(a, b) for a, b in prior if a in index and b in index]
     occluders = _Occluders.of(tracklets, continued, index, cfg.occluder_gaps)
 
     def hidden_throughout(i: int, j: int) -> bool:
@@ -705,14 +688,10 @@ def _link_facts(o: _Out, tracklets: list[Tracklet], s: TrackSummary, cfg: FactCo
                             model, ranked=False)
     have = {(i, j) for i, j, _ in links}
     tracked = set(continued)
-    for a, b in continued:
-        o.add(schema.TrackerLink, a, b)
-        if (index[a], index[b]) not in have:
-            links.append((index[a], index[b], 0.0))
-    # a jump is a link only where the candidates' gates let it through: made one anyway, a
-    # piece too short for a velocity fact would bridge two people at no velocity cost
-    for a, b in jumps:
-        o.add(schema.TrackerJump, a, b)
+    for ta, tb in continued:
+        o.add(schema.TrackerLink, ta, tb)
+        if (index[ta], index[tb]) not in have:
+            links.append((index[ta], index[tb], 0.0))
     # each candidate link's motion, then, for those kept, its gap path and the leftovers seen
     # on it, once
     paths, seen, motion = {}, {}, {}
@@ -836,8 +815,7 @@ def make_facts(tracklets: list[Tracklet], info: SeqInfo, cfg: FactConfig,
 
     ``window`` limits the starts and ends to decide (default: the whole video); ``extra`` is
     appended verbatim (committed decisions of earlier windows); ``prior`` are the tracker's own
-    continuations of split tracklets (``tracker_link/2``, always link candidates; into a
-    piece that began at a jump, ``tracker_jump/2``, see ``tracker_continuations``);
+    continuations of split tracklets (``tracker_link/2``, always link candidates);
     ``decided_gaps`` are inner gaps (track, first frame) outside ``window`` that committed
     hypotheses explain: they are described too, so that what rests on those hypotheses (a
     complex event over a committed occlusion) is derived again. ``uses``: the (name, arity)

@@ -116,14 +116,6 @@ class TrackerLink(Predicate):
         name = "tracker_link"
 
 
-class TrackerJump(Predicate):
-    trk1 = IntegerField
-    trk2 = IntegerField
-
-    class Meta:
-        name = "tracker_jump"
-
-
 class OccluderCandidate(Predicate):
     trk1 = IntegerField
     trk2 = IntegerField
@@ -365,7 +357,7 @@ class BorderBand(Predicate):
 INPUTS = (Window, FrameRate, Track, TrackClass, TrackStart, TrackEnd, TrackLen, TrackConf,
           TrackConfirmed, TrackUnsure, GapDetection, Evidence, StartPrior, EndPrior, LinkMotion,
           GapRate, SightingFit, BorderBand, Box, Velocity, Height, LinkCandidate, TrackerLink,
-          TrackerJump, OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
+          OccluderCandidate, OccluderCover, OccluderAt, InnerGap, GapOccluder,
           OccluderPair, GapOccluderPair, OccluderCrossed, CoVisible, Sample, SampleVelocity,
           SampleStep, FrameSize, Video)
 

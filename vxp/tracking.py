@@ -83,9 +83,6 @@ class Tracklet:
     cls: int = 1
     confirmed: bool = True
     unsure: bool = False  #: made of leftover detections only (``TrackerConfig.leftovers``)
-    #: a piece ``split_tracklets`` began where its tracker track's boxes jumped to it from
-    #: another object's (``jump_cuts``): the tracker's continuation into it is suspect
-    jumped: bool = False
 
     @property
     def start(self) -> int:

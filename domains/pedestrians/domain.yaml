@@ -56,7 +56,6 @@ facts:
   max_gap: 60
   split_gaps: 3
   split_encounters: 0.0
-  split_jumps: 0.0
   max_links_per_track: 4
   min_velocity_frames: 6
   occluder_gaps: 10

@@ -11,16 +11,13 @@ links(continues(A,B),A,B)        :- candidate(continues(A,B)).
 continues(A,B) :- happens(continues(A,B)).
 
 %*! identity_switch(Trk1,Trk2,Trk3)
-The tracker continued Trk1 by Trk2 (tracker_link, or tracker_jump where its boxes jumped),
-the explanation by Trk3: the tracker switched identities there (or linked a fragment it should
-not have).
+The tracker continued Trk1 by Trk2 (tracker_link), the explanation by Trk3: the tracker
+switched identities there (or linked a fragment it should not have).
 @kind belief
 @say the tracker continued track {Trk1} by track {Trk2}, but {who:Trk1} continues as track {Trk3}: an identity switch undone
 *%
 identity_switch(A,B,C) :- tracker_link(A,B), same_object(A,C), B != C.
-identity_switch(A,B,C) :- tracker_jump(A,B), same_object(A,C), B != C.
 #defined tracker_link/2.
-#defined tracker_jump/2.
 
 #show continues/2.
 #show identity_switch/3.

@@ -51,12 +51,6 @@ facts.occluded_max_gap) only where an occluder_candidate meets the hidden path a
 The tracker itself continued Trk1 by Trk2 (vxp cut one of its tracks at a gap so that the gap
 is explained); always a link_candidate too.
 *%
-%*! tracker_jump(Trk1,Trk2)
-The tracker continued Trk1 by Trk2 where its boxes jumped off Trk1's path to another object,
-whose own track went on where Trk1 was headed (vxp cut it there: facts.split_jumps). No
-tracker_link: the continuation earns no prior, and is a link_candidate only if the gates
-pass it.
-*%
 %*! occluder_candidate(Trk1,Trk2,Trk3)
 Trk3 (of their class) spans the gap of link_candidate(Trk1,Trk2) and its box meets theirs at
 the gap's ends.
@@ -147,7 +141,6 @@ The video runs from frame T0 to frame T1.
 #defined occluder_crossed/7.
 #defined occluder_at/3.
 #defined tracker_link/2.
-#defined tracker_jump/2.
 #defined co_visible/2.
 #defined sample/2.
 #defined sample_velocity/4.

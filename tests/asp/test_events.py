@@ -284,13 +284,6 @@ def test_without_motion_evidence_the_tracker_link_stands(fx):
                       excludes=["identity_switch(1,2,4)"])
 
 
-def test_an_undone_jump_is_an_identity_switch_too(fx):
-    # the tracker's continuations were jumps (facts.split_jumps): no prior, same reading
-    jumps = CROSSING.replace("tracker_link(", "tracker_jump(")
-    fx.assert_optimal(jumps, contains=["continues(1,4)", "continues(3,2)",
-                                       "identity_switch(1,2,4)", "identity_switch(3,4,2)"])
-
-
 def test_an_undone_identity_switch_reads_as_one_in_the_narrative(fx):
     import clingo
 

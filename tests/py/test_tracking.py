@@ -225,7 +225,7 @@ def test_kalman_update_written_out_matches_filterpy():
     and covariance after predictions, updates and a gap."""
     from filterpy.kalman import KalmanFilter
 
-    from vxp.tracking import _Track, _to_z
+    from vxp.tracking import _to_z, _Track
 
     rng = np.random.default_rng(3)
     cfg = TrackerConfig()

@@ -162,8 +162,7 @@ def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
     seq, d = read_sequence(tmp_path / "s"), get_domain("pedestrians")
     # weights under which this scene's best explanation holds the crossed occlusion (the
     # test is of windowing, not of the domain's weights, which choose otherwise here)
-    d = replace(d, evidence={**d.evidence, "detection_weight": 0.5, "tracker_weight": 2.0},
-                facts={**d.facts, "split_jumps": 0.25})
+    d = replace(d, evidence={**d.evidence, "detection_weight": 0.5, "tracker_weight": 2.0})
 
     def crossed(window: dict) -> list:
         ev = solve_sequence(seq, d, window_overrides=window).explanation.events
