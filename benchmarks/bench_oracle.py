@@ -7,7 +7,11 @@ target (IoU >= 0.5, one to one per frame) kept under that target's identity, eve
 dropped, and each target's gaps up to ``facts.max_gap`` frames drawn linearly, as corrected
 tracks draw them. Its score against ``vxp track`` and ``vxp solve`` (benchmarks/results/
 mot.json) says how much headroom the detections leave, per run and combined (TrackEval).
-"Perfect links, no gaps drawn" is reported too: what drawing the gaps is worth.
+"Perfect links, no gaps drawn" is reported too: what drawing the gaps is worth. And where
+``vxp solve`` falls short of it (``shortfall``): the target boxes in the oracle's gaps that
+its corrected tracks miss, by why (both detections around the gap left out, one of them, both
+kept but in different objects: a link missed, or in one object with the gap not drawn), and
+the target's detections it leaves out altogether.
 
     python benchmarks/bench_oracle.py   # writes benchmarks/results/oracle.json
 """
@@ -43,10 +47,71 @@ def matched_ids(seq) -> np.ndarray:
     return ids
 
 
+class _Cover:
+    """Which result id covers a box (IoU >= 0.5) in a frame."""
+
+    def __init__(self, rows):
+        self.rows = rows
+        order = np.argsort(rows.frame, kind="stable")
+        self.order, self.frames = order, rows.frame[order]
+
+    def __call__(self, frame: int, box) -> int | None:
+        from vxp.geometry import iou_matrix
+
+        a, b = np.searchsorted(self.frames, frame), np.searchsorted(self.frames, frame, side="right")
+        if b <= a:
+            return None
+        idx = self.order[a:b]
+        iou = iou_matrix(np.asarray([box], float), self.rows.box[idx].astype(float))[0]
+        k = int(np.argmax(iou))
+        return int(self.rows.ids[idx[k]]) if iou[k] >= 0.5 else None
+
+
+def shortfall(seq, ids: np.ndarray, run, max_gap: int) -> dict:
+    """Where ``run`` (a solve) misses what the oracle has (see the module's doc); of the
+    target detections it leaves out, how many the tracker had left (its leftover tracklets)."""
+    from vxp.benchmarking import targets
+
+    gt, dets, cover = targets(seq.gt), seq.dets, _Cover(run.corrected)
+    left = [k for k in np.flatnonzero(ids >= 0) if cover(int(dets.frame[k]), dets.box[k]) is None]
+    leftover = np.zeros(len(dets), bool)
+    for t in run.tracklets:
+        if t.unsure:
+            leftover[t.det_index[t.observed]] = True
+    out = {"gap_boxes_filled": 0, "gap_both_ends_left_out": 0, "gap_one_end_left_out": 0,
+           "gap_link_missed": 0, "gap_not_drawn": 0, "detections_left_out": len(left),
+           "left_out_in_leftovers": int(leftover[left].sum()) if left else 0}
+    for g in np.unique(ids[ids >= 0]):
+        rows = np.flatnonzero(ids == g)
+        rows = rows[np.argsort(dets.frame[rows], kind="stable")]
+        mine = gt.ids == g
+        gf, gb = gt.frame[mine], gt.box[mine]
+        for ra, rb in zip(rows, rows[1:]):
+            a, b = int(dets.frame[ra]), int(dets.frame[rb])
+            if not 1 <= b - a - 1 <= max_gap:
+                continue
+            inside = (gf > a) & (gf < b)
+            if not inside.any():
+                continue
+            ca, cb = cover(a, dets.box[ra]), cover(b, dets.box[rb])
+            for f, box in zip(gf[inside], gb[inside]):
+                if cover(int(f), box) is not None:
+                    key = "gap_boxes_filled"
+                elif ca is None and cb is None:
+                    key = "gap_both_ends_left_out"
+                elif ca is None or cb is None:
+                    key = "gap_one_end_left_out"
+                else:
+                    key = "gap_not_drawn" if ca == cb else "gap_link_missed"
+                out[key] += 1
+    return out
+
+
 def one(run):
     import logging
 
     logging.disable(logging.WARNING)
+    from vxp.api import solve_sequence
     from vxp.domains import get_domain
     from vxp.observations import read_sequence
     from vxp.scoring import evaluate_raw
@@ -54,11 +119,13 @@ def one(run):
 
     seq = read_sequence(DATA / run[0], run[1])
     ids = matched_ids(seq)
-    max_gap = int(get_domain("pedestrians").facts["max_gap"])
+    domain = get_domain("pedestrians")
+    max_gap = int(domain.facts["max_gap"])
     out = {}
     for name, gap in (("oracle", max_gap), ("oracle_no_gaps", 0)):
         tl = tracklets_from_ids(seq.dets, ids, gap)
         out[name] = evaluate_raw(run_key(run), seq.gt, tracklets_to_boxes(tl), seq.info.length)
+    out["shortfall"] = shortfall(seq, ids, solve_sequence(seq, domain), max_gap)
     return run_key(run), out
 
 
@@ -83,16 +150,20 @@ def main() -> None:
             row[name] = {m: round(float(v[m]), 2) for m in keys}
         for which in ("track", "solve"):
             row[which] = {m: mot["runs"][k][which][m] for m in keys}
+        row["shortfall"] = r["shortfall"]
         report["runs"][k] = row
     c = report["combined"]
     report["headroom"] = {m: round(c["oracle"][m] - c["track"][m], 2) for m in ("MOTA", "IDF1", "HOTA")}
     report["gained"] = {m: round(c["solve"][m] - c["track"][m], 2) for m in ("MOTA", "IDF1", "HOTA")}
+    report["shortfall"] = {key: sum(r["shortfall"][key] for r in results.values())
+                           for key in next(iter(results.values()))["shortfall"]}
     write_json(RESULTS / "oracle.json", report)
     print("combined (MOTA / IDF1 / HOTA):")
     for name in ("track", "solve", "oracle_no_gaps", "oracle"):
         v = c[name]
         print(f"  {name:15s} {v['MOTA']:6.2f} {v['IDF1']:6.2f} {v['HOTA']:6.2f}")
     print("headroom over track", report["headroom"], "gained by solve", report["gained"])
+    print("solve's shortfall, all runs:", report["shortfall"])
     for k, row in report["runs"].items():
         print(f"  {k:40s} track {row['track']['MOTA']:6.2f} {row['track']['IDF1']:6.2f}"
               f"  solve {row['solve']['MOTA']:6.2f} {row['solve']['IDF1']:6.2f}"

@@ -100,6 +100,19 @@ def headroom() -> list[str]:
             _row("`vxp track`", c["track"]), _row("`vxp solve`", c["solve"]),
             _row("oracle, no gaps drawn", c["oracle_no_gaps"]), _row("oracle", c["oracle"]), "",
             "| run | track | solve | oracle |", "|---|---|---|---|"]
+    sf = oracle.get("shortfall")
+    if sf:
+        out[-3:-3] = [
+            "", "Where `vxp solve` falls short of the oracle, all runs: of the target boxes in the "
+            f"oracle's gaps it fills {sf['gap_boxes_filled']}; it misses "
+            f"{sf['gap_both_ends_left_out']} because it left out the detections at both ends "
+            f"of the gap, {sf['gap_one_end_left_out']} at one end, {sf['gap_link_missed']} "
+            f"because it kept both ends in different objects (a link missed) and "
+            f"{sf['gap_not_drawn']} in one object whose drawn gap misses the box; and it leaves "
+            f"out {sf['detections_left_out']} detections of targets altogether, "
+            f"{sf['left_out_in_leftovers']} of them in the tracker's leftovers (which "
+            "`beliefs/leftovers` lets be noise or a sighting only, never an object's own "
+            "boxes). The headroom lies in the detections left out, not in missed links."]
     for k, r in oracle["runs"].items():
         out.append(f"| {k} | {r['track']['MOTA']:.1f} / {r['track']['IDF1']:.1f} | "
                    f"{r['solve']['MOTA']:.1f} / {r['solve']['IDF1']:.1f} | "
