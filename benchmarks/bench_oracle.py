@@ -47,32 +47,13 @@ def matched_ids(seq) -> np.ndarray:
     return ids
 
 
-class _Cover:
-    """Which result id covers a box (IoU >= 0.5) in a frame."""
-
-    def __init__(self, rows):
-        self.rows = rows
-        order = np.argsort(rows.frame, kind="stable")
-        self.order, self.frames = order, rows.frame[order]
-
-    def __call__(self, frame: int, box) -> int | None:
-        from vxp.geometry import iou_matrix
-
-        a, b = np.searchsorted(self.frames, frame), np.searchsorted(self.frames, frame, side="right")
-        if b <= a:
-            return None
-        idx = self.order[a:b]
-        iou = iou_matrix(np.asarray([box], float), self.rows.box[idx].astype(float))[0]
-        k = int(np.argmax(iou))
-        return int(self.rows.ids[idx[k]]) if iou[k] >= 0.5 else None
-
-
 def shortfall(seq, ids: np.ndarray, run, max_gap: int) -> dict:
     """Where ``run`` (a solve) misses what the oracle has (see the module's doc); of the
     target detections it leaves out, how many the tracker had left (its leftover tracklets)."""
-    from vxp.benchmarking import targets
+    from vxp.benchmarking import _GroundTruth, targets
 
-    gt, dets, cover = targets(seq.gt), seq.dets, _Cover(run.corrected)
+    # whose box a result row shows, asked of the corrected tracks as of the truth
+    gt, dets, cover = targets(seq.gt), seq.dets, _GroundTruth(run.corrected).at
     left = [k for k in np.flatnonzero(ids >= 0) if cover(int(dets.frame[k]), dets.box[k]) is None]
     leftover = np.zeros(len(dets), bool)
     for t in run.tracklets:
