@@ -345,8 +345,8 @@ class _Occluders:
     @classmethod
     def of(cls, tracklets: list[Tracklet], prior: list[tuple[int, int]],
            index: dict[int, int], max_gap: int = 0) -> "_Occluders":
-        """``prior``: the tracker's continuations among ``tracklets`` (track ids, as
-        both in ``index``); ``index``: track id -> index."""
+        """``prior``: the tracker's continuations among ``tracklets`` (track ids, both in
+        ``index``); ``index``: track id -> index."""
         joined = [(index[a], index[b]) for a, b in prior
                   if 0 <= tracklets[index[b]].start - tracklets[index[a]].end - 1 <= max_gap]
         # leftovers hide nothing
