@@ -26,7 +26,7 @@ import math
 import os
 import re
 import typing
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from importlib import metadata
 from pathlib import Path
 
@@ -121,7 +121,9 @@ def _conforms(v, hint) -> bool:
 
 
 def _check_fields(path: Path, section: str, value: dict, cls) -> None:
-    hints = typing.get_type_hints(cls)
+    # the dataclass's fields, not every annotation (Settings' own CHOICES is none)
+    names = {f.name for f in fields(cls)}
+    hints = {k: h for k, h in typing.get_type_hints(cls).items() if k in names}
     for k, v in value.items():
         if k not in hints:
             raise VxpError(f"unknown key '{section}.{k}' (known: {', '.join(sorted(hints))})", path)

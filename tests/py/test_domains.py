@@ -75,6 +75,8 @@ def test_entry_point_domains(tmp_path):
     (lambda y: re.sub(r"occlusion_cover: \d+", "occlusion_cover: half", y), "'constants.occlusion_cover'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lost: lots", y), "'tracker.max_lost'"),
     (lambda y: re.sub(r"max_lost: \d+", "max_lsot: 30", y), "unknown key 'tracker.max_lsot'"),
+    # the settings mixin's own CHOICES is no setting
+    (lambda y: y.replace("  max_lost:", "  CHOICES: {}\n  max_lost:", 1), "unknown key 'tracker.CHOICES'"),
     (lambda y: re.sub(r"max_models: \d+", "max_models: [1]", y), "'solver.max_models'"),
     (lambda y: re.sub(r"detection_weight: [\d.]+", "detection_weight: .nan", y),
      "'evidence.detection_weight': nan is not a finite number"),
