@@ -1,4 +1,4 @@
-"""Detection speed: OpenCV's HOG people detector (`vxp detect`, upscale 2) on the first 60
+"""Detection speed: OpenCV's HOG people detector (`vxp detect`, its default upscale) on the first 60
 frames of PETS09's vtest.avi (768x576) with one process and with two (`--jobs 2`), frames
 per second and whether the detections are identical; then `vxp solve --video vtest.avi
 --jobs 2` end to end on all 795 frames (detection, tracking, abduction, the tracks written),
@@ -21,11 +21,12 @@ FRAMES = 60
 
 
 def main() -> None:
-    from vxp.detection import detect_video, detectors_for
+    from vxp.detection import HogPeople, detect_video, detectors_for
 
     video = DATA / "video" / "vtest.avi"
     need(video)
-    out: dict = {"video": "video/vtest.avi", "frames": FRAMES, "cpus": os.cpu_count(), "runs": {}}
+    out: dict = {"video": "video/vtest.avi", "frames": FRAMES, "cpus": os.cpu_count(),
+                 "upscale": HogPeople.upscale, "runs": {}}
     texts = {}
     with tempfile.TemporaryDirectory() as tmp:
         for jobs in (1, 2):

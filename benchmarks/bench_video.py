@@ -2,7 +2,8 @@
 frame), and the faces and movies domains run on the other clips, with frames to look at.
 
 1. Calibrate the HOG box (width, height, top offset) on frames 1-150: median ratios of matched
-   ground-truth to raw HOG boxes (frames upscaled 2x, since people there are 50-100 px tall).
+   ground-truth to raw HOG boxes (frames upscaled as HOG's default, since people there are
+   50-150 px tall).
 2. Detect in all 795 frames with the calibrated detector, then `vxp track` and `vxp solve`,
    scored with TrackEval against mot15/PETS09-S2L1/gt/gt.txt.
 3. `vxp solve --video` for faces on short_hamilton_clip.mp4 and movies on Megamind.avi;

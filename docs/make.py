@@ -204,11 +204,11 @@ def figures() -> str:
     if det:
         r = det["runs"]
         out += ["## Detection speed (`benchmarks/bench_detect.py`)", "",
-                f"HOG people (upscale 2) on the first {det['frames']} frames of {det['video']} "
+                f"HOG people (grey, upscale {det.get('upscale', 2):g}) on the first "
+                f"{det['frames']} frames of {det['video']} "
                 f"(768x576), {det['cpus']} cores: one process {r['1']['frames_per_s']} frames/s, "
                 f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
-                f"{'yes' if det['identical'] else 'no'}. OpenCV already spreads one process's "
-                "HOG over the cores, so a second process gains nothing on two of them.", ""]
+                f"{'yes' if det['identical'] else 'no'}.", ""]
         e2e = det.get("end_to_end")
         if e2e:
             out += [f"`vxp solve --video vtest.avi --jobs 2` end to end ({e2e['frames']} frames: "

@@ -521,7 +521,9 @@ def cmd_detect(args) -> int:
     from vxp.detection import detect_video, detectors_for
 
     names = args.detectors.split(",") if args.detectors else None
-    n = detect_video(args.video, detectors_for(args.classes.split(","), args.upscale, names), args.out,
+    detectors = (detectors_for(args.classes.split(","), args.upscale, names) if args.upscale
+                 else detectors_for(args.classes.split(","), names=names))
+    n = detect_video(args.video, detectors, args.out,
                      progress=_frame_progress(args), jobs=args.jobs)
     _done(args, f"wrote {n} detections to {args.out}", wrote=[args.out], detections=n)
     return 0
@@ -652,7 +654,8 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("--classes", default="person", help="person, face or person,face")
     de.add_argument("--detectors", metavar="NAME,...", help="built-in detectors instead of the "
                     "classes' defaults: hog_people, upper_body, frontal_face, profile_face")
-    de.add_argument("--upscale", type=_positive_float, default=2.0, help="enlarge frames for HOG (default 2)")
+    de.add_argument("--upscale", type=_positive_float,
+                    help="enlarge frames for HOG (default: HOG's own, from people 55 px tall)")
     de.add_argument("--jobs", type=_positive_int, default=1, help="processes detecting in parallel (default 1)")
     de.add_argument("--out", required=True, metavar="det.txt")
     de.set_defaults(func=cmd_detect)

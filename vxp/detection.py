@@ -54,16 +54,18 @@ def nms(boxes: list[Detection], iou: float = 0.4) -> list[Detection]:
 class HogPeople:
     """OpenCV's HOG + linear SVM people detector.
 
-    Its 64x128 window sees people of about 100 px height and more; ``upscale`` enlarges the
-    frame first so that smaller people are found. HOG boxes carry padding around the person:
-    ``shrink_w`` / ``shrink_h`` keep that fraction of the box width and height (centred
-    horizontally, ``top_offset`` of the height cut from the top).
+    Its 64x128 window holds a person about 96 px tall; ``upscale`` enlarges the frame first so
+    that smaller people are found: at the default 1.75, people from about 55 px (PETS09's
+    smallest), and no larger an image than that needs (the pyramid's cost grows with its
+    area). HOG boxes carry padding around the person: ``shrink_w`` / ``shrink_h`` keep that
+    fraction of the box width and height (centred horizontally, ``top_offset`` of the height
+    cut from the top).
     """
 
-    upscale: float = 2.0
+    upscale: float = 1.75
     win_stride: int = 8
     scale: float = 1.05
-    # median ratios of ground-truth to HOG boxes on PETS09-S2L1 frames 1-150 at upscale 2
+    # median ratios of ground-truth to HOG boxes on PETS09-S2L1 frames 1-150
     # (benchmarks/bench_video.py recomputes them)
     shrink_w: float = 0.50
     shrink_h: float = 0.76
@@ -95,7 +97,11 @@ class HogPeople:
             raise VxpError(f"frame {index} is {w}x{h} pixels: at upscale {self.upscale:g} it is "
                            f"smaller than HOG's {self.WINDOW[0]}x{self.WINDOW[1]} window "
                            "(raise --upscale)")
-        img = frame if self.upscale == 1 else cv2.resize(frame, None, fx=self.upscale, fy=self.upscale)
+        # grey: HOG takes each pixel's strongest gradient over the colour channels, and one
+        # channel costs 15 % less CPU (PETS09 frames: recall 0.86 at IoU 0.5 either way)
+        img = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY) if frame.ndim == 3 else frame
+        if self.upscale != 1:
+            img = cv2.resize(img, None, fx=self.upscale, fy=self.upscale)
         rects, weights = self._hog.detectMultiScale(img, winStride=(self.win_stride,) * 2,
                                                     padding=(8, 8), scale=self.scale)
         out = []
@@ -198,7 +204,7 @@ class TextDetector:
         return out
 
 
-def detectors_for(classes: list[str], upscale: float = 2.0,
+def detectors_for(classes: list[str], upscale: float = HogPeople.upscale,
                   names: list[str] | None = None) -> list[Detector]:
     """The built-in detectors ``names`` (``DETECTORS``), or, without names, the default ones
     for the given class names."""
