@@ -63,15 +63,79 @@ def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
     return cuts
 
 
+#: a part's box lies in its whole's upper part: the top half of the box, or up to a tenth of
+#: its height above it (boxes cut heads), as ``beliefs/belongs_to``'s default region
+UPPER_PART, UPPER_MARGIN = 0.5, 0.1
+
+
+def holders(part: Tracklet, wholes: list[Tracklet]) -> np.ndarray:
+    """Per frame of ``part`` (a face track), which of ``wholes`` (person tracks) holds it:
+    the index of the one observed then whose upper part holds the part's observed box
+    centre, the nearest centre where several do; -1 where none does or the part is unseen."""
+    out = np.full(len(part.frames), -1, np.int64)
+    by_frame: dict[int, list[tuple[int, np.ndarray]]] = {}
+    lo, hi = int(part.frames[0]), int(part.frames[-1])
+    for k, w in enumerate(wholes):
+        if w.frames[-1] < lo or w.frames[0] > hi:
+            continue
+        for f, b in zip(w.frames[w.observed], w.boxes[w.observed]):
+            if lo <= f <= hi:
+                by_frame.setdefault(int(f), []).append((k, b))
+    for i in np.flatnonzero(part.observed):
+        b = part.boxes[i]
+        cx, cy = b[0] + b[2] / 2, b[1] + b[3] / 2
+        best, dist = -1, np.inf
+        for k, w in by_frame.get(int(part.frames[i]), []):
+            x1, y1, ww, wh = w
+            if x1 <= cx <= x1 + ww and y1 - UPPER_MARGIN * wh <= cy <= y1 + UPPER_PART * wh:
+                d = abs(cx - (x1 + ww / 2))
+                if d < dist:
+                    best, dist = k, d
+        out[i] = best
+    return out
+
+
+def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
+              min_run: int = 3) -> dict[int, list[int]]:
+    """Frames at which to cut part tracks (faces) whose whole (the person holding them,
+    :func:`holders`) changes: a face tracker swaps two faces where their people cross, and a
+    face track then belongs half to one person and half to another, so to neither. A cut
+    lies at the first frame of a new holder held for ``min_run`` observed frames after one
+    held as long (a holder seen in fewer is box jitter). Returns ``{track index: [frames]}``;
+    cuts of frames already seen stay where they are as a stream grows."""
+    wholes = [t for t in tracklets if t.cls == whole_cls and not t.unsure]
+    if not wholes:
+        return {}
+    cuts: dict[int, list[int]] = {}
+    for i, t in enumerate(tracklets):
+        if t.cls != part_cls:
+            continue
+        h = holders(t, wholes)
+        seen = np.flatnonzero(h >= 0)
+        runs: list[list[int]] = []  # [holder, first index, observed frames held]
+        for j in seen:
+            if runs and runs[-1][0] == h[j]:
+                runs[-1][2] += 1
+            else:
+                runs.append([int(h[j]), int(j), 1])
+        runs = [r for r in runs if r[2] >= min_run]
+        found = [int(t.frames[b[1]]) for a, b in zip(runs, runs[1:]) if a[0] != b[0]]
+        if found:
+            cuts[i] = found
+    return cuts
+
+
 #: stable piece ids (online mode): piece k of track t is t * PIECES + k
 PIECES = 10000
 
 
 def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: float = 0.0,
                     stable_ids: bool = False, until: int | None = None,
+                    parts: tuple[int, int] | None = None,
                     ) -> tuple[list[Tracklet], list[tuple[int, int]]]:
-    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted and where
-    two tracks meet (``encounter_iou``, see :func:`encounter_cuts`).
+    """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, where
+    two tracks meet (``encounter_iou``, see :func:`encounter_cuts`) and, with ``parts`` (the
+    part and whole class ids), where a part track's whole changes (:func:`part_cuts`).
 
     Abduction then explains every such cut (an occlusion or missed detection across a gap,
     the object continuing, or another one, where tracks met) instead of the tracker deciding
@@ -82,6 +146,9 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     committed (with ``until``, its current frame: see :func:`encounter_cuts`).
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
+    if parts is not None:
+        for i, fs in part_cuts(tracklets, *parts).items():
+            meets[i] = sorted(set(meets.get(i, [])) | set(fs))
     if min_gap <= 0 and not meets and not stable_ids:
         return tracklets, []
     pieces: list[tuple[Tracklet, int, int]] = []  # (track, first, last observed index)

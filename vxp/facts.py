@@ -30,7 +30,7 @@ from vxp.evidence import (
     track_evidence,
 )
 from vxp.geometry import box_intersection, box_iou, interpolate_boxes
-from vxp.observations import SeqInfo
+from vxp.observations import CLASS_IDS, SeqInfo
 from vxp.settings import Settings
 from vxp.tracking import Tracklet, chains
 
@@ -54,6 +54,9 @@ class FactConfig(Settings):
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
+    #: cut face tracks where the person holding them changes (a face tracker swaps faces
+    #: where people cross), so that each piece can belong to its own person
+    split_parts: bool = False
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)
     #: when its observed boxes overlap the gap's interpolated (or predicted) boxes by this mean IoU
@@ -74,7 +77,8 @@ class FactConfig(Settings):
     @property
     def cuts(self) -> dict:
         """``split_tracklets``'s keyword arguments: where to cut the tracker's tracks."""
-        return {"min_gap": self.split_gaps, "encounter_iou": self.split_encounters}
+        return {"min_gap": self.split_gaps, "encounter_iou": self.split_encounters,
+                "parts": (CLASS_IDS["face"], CLASS_IDS["person"]) if self.split_parts else None}
 
     @property
     def longest_gap(self) -> int:

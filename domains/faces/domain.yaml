@@ -43,6 +43,7 @@ abduction_tracker:  # benchmarks/tune_faces.py
 facts:
   max_gap: 90
   sample_every: 5
+  split_parts: true
 solver:
   max_models: 20
 window:

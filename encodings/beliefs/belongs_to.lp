@@ -49,12 +49,14 @@ Face track F belongs to some person track.
 has_person(F) :- belongs_to(F,_).
 
 %*! missing_person(Face)
-Abduced: the person of Face was never detected.
+Abduced: the person of Face was never detected: no kept person track fits Face.
 @kind belief
 @say face track {Face} belongs to a person the detector never saw
 *%
 { missing_person(F) } :- track_class(F,face), not noise(F).
 :- missing_person(F), has_person(F).
+% a face's person goes unseen only where no kept person track fits it at all
+:- missing_person(F), fits(F,P), not noise(P).
 :- track_class(F,face), not noise(F), not has_person(F), not missing_person(F).
 :- belongs_to(F,_), noise(F).
 :- belongs_to(_,P), noise(P).

@@ -103,6 +103,33 @@ def test_tracks_are_cut_where_they_meet_and_the_tracker_links_kept_as_prior():
     assert [(t.start, t.end) for t in pieces] == [(1, 20)] and prior == []
 
 
+def test_a_face_track_is_cut_where_the_person_holding_it_changes():
+    from dataclasses import replace
+
+    from vxp.cuts import part_cuts, split_tracklets
+
+    # two people cross at frame 21; the face tracker swaps their faces there: face track 3
+    # rides on person 1 until frame 20, then on person 2
+    p1 = _track(1, 1, [[100 + 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    p2 = _track(2, 1, [[300 - 5 * k, 200, 40, 100] for k in range(40)], [True] * 40)
+    swapped = [[110 + 5 * k, 205, 20, 20] for k in range(20)] + \
+              [[310 - 5 * k, 205, 20, 20] for k in range(20, 40)]
+    f3 = replace(_track(3, 1, swapped, [True] * 40), cls=2)
+    kept = replace(_track(4, 1, [[110 + 5 * k, 205, 20, 20] for k in range(40)], [True] * 40),
+                   cls=2)
+    # at frame 21 the two people's boxes coincide (either holds it): the cut is at 22
+    assert part_cuts([p1, p2, f3, kept], part_cls=2, whole_cls=1) == {2: [22]}
+    # a face that leaves its person for a frame or two (box jitter) is not cut
+    jitter = [[110 + 5 * k, 205, 20, 20] for k in range(40)]
+    jitter[10] = jitter[11] = [310 - 50, 205, 20, 20]
+    f5 = replace(_track(5, 1, jitter, [True] * 40), cls=2)
+    assert part_cuts([p1, p2, f5], 2, 1) == {}
+    pieces, prior = split_tracklets([p1, p2, f3], parts=(2, 1))
+    assert [(t.id, t.cls, t.start, t.end) for t in pieces] == [(1, 1, 1, 40), (2, 1, 1, 40),
+                                                                (3, 2, 1, 21), (4, 2, 22, 40)]
+    assert prior == [(3, 4)]
+
+
 def test_p_true_is_the_mixture_posterior_or_the_share_the_tracker_confirms():
     from vxp.confidence import mixture_confidence, p_true
     from vxp.observations import Boxes
