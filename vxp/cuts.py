@@ -85,8 +85,8 @@ def holders(part: Tracklet, wholes: list[Tracklet]) -> np.ndarray:
         b = part.boxes[i]
         cx, cy = b[0] + b[2] / 2, b[1] + b[3] / 2
         best, dist = -1, np.inf
-        for k, w in by_frame.get(int(part.frames[i]), []):
-            x1, y1, ww, wh = w
+        for k, box in by_frame.get(int(part.frames[i]), []):
+            x1, y1, ww, wh = box
             if x1 <= cx <= x1 + ww and y1 - UPPER_MARGIN * wh <= cy <= y1 + UPPER_PART * wh:
                 d = abs(cx - (x1 + ww / 2))
                 if d < dist:
