@@ -6,6 +6,7 @@
 #const together_min_speed = 15.   % and both move at least this % of box height per second
 #const together_bridge = 3.       % sampled frames in a row that may fail inside an interval
 #const together_depth = 25.       % side by side: foot rows apart by at most this % of box height
+#const together_near = 100.       % and centres apart by at most this % of box height (L1)
 
 orient_query(at(A,T),at(B,T)) :- co_visible(A,B), sample(A,T), sample(B,T).
 
@@ -17,14 +18,15 @@ step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample_velocity(Trk,T,VX,VY), box(Trk,T,_,Y1
 
 %*! together_seen(A,B,T)
 At sampled frame T (and the one before) tracks A and B are near each other, side by side (at
-one depth: their foot rows within together_depth per cent of their height) and move alike.
-Strangers at the same speed a box height apart in the image but at different depths are not
-together.
+one depth: their foot rows within together_depth per cent of their height; their centres
+within together_near per cent of it) and move alike. Strangers at the same speed a box
+height apart, or at different depths, are not together.
 *%
 together_seen(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
     near(at(A,T-K),at(B,T-K)),
     step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
-    box(A,T,_,_,_,YA), box(B,T,_,_,_,YB), 200*|YA-YB| <= together_depth*(HA+HB),
+    box(A,T,XA1,_,XA2,YA), box(B,T,XB1,_,XB2,YB), 200*|YA-YB| <= together_depth*(HA+HB),
+    100*(|XA1+XA2-XB1-XB2| + |2*YA-HA-2*YB+HB|) <= together_near*(HA+HB),
     100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
     100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
 

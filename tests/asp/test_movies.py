@@ -93,3 +93,14 @@ def test_people_walking_in_opposite_directions_do_not(fx):
     fx.assert_optimal(together(700, -4), excludes=[a for a in ["moving_together(1,2,5,200)"]])
     for m in fx.optimal(together(700, -4)):
         assert not any(a.startswith("moving_together") for a in m), m
+
+
+def test_strangers_at_one_speed_and_depth_more_than_a_height_apart_do_not():
+    # side by side means within a box height (L1 between centres), however far `near`
+    # reaches for passing_behind: 180 px of a 200 px height is together, 250 px is two
+    # strangers who happen to walk as fast
+    fx = Fixture.domain("movies", tuned=False, near_factor=150)
+    [m] = fx.assert_optimal(together(180, 4), count=1)
+    assert any(a.startswith("moving_together(1,2,") for a in m), sorted(m)
+    for m in fx.optimal(together(250, 4)):
+        assert not any(a.startswith("moving_together") for a in m), m
