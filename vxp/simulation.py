@@ -158,14 +158,36 @@ def _people(rng, cfg: SimConfig) -> list[Person]:
             v = (p.boxes[1, 0] - p.boxes[0, 0]) if len(p.boxes) > 1 else 0.0
             q = _walk(rng, cfg, pid, t0, h * rng.uniform(0.92, 1.08), yb + rng.uniform(-0.03, 0.03) * H,
                       left, inside, x0=p.boxes[0, 0] + (0.55 if left else -0.55) * h, vx=v)
-            q.frames, q.boxes = q.frames[: len(p.frames)], q.boxes[: len(p.frames)]
-            # the partner copies the leader's steps, so that they stay together
-            q.boxes[:, 0] = p.boxes[: len(q.boxes), 0] + (q.boxes[0, 0] - p.boxes[0, 0])
+            q = _partner(cfg, p, q, left, h)
             p.group = q.group = group
             group += 1
             people.append(q)
             pid += 1
     return people
+
+
+def _partner(cfg: SimConfig, p: Person, q: Person, left: bool, h: float) -> Person:
+    """The partner ``q`` of ``p`` walks half a step behind it, copying its steps (stops and
+    turns too) at its own size and foot row, from outside the image as ``p`` enters, and on
+    until out of view itself: it enters and exits through the border as everyone does.
+    (``q``'s own walk is drawn only to keep the random numbers everyone else draws.)"""
+    W = cfg.width
+    ratio = q.boxes[0, 3] / p.boxes[0, 3]
+    dy = (q.boxes[0, 1] + q.boxes[0, 3]) - (p.boxes[0, 1] + p.boxes[0, 3])
+    dx = (-0.55 if left else 0.55) * h
+    xs = list(p.boxes[:, 0] + dx)
+    feet = list(p.boxes[:, 1] + p.boxes[:, 3] + dy)
+    hs = list(ratio * p.boxes[:, 3])
+    frames = list(p.frames)
+    step = xs[-1] - xs[-2] if len(xs) > 1 else 0.0
+    while step and frames[-1] < cfg.frames and -2 < xs[-1] + 0.4 * hs[-1] and xs[-1] < W + 2:
+        frames.append(frames[-1] + 1)
+        xs.append(xs[-1] + step)
+        feet.append(feet[-1])
+        hs.append(hs[-1])
+    hq = np.array(hs)
+    boxes = np.c_[np.array(xs), np.array(feet) - hq, 0.4 * hq, hq]
+    return Person(q.id, np.array(frames), boxes)
 
 
 def _false_detections(rng, cfg: SimConfig, n_true: int, det_rows: list, fp_rows: list,

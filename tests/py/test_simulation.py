@@ -57,6 +57,24 @@ def test_occlusion_events_agree_with_geometry(scene):
                        for f in range(t1 + 1, t2)), (e, q)
 
 
+def test_partners_walk_in_and_out_through_the_border_together():
+    from vxp.simulation import _at_border
+
+    cfg = SimConfig(seed=7, frames=600, objects=20, group_share=1.0)
+    s = simulate(cfg)
+    rows: dict = {}
+    for f, i, x, y, w, h in s["gt"]:
+        rows.setdefault(i, []).append((f, np.array([x, y, w, h])))
+    groups = [e["objects"] for e in s["events"] if e["type"] == "moving_together"]
+    assert len(groups) >= 5
+    for pair in groups:
+        for i in pair:
+            (f0, b0), (f1, b1) = min(rows[i], key=lambda r: r[0]), max(rows[i], key=lambda r: r[0])
+            # no one appears or vanishes mid-image: in view from the first frame, or entering
+            assert f0 == 1 or _at_border(b0, cfg.width, cfg.height), (i, f0, b0)
+            assert f1 == cfg.frames or _at_border(b1, cfg.width, cfg.height), (i, f1, b1)
+
+
 def test_detections_are_missing_in_detector_gaps(scene):
     cfg, s = scene
     gaps = [e for e in s["events"] if e["type"] == "missing_det"]

@@ -151,13 +151,14 @@ def test_an_occlusion_in_turn_across_a_window_seam_is_kept_whole(tmp_path):
 
 @pytest.mark.slow
 def test_an_occlusion_across_the_trackers_swap_is_the_same_in_windows(tmp_path):
-    # seed 11's person 17 passes behind person 7 at frames 559-571, where the tracker swaps the
-    # two (events/occludes_crossed); it lies in the overlap of two 100-frame windows
+    # in seed 24's scene one person passes behind another at frames 408-425, where the
+    # tracker swaps the two (events/occludes_crossed); it lies in the overlap of two
+    # 100-frame windows
     from dataclasses import replace
 
     from vxp.simulation import SimConfig, simulate, write_scene
 
-    cfg = SimConfig(seed=11, frames=600, objects=20)
+    cfg = SimConfig(seed=24, frames=600, objects=20)
     write_scene(simulate(cfg), cfg, tmp_path / "s")
     seq, d = read_sequence(tmp_path / "s"), get_domain("pedestrians")
     # weights under which this scene's best explanation holds the crossed occlusion (the
