@@ -49,14 +49,12 @@ Face track F belongs to some person track.
 has_person(F) :- belongs_to(F,_).
 
 %*! missing_person(Face)
-Abduced: the person of Face was never detected: no kept person track fits Face.
+Abduced: the person of Face was never detected (dear where a kept person track fits Face).
 @kind belief
 @say face track {Face} belongs to a person the detector never saw
 *%
 { missing_person(F) } :- track_class(F,face), not noise(F).
 :- missing_person(F), has_person(F).
-% a face's person goes unseen only where no kept person track fits it at all
-:- missing_person(F), fits(F,P), not noise(P).
 :- track_class(F,face), not noise(F), not has_person(F), not missing_person(F).
 :- belongs_to(F,_), noise(F).
 :- belongs_to(_,P), noise(P).
@@ -70,6 +68,12 @@ Abduced: the person of Face was never detected: no kept person track fits Face.
 :~ belongs_to(F1,P), belongs_to(F2,P), F1 < F2, object_of(F1,O1), object_of(F2,O2), O1 != O2.
    [cost_face_unlinked@1,F1,F2,P,split]
 :~ missing_person(F). [cost_missing_person@1,F,missing_person]
+% a face said to have an unseen person while a kept person track it fits holds it: every
+% sampled frame of that fit costs, so that of two faces fitting one person at once the one
+% seen in its head region longer is its face (a hard rule could leave a window that
+% inherits a kept face no explanation)
+:~ missing_person(F), fits(F,P), inside_at(F,P,T), not noise(P).
+   [cost_face_unlinked@1,F,P,T,missing_fitted]
 
 #show belongs_to/2.
 #show missing_person/1.

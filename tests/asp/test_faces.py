@@ -80,15 +80,13 @@ def test_person_evidence_links_two_face_fragments(fx):
     fx.assert_optimal(facts, contains=["belongs_to(2,1)", "belongs_to(3,1)", "same_object(2,3)"])
 
 
-def test_a_face_a_kept_person_fits_is_never_missing_its_person(fx):
+def test_of_two_faces_fitting_one_person_the_one_seen_there_longer_is_its_face(fx):
     # faces 2 (frames 1-100) and 4 (frames 40-60), both real by their evidence, sit in
-    # person 1's head region; a person shows one face at a time, so one of them is not
-    # person 1's face, and, since a person it fits is in view, it is not a face whose person
-    # went unseen either: the short one is false
+    # person 1's head region; a person shows one face at a time, so one of them is another,
+    # unseen person's: the one person 1 holds for less of the time
     facts = SCENE + person(1, 300) + face(2, 330) + face(4, 335, 40, 60)
     facts += "evidence(2,600). evidence(4,400).\n"
     facts += samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))])
     facts += samples([(1, 4, ((300, 200, 400, 500), (335, 220, 375, 270)))], 40, 60)
     for m in fx.assert_optimal(facts):
-        assert "missing_person(2)" not in m and "missing_person(4)" not in m, m
-        assert "belongs_to(2,1)" in m and "noise(4)" in m, m
+        assert "belongs_to(2,1)" in m and "belongs_to(4,1)" not in m, m
