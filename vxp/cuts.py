@@ -68,19 +68,24 @@ def encounter_cuts(tracklets: list[Tracklet], min_iou: float, spacing: int = 5,
 UPPER_PART, UPPER_MARGIN = 0.5, 0.1
 
 
-def holders(part: Tracklet, wholes: list[Tracklet]) -> np.ndarray:
+def _boxes_by_frame(wholes: list[Tracklet]) -> dict[int, list[tuple[int, np.ndarray]]]:
+    """Each frame's observed boxes of ``wholes``, with the whole's index."""
+    by_frame: dict[int, list[tuple[int, np.ndarray]]] = {}
+    for k, w in enumerate(wholes):
+        for f, b in zip(w.frames[w.observed], w.boxes[w.observed]):
+            by_frame.setdefault(int(f), []).append((k, b))
+    return by_frame
+
+
+def holders(part: Tracklet, wholes: list[Tracklet],
+            by_frame: dict[int, list[tuple[int, np.ndarray]]] | None = None) -> np.ndarray:
     """Per frame of ``part`` (a face track), which of ``wholes`` (person tracks) holds it:
     the index of the one observed then whose upper part holds the part's observed box
-    centre, the nearest centre where several do; -1 where none does or the part is unseen."""
+    centre, the nearest centre where several do; -1 where none does or the part is unseen.
+    ``by_frame``: ``wholes``' boxes by frame, if made already (one index for every part)."""
+    if by_frame is None:
+        by_frame = _boxes_by_frame(wholes)
     out = np.full(len(part.frames), -1, np.int64)
-    by_frame: dict[int, list[tuple[int, np.ndarray]]] = {}
-    lo, hi = int(part.frames[0]), int(part.frames[-1])
-    for k, w in enumerate(wholes):
-        if w.frames[-1] < lo or w.frames[0] > hi:
-            continue
-        for f, b in zip(w.frames[w.observed], w.boxes[w.observed]):
-            if lo <= f <= hi:
-                by_frame.setdefault(int(f), []).append((k, b))
     for i in np.flatnonzero(part.observed):
         b = part.boxes[i]
         cx, cy = b[0] + b[2] / 2, b[1] + b[3] / 2
@@ -106,11 +111,12 @@ def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
     wholes = [t for t in tracklets if t.cls == whole_cls and not t.unsure]
     if not wholes:
         return {}
+    by_frame = _boxes_by_frame(wholes)
     cuts: dict[int, list[int]] = {}
     for i, t in enumerate(tracklets):
         if t.cls != part_cls:
             continue
-        h = holders(t, wholes)
+        h = holders(t, wholes, by_frame)
         seen = np.flatnonzero(h >= 0)
         runs: list[list[int]] = []  # [holder, first index, observed frames held]
         for j in seen:
