@@ -67,14 +67,18 @@ class Person:
 
 
 def _walk(rng, cfg: SimConfig, pid: int, t0: int, h: float, y_bottom: float, from_left: bool,
-          inside: bool, x0: float | None = None, vx: float | None = None) -> Person:
-    """One person's path: piecewise constant velocity with small noise, until out of view."""
+          inside: bool, cam: np.ndarray, x0: float | None = None,
+          vx: float | None = None) -> Person:
+    """One person's path in the world: piecewise constant velocity with small noise, from
+    just outside the camera's view (``cam``: its offset per frame, ``_camera``) until out of
+    it, so that everyone enters and exits through the image's border."""
     W = cfg.width
     w = 0.4 * h
     if vx is None:
         vx = (1 if from_left else -1) * cfg.speed * h / cfg.fps * rng.uniform(0.6, 1.4)
     if x0 is None:
         x0 = rng.uniform(0.1 * W, 0.9 * W - w) if inside else (-w + 1 if from_left else W - 1)
+        x0 += cam[t0]
     frames, boxes = [], []
     x, y, v, vy = x0, y_bottom - h, vx, 0.0
     t = t0
@@ -105,7 +109,7 @@ def _walk(rng, cfg: SimConfig, pid: int, t0: int, h: float, y_bottom: float, fro
             h = height_at(cfg, foot)
             w, y = 0.4 * h, foot - h
         t += 1
-        if x > W + 2 or x + w < -2:
+        if t <= cfg.frames and (x - cam[t] > W + 2 or x - cam[t] + w < -2):
             break
     return Person(pid, np.array(frames), np.array(boxes, float))
 
@@ -134,8 +138,9 @@ def _coverage(box: np.ndarray, covers: np.ndarray, samples: int = 12) -> float:
     return float(hit.mean())
 
 
-def _people(rng, cfg: SimConfig) -> list[Person]:
-    """Everyone who walks through the scene, some in pairs."""
+def _people(rng, cfg: SimConfig, cam: np.ndarray) -> list[Person]:
+    """Everyone who walks through the scene, some in pairs (``cam``: the camera's offset per
+    frame)."""
     H = cfg.height
     people: list[Person] = []
     pid = 1
@@ -150,15 +155,15 @@ def _people(rng, cfg: SimConfig) -> list[Person]:
         if cfg.hard:
             h = height_at(cfg, yb) * float(rng.uniform(0.9, 1.1))
         left = bool(rng.random() < 0.5)
-        p = _walk(rng, cfg, pid, t0, h, yb, left, inside)
+        p = _walk(rng, cfg, pid, t0, h, yb, left, inside, cam)
         people.append(p)
         pid += 1
         if pid <= cfg.objects and rng.random() < cfg.group_share:
             # a partner beside them, same pace: they move together
             v = (p.boxes[1, 0] - p.boxes[0, 0]) if len(p.boxes) > 1 else 0.0
             q = _walk(rng, cfg, pid, t0, h * rng.uniform(0.92, 1.08), yb + rng.uniform(-0.03, 0.03) * H,
-                      left, inside, x0=p.boxes[0, 0] + (0.55 if left else -0.55) * h, vx=v)
-            q = _partner(cfg, p, q, left, h)
+                      left, inside, cam, x0=p.boxes[0, 0] + (0.55 if left else -0.55) * h, vx=v)
+            q = _partner(cfg, p, q, left, h, cam)
             p.group = q.group = group
             group += 1
             people.append(q)
@@ -166,7 +171,8 @@ def _people(rng, cfg: SimConfig) -> list[Person]:
     return people
 
 
-def _partner(cfg: SimConfig, p: Person, q: Person, left: bool, h: float) -> Person:
+def _partner(cfg: SimConfig, p: Person, q: Person, left: bool, h: float,
+             cam: np.ndarray) -> Person:
     """The partner ``q`` of ``p`` walks half a step behind it, copying its steps (stops and
     turns too) at its own size and foot row, from outside the image as ``p`` enters, and on
     until out of view itself: it enters and exits through the border as everyone does.
@@ -180,7 +186,8 @@ def _partner(cfg: SimConfig, p: Person, q: Person, left: bool, h: float) -> Pers
     hs = list(ratio * p.boxes[:, 3])
     frames = list(p.frames)
     step = xs[-1] - xs[-2] if len(xs) > 1 else 0.0
-    while step and frames[-1] < cfg.frames and -2 < xs[-1] + 0.4 * hs[-1] and xs[-1] < W + 2:
+    while (step and frames[-1] < cfg.frames and -2 < xs[-1] - cam[frames[-1]] + 0.4 * hs[-1]
+           and xs[-1] - cam[frames[-1]] < W + 2):
         frames.append(frames[-1] + 1)
         xs.append(xs[-1] + step)
         feet.append(feet[-1])
@@ -222,9 +229,10 @@ def simulate(cfg: SimConfig) -> dict:
         raise VxpError("--frames must be >= 1 and --objects >= 0")
     rng = np.random.default_rng(cfg.seed)
     W, H = cfg.width, cfg.height
-    people = _people(rng, cfg)
-    if cfg.hard:
-        _pan(rng, cfg, people)
+    cam = _camera(cfg)
+    people = _people(rng, cfg, cam)
+    for p in people:  # into the image's coordinates
+        p.boxes[:, 0] -= cam[np.clip(p.frames, 0, cfg.frames + 1)]
     # per frame: visible people, depth order, coverage
     gt_rows: list = []
     det_rows: list = []
@@ -308,16 +316,20 @@ def _duplicate(rng, f: int, pid: int, db: np.ndarray, det_rows: list, fp_rows: l
     return fp_id
 
 
-def _pan(rng, cfg: SimConfig, people: list[Person]) -> None:
-    """A camera panning slowly back and forth (its velocity a bounded random walk): every
-    box moves by the camera's offset at its frame."""
-    v, x, offset = 0.0, 0.0, np.zeros(cfg.frames + 2)
+def _camera(cfg: SimConfig) -> np.ndarray:
+    """The camera's horizontal offset at each frame (0 .. frames + 1): still, or with
+    ``hard`` panning slowly back and forth (its velocity a bounded random walk), drawn from a
+    generator of its own so that it does not shift anyone's draws."""
+    offset = np.zeros(cfg.frames + 2)
+    if not cfg.hard:
+        return offset
+    rng = np.random.default_rng([cfg.seed, 1])
+    v, x = 0.0, 0.0
     for f in range(1, cfg.frames + 2):
         v = float(np.clip(v + rng.normal(0, 0.05), -2.0, 2.0))
         x += v
         offset[f] = x
-    for p in people:
-        p.boxes[:, 0] -= offset[np.clip(p.frames, 0, cfg.frames + 1)]
+    return offset
 
 
 def _missed_in_runs(rng, cfg: SimConfig, pid: int, f: int, cov: float,

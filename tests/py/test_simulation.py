@@ -75,6 +75,30 @@ def test_partners_walk_in_and_out_through_the_border_together():
             assert f1 == cfg.frames or _at_border(b1, cfg.width, cfg.height), (i, f1, b1)
 
 
+@pytest.mark.parametrize("seed", [102, 103, 104])
+def test_with_a_panning_camera_everyone_comes_and_goes_through_the_border(seed):
+    # the harder world's camera pans: people walk in from outside its view at the time, and
+    # on until out of it, not from and to the edges of a world the camera has moved across
+    from vxp.simulation import _at_border
+
+    cfg = SimConfig(seed=seed, frames=600, objects=20, hard=True)
+    s = simulate(cfg)
+    rows: dict = {}
+    for f, i, x, y, w, h in s["gt"]:
+        rows.setdefault(i, []).append((f, np.array([x, y, w, h])))
+    runs = 0
+    for i, rs in rows.items():
+        rs.sort(key=lambda r: r[0])
+        # each run of frames in view (the camera may pan away from someone and back)
+        cut = [k for k in range(1, len(rs)) if rs[k][0] - rs[k - 1][0] > 1]
+        for a, b in zip([0, *cut], [*cut, len(rs)]):
+            (f0, b0), (f1, b1) = rs[a], rs[b - 1]
+            assert f0 == 1 or _at_border(b0, cfg.width, cfg.height), (i, f0, b0)
+            assert f1 == cfg.frames or _at_border(b1, cfg.width, cfg.height), (i, f1, b1)
+            runs += 1
+    assert runs >= 15
+
+
 def test_detections_are_missing_in_detector_gaps(scene):
     cfg, s = scene
     gaps = [e for e in s["events"] if e["type"] == "missing_det"]
