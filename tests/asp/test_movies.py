@@ -104,3 +104,40 @@ def test_strangers_at_one_speed_and_depth_more_than_a_height_apart_do_not():
     assert any(a.startswith("moving_together(1,2,") for a in m), sorted(m)
     for m in fx.optimal(together(250, 4)):
         assert not any(a.startswith("moving_together") for a in m), m
+
+
+def test_two_boxes_on_one_person_are_no_pair(fx):
+    # a detector firing twice on one walker: a second box 30 px beside the first (of an 80 px
+    # width) moves as it does, but the two are one person, not two side by side
+    [m] = fx.assert_optimal(together(30, 4), count=1)
+    assert not any(a.startswith("moving_together") for a in m), sorted(m)
+    [m] = fx.assert_optimal(together(60, 4), count=1)
+    assert any(a.startswith("moving_together(1,2,") for a in m), sorted(m)
+
+
+def stop_and_go(stop=(60, 140)):
+    """Two people side by side who walk, stand still together from frame stop[0] to stop[1],
+    and walk on."""
+
+    def x(t):
+        return 100 + 4 * (min(t, stop[0]) - 1) + 4 * max(t - stop[1], 0)
+
+    def v(t):
+        return 0 if stop[0] < t <= stop[1] else 100
+
+    lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
+             track_facts(1, 1, 200, (x(1), 300, x(1) + 80, 500), (x(200), 300, x(200) + 80, 500)),
+             track_facts(2, 1, 200, (x(1) + 90, 300, x(1) + 170, 500), (x(200) + 90, 300, x(200) + 170, 500))]
+    for t in range(5, 201, 5):
+        lines.append(f"sample(1,{t}). box(1,{t},{x(t)},300,{x(t) + 80},500). "
+                     f"sample(2,{t}). box(2,{t},{x(t) + 90},300,{x(t) + 170},500). "
+                     f"sample_velocity(1,{t},{v(t)},0). sample_velocity(2,{t},{v(t)},0).\n")
+    return "".join(lines)
+
+
+def test_a_pair_that_stops_together_stays_one_pair(fx):
+    # standing still for over three seconds (more than together_bridge samples), side by
+    # side throughout: one interval, not two
+    [m] = fx.assert_optimal(stop_and_go(), count=1)
+    got = [a for a in m if a.startswith("moving_together(1,2,")]
+    assert got == ["moving_together(1,2,5,200)"], sorted(m)
