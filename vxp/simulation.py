@@ -294,6 +294,8 @@ DUPLICATE_RATE = 0.03
 DUPLICATE_RUN = 5.0
 MISS_RUN = 6.0
 FALSE_FACES = 0.05
+#: --hard: the smallest face a detector finds, px (``detection.HaarCascade.min_size``)
+FACE_MIN_PX = 20
 
 
 def _duplicate(rng, f: int, pid: int, db: np.ndarray, det_rows: list, fp_rows: list, fp_id: int,
@@ -349,17 +351,22 @@ def _face(rng, cfg: SimConfig, f: int, p: Person, b: np.ndarray, face_rows: list
           det_rows: list, false_faces: bool = True) -> None:
     """A person's face in the upper part of its box and its detection; with ``false_faces``
     (--hard, where a face is detected with or without its person's box) now and then a
-    false face somewhere."""
+    false face somewhere. There, as with the face cascade vxp ships, no face shorter than
+    ``FACE_MIN_PX`` is found (the draws are made all the same, so that no one else's change)."""
     fb = np.array([b[0] + 0.3 * b[2], b[1] + 0.04 * b[3], 0.4 * b[2], 0.14 * b[3]])
     face_rows.append((f, p.id, *fb))
+    seen = not false_faces or fb[3] >= FACE_MIN_PX
     if rng.random() > cfg.miss_rate * 1.5:
         fj = fb + rng.normal(0, cfg.jitter * fb[3], 4)
         fj[2:] = np.maximum(fj[2:], 3)
-        det_rows.append((f, *fj, float(np.clip(rng.normal(0.8, 0.1), 0.05, 1)), CLASS_IDS["face"]))
+        conf = float(np.clip(rng.normal(0.8, 0.1), 0.05, 1))
+        if seen:
+            det_rows.append((f, *fj, conf, CLASS_IDS["face"]))
     if false_faces and rng.random() < FALSE_FACES:
         x, y = rng.uniform(0, cfg.width - fb[2]), rng.uniform(0, cfg.height - fb[3])
-        det_rows.append((f, x, y, fb[2], fb[3], float(np.clip(rng.normal(0.45, 0.15), 0.05, 0.95)),
-                         CLASS_IDS["face"]))
+        conf = float(np.clip(rng.normal(0.45, 0.15), 0.05, 0.95))
+        if seen:
+            det_rows.append((f, x, y, fb[2], fb[3], conf, CLASS_IDS["face"]))
 
 
 def _border(b: np.ndarray, W: int, H: int) -> str:

@@ -63,8 +63,11 @@ Abduced: the person of Face was never detected (dear where a kept person track f
 % a person shows one face at a time
 :- belongs_to(F1,P), belongs_to(F2,P), F1 < F2, track_start(F1,S1), track_end(F1,E1),
    track_start(F2,S2), track_end(F2,E2), S1 <= E2, S2 <= E1.
-% fragments of one face's person (and one person's face) are preferably linked
-:~ fits(F,P), not belongs_to(F,P), has_person(F). [cost_face_unlinked@1,F,P,unlinked]
+% fragments of one face's person (and one person's face) are preferably linked; a fitting
+% person track the face is not given costs each sampled frame it holds the face, so that of
+% two that fit, the face goes to the one it is seen in for longer
+:~ fits(F,P), inside_at(F,P,T), not belongs_to(F,P), has_person(F).
+   [cost_face_unlinked@1,F,P,T,unlinked]
 :~ belongs_to(F1,P), belongs_to(F2,P), F1 < F2, object_of(F1,O1), object_of(F2,O2), O1 != O2.
    [cost_face_unlinked@1,F1,F2,P,split]
 :~ missing_person(F). [cost_missing_person@1,F,missing_person]

@@ -90,3 +90,14 @@ def test_of_two_faces_fitting_one_person_the_one_seen_there_longer_is_its_face(f
     facts += samples([(1, 4, ((300, 200, 400, 500), (335, 220, 375, 270)))], 40, 60)
     for m in fx.assert_optimal(facts):
         assert "belongs_to(2,1)" in m and "belongs_to(4,1)" not in m, m
+
+
+def test_of_two_persons_a_face_fits_it_goes_to_the_one_it_is_seen_in_longer(fx):
+    # person 3 (frames 90-100: a short second track on person 1, as a detector firing twice
+    # leaves) holds face 2 as well as person 1 does, but for 3 sampled frames against 20
+    facts = SCENE + person(1, 300) + person(3, 305, 90, 100) + face(2, 330)
+    facts += "evidence(1,600). evidence(2,600). evidence(3,600).\n"  # all real
+    facts += samples([(1, 2, ((300, 200, 400, 500), (330, 220, 370, 270)))])
+    facts += samples([(3, 2, ((305, 200, 405, 500), (330, 220, 370, 270)))], 90, 100)
+    for m in fx.assert_optimal(facts):
+        assert "belongs_to(2,1)" in m and "belongs_to(2,3)" not in m, m

@@ -130,6 +130,21 @@ def test_faces_lie_in_the_upper_part_of_their_person():
         assert px <= x and x + w <= px + pw and py <= y and y + h <= py + ph / 2
 
 
+def test_in_the_harder_world_no_face_is_found_smaller_than_the_cascade_sees():
+    # perspective makes far people's faces a few pixels tall; the face cascade vxp ships
+    # finds none under its window, and neither does the simulated detector
+    from vxp.detection import HaarCascade
+    from vxp.simulation import FACE_MIN_PX
+
+    assert FACE_MIN_PX == HaarCascade.min_size
+    s = simulate(SimConfig(domain="faces", seed=109, frames=600, objects=20, hard=True))
+    heights = np.array([r[5] for r in s["faces"]])
+    assert (heights < FACE_MIN_PX).mean() > 0.1  # the truth has them
+    found = np.array([r[4] for r in s["det"] if r[-1] == 2])
+    # jitter may make a box of a face at the limit a little shorter, not a third shorter
+    assert len(found) and found.min() > 0.66 * FACE_MIN_PX
+
+
 def test_writes_a_sequence_folder_vxp_reads(tmp_path):
     r = vxp("simulate", "--seed", "1", "--frames", "80", "--objects", "5", "--out", tmp_path / "s")
     assert r.returncode == 0, r.stderr
