@@ -131,6 +131,42 @@ def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
     return cuts
 
 
+def whole_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
+               min_run: int = 3) -> dict[int, list[int]]:
+    """Frames at which to cut whole tracks (persons) whose part (the face they hold,
+    :func:`holders`) changes to another part track that exists at the same time as the first:
+    two faces seen at once are two people, so the person tracker swapped people where they
+    crossed, and the person track then shows one person and then another. Runs shorter than
+    ``min_run`` observed frames are box jitter, as in :func:`part_cuts`. Returns ``{track
+    index: [frames]}``."""
+    parts = [t for t in tracklets if t.cls == part_cls and not t.unsure]
+    index = [i for i, t in enumerate(tracklets) if t.cls == whole_cls and not t.unsure]
+    if not parts or not index:
+        return {}
+    wholes = [tracklets[i] for i in index]
+    by_frame = _boxes_by_frame(wholes)
+    held: dict[int, list[tuple[int, int]]] = {}  # whole -> [(frame, part)]
+    for j, p in enumerate(parts):
+        h = holders(p, wholes, by_frame)
+        for k in np.flatnonzero(h >= 0):
+            held.setdefault(int(h[k]), []).append((int(p.frames[k]), j))
+    cuts: dict[int, list[int]] = {}
+    for k, seen in held.items():
+        seen.sort()
+        runs: list[list[int]] = []  # [part, first frame, observed frames held]
+        for f, j in seen:
+            if runs and runs[-1][0] == j:
+                runs[-1][2] += 1
+            else:
+                runs.append([j, f, 1])
+        runs = [r for r in runs if r[2] >= min_run]
+        found = [b[1] for a, b in zip(runs, runs[1:]) if a[0] != b[0]
+                 and parts[a[0]].start <= parts[b[0]].end and parts[b[0]].start <= parts[a[0]].end]
+        if found:
+            cuts[index[k]] = found
+    return cuts
+
+
 #: stable piece ids (online mode): piece k of track t is t * PIECES + k
 PIECES = 10000
 
@@ -141,7 +177,8 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
                     ) -> tuple[list[Tracklet], list[tuple[int, int]]]:
     """Cut tracklets where ``min_gap`` or more frames in a row were only predicted, where
     two tracks meet (``encounter_iou``, see :func:`encounter_cuts`) and, with ``parts`` (the
-    part and whole class ids), where a part track's whole changes (:func:`part_cuts`).
+    part and whole class ids), where a part track's whole changes (:func:`part_cuts`) or a
+    whole track's part changes to another seen at the same time (:func:`whole_cuts`).
 
     Abduction then explains every such cut (an occlusion or missed detection across a gap,
     the object continuing, or another one, where tracks met) instead of the tracker deciding
@@ -153,8 +190,9 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
     if parts is not None:
-        for i, fs in part_cuts(tracklets, *parts).items():
-            meets[i] = sorted(set(meets.get(i, [])) | set(fs))
+        for cut in (part_cuts, whole_cuts):
+            for i, fs in cut(tracklets, *parts).items():
+                meets[i] = sorted(set(meets.get(i, [])) | set(fs))
     if min_gap <= 0 and not meets and not stable_ids:
         return tracklets, []
     pieces: list[tuple[Tracklet, int, int]] = []  # (track, first, last observed index)

@@ -54,8 +54,9 @@ class FactConfig(Settings):
     split_gaps: int = 0  #: cut tracklets at this many predicted frames in a row (0: never)
     #: cut both tracks where their boxes overlap by this IoU (0: never), at the largest overlap
     split_encounters: float = 0.0
-    #: cut face tracks where the person holding them changes (a face tracker swaps faces
-    #: where people cross), so that each piece can belong to its own person
+    #: cut face tracks where the person holding them changes, and person tracks where the
+    #: face they hold changes to another seen at the same time (trackers swap faces, and
+    #: people, where people cross), so that each piece can belong to its own person
     split_parts: bool = False
     pair_gate: float = 2.0  #: a pair is co-visible if its centres come this close (in heights)
     #: a leftover tracklet inside a gap is a weak sighting of the hidden object (gap_detection/3)

@@ -130,6 +130,35 @@ def test_a_face_track_is_cut_where_the_person_holding_it_changes():
     assert prior == [(3, 4)]
 
 
+def test_person_tracks_are_cut_where_they_take_another_face_seen_at_the_same_time():
+    from dataclasses import replace
+
+    from vxp.cuts import split_tracklets, whole_cuts
+
+    # two people cross at frame 21 and the person tracker swaps them there: track 1 follows
+    # the walker going right until frame 20, then the one going left (and track 2 the other
+    # way round), while the face tracker follows each face throughout (faces 3 and 4)
+    right = [[100 + 5 * k, 200, 40, 100] for k in range(40)]
+    left = [[300 - 5 * k, 200, 40, 100] for k in range(40)]
+    p1 = _track(1, 1, right[:20] + left[20:], [True] * 40)
+    p2 = _track(2, 1, left[:20] + right[20:], [True] * 40)
+    f3 = replace(_track(3, 1, [[b[0] + 10, 205, 20, 20] for b in right], [True] * 40), cls=2)
+    f4 = replace(_track(4, 1, [[b[0] + 10, 205, 20, 20] for b in left], [True] * 40), cls=2)
+    # at frame 21 the two boxes coincide and track 1 holds both faces: it is cut where the
+    # other face starts (21), track 2 where it next holds one (22)
+    assert whole_cuts([p1, p2, f3, f4], part_cls=2, whole_cls=1) == {0: [21], 1: [22]}
+    pieces, prior = split_tracklets([p1, p2, f3, f4], parts=(2, 1))
+    assert [(t.cls, t.start, t.end) for t in pieces if t.cls == 1] == [(1, 1, 20), (1, 21, 40),
+                                                                     (1, 1, 21), (1, 22, 40)]
+    # the faces are cut there too (their holders change): four continuations to judge
+    assert len(prior) == 4
+    # a face track lost and found again (its pieces never seen at once) is one face: no cut
+    f5 = replace(_track(5, 1, [[b[0] + 10, 205, 20, 20] for b in right[:20]], [True] * 20), cls=2)
+    f6 = replace(_track(6, 21, [[b[0] + 10, 205, 20, 20] for b in right[20:]], [True] * 20), cls=2)
+    straight = _track(7, 1, right, [True] * 40)
+    assert whole_cuts([straight, f5, f6], 2, 1) == {}
+
+
 def test_p_true_is_the_mixture_posterior_or_the_share_the_tracker_confirms():
     from vxp.confidence import mixture_confidence, p_true
     from vxp.observations import Boxes
