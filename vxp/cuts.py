@@ -148,8 +148,8 @@ def whole_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
     held: dict[int, list[tuple[int, int]]] = {}  # whole -> [(frame, part)]
     for j, p in enumerate(parts):
         h = holders(p, wholes, by_frame)
-        for k in np.flatnonzero(h >= 0):
-            held.setdefault(int(h[k]), []).append((int(p.frames[k]), j))
+        for i in np.flatnonzero(h >= 0):
+            held.setdefault(int(h[i]), []).append((int(p.frames[i]), j))
     cuts: dict[int, list[int]] = {}
     for k, seen in held.items():
         seen.sort()
