@@ -100,6 +100,18 @@ def holders(part: Tracklet, wholes: list[Tracklet],
     return out
 
 
+def _runs(held, min_run: int) -> list[list[int]]:
+    """Runs of one holder in ``held`` ((position, holder) pairs in order), as [holder, first
+    position, length]: those at least ``min_run`` long (shorter ones are box jitter)."""
+    runs: list[list[int]] = []
+    for pos, who in held:
+        if runs and runs[-1][0] == who:
+            runs[-1][2] += 1
+        else:
+            runs.append([who, pos, 1])
+    return [r for r in runs if r[2] >= min_run]
+
+
 def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
               min_run: int = 3) -> dict[int, list[int]]:
     """Frames at which to cut part tracks (faces) whose whole (the person holding them,
@@ -117,14 +129,7 @@ def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
         if t.cls != part_cls:
             continue
         h = holders(t, wholes, by_frame)
-        seen = np.flatnonzero(h >= 0)
-        runs: list[list[int]] = []  # [holder, first index, observed frames held]
-        for j in seen:
-            if runs and runs[-1][0] == h[j]:
-                runs[-1][2] += 1
-            else:
-                runs.append([int(h[j]), int(j), 1])
-        runs = [r for r in runs if r[2] >= min_run]
+        runs = _runs(((int(j), int(h[j])) for j in np.flatnonzero(h >= 0)), min_run)
         found = [int(t.frames[b[1]]) for a, b in zip(runs, runs[1:]) if a[0] != b[0]]
         if found:
             cuts[i] = found
@@ -152,14 +157,7 @@ def whole_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
             held.setdefault(int(h[i]), []).append((int(p.frames[i]), j))
     cuts: dict[int, list[int]] = {}
     for k, seen in held.items():
-        seen.sort()
-        runs: list[list[int]] = []  # [part, first frame, observed frames held]
-        for f, j in seen:
-            if runs and runs[-1][0] == j:
-                runs[-1][2] += 1
-            else:
-                runs.append([j, f, 1])
-        runs = [r for r in runs if r[2] >= min_run]
+        runs = _runs(sorted(seen), min_run)
         found = [b[1] for a, b in zip(runs, runs[1:]) if a[0] != b[0]
                  and parts[a[0]].start <= parts[b[0]].end and parts[b[0]].start <= parts[a[0]].end]
         if found:
