@@ -112,54 +112,63 @@ def _runs(held, min_run: int) -> list[list[int]]:
     return [r for r in runs if r[2] >= min_run]
 
 
+Holdings = tuple[list[int], dict[int, np.ndarray]]
+
+
+def holdings(tracklets: list[Tracklet], part_cls: int, whole_cls: int) -> Holdings:
+    """The whole tracks (their indices in ``tracklets``: confident persons) and, per part
+    track (face) by its index, :func:`holders` over them: what :func:`part_cuts` and
+    :func:`whole_cuts` both read, worked out once."""
+    index = [i for i, t in enumerate(tracklets) if t.cls == whole_cls and not t.unsure]
+    if not index:
+        return index, {}
+    wholes = [tracklets[i] for i in index]
+    by_frame = _boxes_by_frame(wholes)
+    return index, {i: holders(t, wholes, by_frame) for i, t in enumerate(tracklets)
+                   if t.cls == part_cls}
+
+
 def part_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
-              min_run: int = 3) -> dict[int, list[int]]:
+              min_run: int = 3, held: Holdings | None = None) -> dict[int, list[int]]:
     """Frames at which to cut part tracks (faces) whose whole (the person holding them,
     :func:`holders`) changes: a face tracker swaps two faces where their people cross, and a
     face track then belongs half to one person and half to another, so to neither. A cut
     lies at the first frame of a new holder held for ``min_run`` observed frames after one
     held as long (a holder seen in fewer is box jitter). Returns ``{track index: [frames]}``;
-    cuts of frames already seen stay where they are as a stream grows."""
-    wholes = [t for t in tracklets if t.cls == whole_cls and not t.unsure]
-    if not wholes:
-        return {}
-    by_frame = _boxes_by_frame(wholes)
+    cuts of frames already seen stay where they are as a stream grows. ``held``:
+    :func:`holdings`, if worked out already."""
+    _, by_part = held or holdings(tracklets, part_cls, whole_cls)
     cuts: dict[int, list[int]] = {}
-    for i, t in enumerate(tracklets):
-        if t.cls != part_cls:
-            continue
-        h = holders(t, wholes, by_frame)
+    for i, h in by_part.items():
         runs = _runs(((int(j), int(h[j])) for j in np.flatnonzero(h >= 0)), min_run)
-        found = [int(t.frames[b[1]]) for a, b in zip(runs, runs[1:]) if a[0] != b[0]]
+        found = [int(tracklets[i].frames[b[1]]) for a, b in zip(runs, runs[1:]) if a[0] != b[0]]
         if found:
             cuts[i] = found
     return cuts
 
 
 def whole_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
-               min_run: int = 3) -> dict[int, list[int]]:
+               min_run: int = 3, held: Holdings | None = None) -> dict[int, list[int]]:
     """Frames at which to cut whole tracks (persons) whose part (the face they hold,
     :func:`holders`) changes to another part track that exists at the same time as the first:
     two faces seen at once are two people, so the person tracker swapped people where they
     crossed, and the person track then shows one person and then another. Runs shorter than
     ``min_run`` observed frames are box jitter, as in :func:`part_cuts`. Returns ``{track
-    index: [frames]}``."""
-    parts = [t for t in tracklets if t.cls == part_cls and not t.unsure]
-    index = [i for i, t in enumerate(tracklets) if t.cls == whole_cls and not t.unsure]
-    if not parts or not index:
-        return {}
-    wholes = [tracklets[i] for i in index]
-    by_frame = _boxes_by_frame(wholes)
-    held: dict[int, list[tuple[int, int]]] = {}  # whole -> [(frame, part)]
-    for j, p in enumerate(parts):
-        h = holders(p, wholes, by_frame)
+    index: [frames]}``. ``held``: :func:`holdings`, if worked out already."""
+    index, by_part = held or holdings(tracklets, part_cls, whole_cls)
+    seen_by: dict[int, list[tuple[int, int]]] = {}  # whole -> [(frame, part track index)]
+    for j, h in by_part.items():
+        p = tracklets[j]
+        if p.unsure:
+            continue
         for i in np.flatnonzero(h >= 0):
-            held.setdefault(int(h[i]), []).append((int(p.frames[i]), j))
+            seen_by.setdefault(int(h[i]), []).append((int(p.frames[i]), j))
     cuts: dict[int, list[int]] = {}
-    for k, seen in held.items():
+    for k, seen in seen_by.items():
         runs = _runs(sorted(seen), min_run)
-        found = [b[1] for a, b in zip(runs, runs[1:]) if a[0] != b[0]
-                 and parts[a[0]].start <= parts[b[0]].end and parts[b[0]].start <= parts[a[0]].end]
+        a_b = [(tracklets[a[0]], tracklets[b[0]], b[1]) for a, b in zip(runs, runs[1:])
+               if a[0] != b[0]]
+        found = [f for pa, pb, f in a_b if pa.start <= pb.end and pb.start <= pa.end]
         if found:
             cuts[index[k]] = found
     return cuts
@@ -188,8 +197,9 @@ def split_tracklets(tracklets: list[Tracklet], min_gap: int = 0, encounter_iou: 
     """
     meets = encounter_cuts(tracklets, encounter_iou, until=until)
     if parts is not None:
+        held = holdings(tracklets, *parts)
         for cut in (part_cuts, whole_cuts):
-            for i, fs in cut(tracklets, *parts).items():
+            for i, fs in cut(tracklets, *parts, held=held).items():
                 meets[i] = sorted(set(meets.get(i, [])) | set(fs))
     if min_gap <= 0 and not meets and not stable_ids:
         return tracklets, []
