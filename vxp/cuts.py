@@ -112,6 +112,10 @@ def _runs(held, min_run: int) -> list[list[int]]:
     return [r for r in runs if r[2] >= min_run]
 
 
+def _at_once(a: Tracklet, b: Tracklet) -> bool:
+    return a.start <= b.end and b.start <= a.end
+
+
 Holdings = tuple[list[int], dict[int, np.ndarray]]
 
 
@@ -166,9 +170,8 @@ def whole_cuts(tracklets: list[Tracklet], part_cls: int, whole_cls: int,
     cuts: dict[int, list[int]] = {}
     for k, seen in seen_by.items():
         runs = _runs(sorted(seen), min_run)
-        a_b = [(tracklets[a[0]], tracklets[b[0]], b[1]) for a, b in zip(runs, runs[1:])
-               if a[0] != b[0]]
-        found = [f for pa, pb, f in a_b if pa.start <= pb.end and pb.start <= pa.end]
+        found = [b[1] for a, b in zip(runs, runs[1:])
+                 if a[0] != b[0] and _at_once(tracklets[a[0]], tracklets[b[0]])]
         if found:
             cuts[index[k]] = found
     return cuts

@@ -16,30 +16,26 @@ Velocity of Trk at sampled frame T (sample_velocity/4, px per second) and its bo
 step_velocity(Trk,T,VX,VY,Y2-Y1) :- sample_velocity(Trk,T,VX,VY), box(Trk,T,_,Y1,_,Y2).
 #defined sample_velocity/4.
 
-%*! together_seen(A,B,T)
-At sampled frame T (and the one before) tracks A and B are near each other, side by side (at
-one depth: their foot rows within together_depth per cent of their height; their centres
-within together_near per cent of it, and at least half a box width apart: two boxes on one
-person are no pair) and move alike. Strangers at the same speed a box height apart, or at
-different depths, are not together.
-*%
-together_seen(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)), sample_step(K),
-    near(at(A,T-K),at(B,T-K)),
-    step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
-    box(A,T,XA1,_,XA2,YA), box(B,T,XB1,_,XB2,YB), 200*|YA-YB| <= together_depth*(HA+HB),
-    100*(|XA1+XA2-XB1-XB2| + |2*YA-HA-2*YB+HB|) <= together_near*(HA+HB),
-    2*|XA1+XA2-XB1-XB2| >= XA2-XA1+XB2-XB1,
-    100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
-    100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
-
 %*! together_close(A,B,T)
-At sampled frame T tracks A and B stand side by side as together_seen asks, however they
-move: a pair that stops, or turns, together stays a pair.
+At sampled frame T tracks A and B stand side by side, however they move: at one depth (their
+foot rows within together_depth per cent of their height) and near (their centres within
+together_near per cent of it). A pair that stops, or turns, together stays close.
 *%
 together_close(A,B,T) :- co_visible(A,B), near(at(A,T),at(B,T)),
     box(A,T,XA1,YA1,XA2,YA), box(B,T,XB1,YB1,XB2,YB),
     HA = YA-YA1, HB = YB-YB1, 200*|YA-YB| <= together_depth*(HA+HB),
     100*(|XA1+XA2-XB1-XB2| + |2*YA-HA-2*YB+HB|) <= together_near*(HA+HB).
+
+%*! together_seen(A,B,T)
+At sampled frame T (and near at the one before) tracks A and B are close (together_close),
+at least half a box width apart (two boxes on one person are no pair), and move alike.
+Strangers at the same speed a box height apart, or at different depths, are not together.
+*%
+together_seen(A,B,T) :- together_close(A,B,T), sample_step(K), near(at(A,T-K),at(B,T-K)),
+    step_velocity(A,T,VAX,VAY,HA), step_velocity(B,T,VBX,VBY,HB),
+    box(A,T,XA1,_,XA2,_), box(B,T,XB1,_,XB2,_), 2*|XA1+XA2-XB1-XB2| >= XA2-XA1+XB2-XB1,
+    100*(|VAX-VBX|+|VAY-VBY|) <= together_speed*(HA+HB)/2,
+    100*(|VAX|+|VAY|) >= together_min_speed*HA, 100*(|VBX|+|VBY|) >= together_min_speed*HB.
 
 %*! together_at(A,B,T)
 A and B move together at sampled frame T: seen so, or inside a break between two such frames
