@@ -9,6 +9,7 @@ against the ground truth (links right and wrong, links missed, noise right and w
 from __future__ import annotations
 
 import json
+import math
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -533,18 +534,29 @@ def _scores(j: _Judged, tol: int) -> dict:
         # whose track is given the right person; weighted by frames, so that one-frame face
         # fragments called noise weigh what they show. The person is judged in each frame by
         # whom the person track's box shows then (its owner where it has no box): a person
-        # track that switches people is a tracking error, not a face given to the wrong one
-        by_face = {r["face"]: r["person"] for r in expl["beliefs"] if r["type"] == "belongs_to"}
+        # track that switches people is a tracking error, not a face given to the wrong one.
+        # A face may belong to several person tracks, fragments of one object: in each frame
+        # the one with a box then shows its person (else the one nearest in time)
+        by_face: dict[int, list[int]] = {}
+        for r in expl["beliefs"]:
+            if r["type"] == "belongs_to":
+                by_face.setdefault(r["face"], []).append(r["person"])
         judged = [f for f in faces if f["id"] in face_owner]
         person_boxes = {t["id"]: {b[0]: b[1:] for b in t.get("boxes", [])} for t in persons}
         index = _GroundTruth(gt)
         total = sum(len(f.get("boxes", [])) for f in judged)
         right = 0
         for f in judged:
-            pers = by_face.get(f["id"])
+            given = by_face.get(f["id"], [])
             for b in f.get("boxes", []):
-                pb = person_boxes.get(pers, {}).get(b[0]) if pers is not None else None
-                who = index.at(b[0], pb) if pb is not None else owner.get(pers) if pers is not None else None
+                who = None
+                seen = [p for p in given if b[0] in person_boxes.get(p, {})]
+                if seen:
+                    who = index.at(b[0], person_boxes[seen[0]][b[0]])
+                elif given:
+                    near = min(given, key=lambda p: min((abs(g - b[0]) for g in person_boxes.get(p, {})),
+                                                        default=math.inf))
+                    who = owner.get(near)
                 right += who is not None and who == face_owner[f["id"]]
         acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]

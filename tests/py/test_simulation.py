@@ -320,6 +320,31 @@ def test_belongs_to_accuracy_judges_the_person_in_each_frame(tmp_path):
     assert res["belongs_to"]["accuracy"] == 0.5
 
 
+def test_a_face_given_to_fragments_of_its_person_is_judged_by_the_one_seen_then(tmp_path):
+    # person 1's face track 20 (frames 1-10) belongs to person tracks 7 (frames 1-10, person
+    # 1) and 9 (frames 11-30: one object with 7; person 1 in 11-12, then person 2, so its
+    # owner is 2). In frames 1-10 track 7 shows the face's person: all right.
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    rows = [f"{f},1,{100 if f <= 12 else 700},100,40,100,1,-1,-1,-1\n" for f in range(1, 31)]
+    rows += [f"{f},2,400,100,40,100,1,-1,-1,-1\n" for f in range(13, 31)]
+    (sim / "gt" / "gt.txt").write_text("".join(rows))
+    (sim / "gt" / "faces.txt").write_text("".join(f"{f},1,112,104,16,14,1,-1,-1,-1\n" for f in range(1, 11)))
+    (sim / "gt" / "events.json").write_text(json.dumps({"events": []}))
+    expl = {"events": [], "beliefs": [{"type": "belongs_to", "face": 20, "person": 7},
+                                      {"type": "belongs_to", "face": 20, "person": 9}],
+            "objects": [{"id": 1, "tracks": [7, 9]}],
+            "tracks": [{"id": 7, "boxes": [[f, 100, 100, 40, 100] for f in range(1, 11)]},
+                       {"id": 9, "boxes": [[f, 100 if f <= 12 else 400, 100, 40, 100] for f in range(11, 31)]},
+                       {"id": 20, "class": "face", "boxes": [[f, 112, 104, 16, 14] for f in range(1, 11)]}]}
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    assert score_events(sim, tmp_path / "e.json")["belongs_to"]["accuracy"] == 1.0
+    # given to track 9 alone, the face is judged by 9's person, the one nearest its frames
+    expl["beliefs"] = expl["beliefs"][1:]
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    assert score_events(sim, tmp_path / "e.json")["belongs_to"]["accuracy"] == 0.0
+
+
 def test_truth_tracks_follow_one_object_each_and_abduction_starts_from_them(tmp_path):
     from vxp.api import solve_sequence, with_tracks
     from vxp.benchmarking import scene_truth, truth_tracks
