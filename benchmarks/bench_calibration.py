@@ -23,8 +23,8 @@ import re
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-
 from bench_oracle import matched_ids
+
 from common import DATA, RESULTS, RUNS, need, run_key, write_json
 
 #: P(true) bins of the reliability table

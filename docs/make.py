@@ -134,7 +134,8 @@ def calibration() -> list[str]:
            "abduction's tracklets whose evidence is below -3 nats (\"false detections\" more "
            "likely), the share of their boxes that match a target and the share of those "
            "tracklets called noise.", "",
-           "| run | ECE | P(true) < 0.5: detections, estimate, targets | evidence < -3 nats: boxes, targets, called noise |",
+           "| run | ECE | P(true) < 0.5: detections, estimate, targets "
+           "| evidence < -3 nats: boxes, targets, called noise |",
            "|---|---|---|---|"]
     for k, r in cal["runs"].items():
         low = [b for b in r["detections"] if b["p"][1] <= 0.5]
