@@ -23,7 +23,7 @@ from vxp.domains import Domain
 from vxp.errors import VxpError
 from vxp.files import atomic_write
 from vxp.geometry import iou_matrix
-from vxp.observations import Boxes, read_groundtruth, read_sequence
+from vxp.observations import CLASS_IDS, Boxes, read_detections, read_groundtruth, read_sequence
 from vxp.scoring import combine, evaluate_raw, table2
 from vxp.tracking import Tracklet
 
@@ -453,6 +453,9 @@ class _Judged:
     #: the types the truth lists completely (a hand-checked annotation may list only some);
     #: None: all (a simulated scene's)
     types: list[str] | None = None
+    #: the scene's person detections (``det/det.txt``), where it has faces: whether a face's
+    #: person was seen at all
+    person_dets: Boxes | None = None
 
 
 def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
@@ -482,8 +485,12 @@ def _judge(sim_dir: str | Path, expl_path: str | Path) -> _Judged:
     face_owner = {}
     if faces and (sim / "gt" / "faces.txt").is_file():
         face_owner = _owners(faces, read_groundtruth(sim / "gt" / "faces.txt"))
+    person_dets = None
+    if face_owner and (sim / "det" / "det.txt").is_file():
+        dets = read_detections(sim / "det" / "det.txt")
+        person_dets = dets.subset(dets.cls == CLASS_IDS["person"])
     return _Judged(true, expl, gt, persons, faces, owner, face_owner,
-                   predicted_events(expl, owner, face_owner), types)
+                   predicted_events(expl, owner, face_owner), types, person_dets)
 
 
 def score_events(sim_dir: str | Path, expl_path: str | Path, tol: int = EVENT_TOLERANCE) -> dict:
@@ -536,11 +543,16 @@ def _scores(j: _Judged, tol: int) -> dict:
         # whom the person track's box shows then (its owner where it has no box): a person
         # track that switches people is a tracking error, not a face given to the wrong one.
         # A face may belong to several person tracks, fragments of one object: in each frame
-        # the one with a box then shows its person (else the one nearest in time)
+        # the one with a box then shows its person (else the one nearest in time). A face said
+        # to have a person the detector never saw (missing_person) is right in the frames
+        # where no person detection shows its person
         by_face: dict[int, list[int]] = {}
         for r in expl["beliefs"]:
             if r["type"] == "belongs_to":
                 by_face.setdefault(r["face"], []).append(r["person"])
+        unseen = {r["face"] for r in expl["beliefs"] if r["type"] == "missing_person"}
+        seen_people = _GroundTruth(j.person_dets) if j.person_dets is not None else None
+        truth = {(int(f), int(i)): b for f, i, b in zip(gt.frame, gt.ids, gt.box)}
         judged = [f for f in faces if f["id"] in face_owner]
         person_boxes = {t["id"]: {b[0]: b[1:] for b in t.get("boxes", [])} for t in persons}
         index = _GroundTruth(gt)
@@ -557,6 +569,10 @@ def _scores(j: _Judged, tol: int) -> dict:
                     near = min(given, key=lambda p: min((abs(g - b[0]) for g in person_boxes.get(p, {})),
                                                         default=math.inf))
                     who = owner.get(near)
+                elif f["id"] in unseen and seen_people is not None:
+                    body = truth.get((int(b[0]), face_owner[f["id"]]))
+                    right += body is None or seen_people.at(b[0], body) is None
+                    continue
                 right += who is not None and who == face_owner[f["id"]]
         acc = right / total if total else 0.0
         p = [e for e in pred if e["type"] == "belongs_to"]

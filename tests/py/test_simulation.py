@@ -345,6 +345,24 @@ def test_a_face_given_to_fragments_of_its_person_is_judged_by_the_one_seen_then(
     assert score_events(sim, tmp_path / "e.json")["belongs_to"]["accuracy"] == 0.0
 
 
+def test_a_face_whose_person_is_unseen_is_right_to_have_a_missing_person(tmp_path):
+    # person 2's face track 22 (frames 1-10); the detector sees person 2 in frames 1-4 only.
+    # missing_person(22) is right in frames 5-10, where no person detection shows person 2.
+    sim = tmp_path / "s"
+    (sim / "gt").mkdir(parents=True)
+    (sim / "det").mkdir()
+    (sim / "gt" / "gt.txt").write_text("".join(f"{f},2,400,100,40,100,1,-1,-1,-1\n" for f in range(1, 11)))
+    (sim / "gt" / "faces.txt").write_text("".join(f"{f},2,412,104,16,14,1,-1,-1,-1\n" for f in range(1, 11)))
+    dets = [f"{f},-1,401,100,40,100,1,1,-1,-1\n" for f in range(1, 5)]
+    dets += [f"{f},-1,412,104,16,14,1,2,-1,-1\n" for f in range(1, 11)]
+    (sim / "det" / "det.txt").write_text("".join(dets))
+    (sim / "gt" / "events.json").write_text(json.dumps({"events": []}))
+    expl = {"events": [], "beliefs": [{"type": "missing_person", "face": 22}],
+            "tracks": [{"id": 22, "class": "face", "boxes": [[f, 412, 104, 16, 14] for f in range(1, 11)]}]}
+    (tmp_path / "e.json").write_text(json.dumps(expl))
+    assert score_events(sim, tmp_path / "e.json")["belongs_to"]["accuracy"] == 0.6
+
+
 def test_truth_tracks_follow_one_object_each_and_abduction_starts_from_them(tmp_path):
     from vxp.api import solve_sequence, with_tracks
     from vxp.benchmarking import scene_truth, truth_tracks
