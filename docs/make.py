@@ -320,6 +320,12 @@ def machine() -> list[str]:
 def domain_sims() -> list[str]:
     """The faces and movies domains on simulated scenes (``bench_sim.py --domain``)."""
     out: list[str] = []
+    if _load("sim_faces.json"):
+        out += ["belongs_to accuracy (`vxp bench events`): the share of face boxes, of the faces "
+                "the truth knows, given the right person, judged in each frame by the person track "
+                "the face is given then (a face may be given to several fragments of one object); "
+                "a face said to have a person the detector never saw (`missing_person`) is right "
+                "in the frames where no person detection shows that person.", ""]
     for dom in ("faces", "movies"):
         for hard_ in (False, True):
             r = _load(f"sim_{dom}{'_hard' if hard_ else ''}.json")
