@@ -64,7 +64,7 @@ def main() -> None:
         print(k, rows[-1]["MOTA"], file=sys.stderr)
     rows.append(one(tmp, SimConfig(domain="movies", seed=13, frames=600, objects=10)))
     rows.append(one(tmp, SimConfig(domain="faces", seed=14, frames=300, objects=8)))
-    # the scenes the movies settings (refill_gaps, together_min_samples) were chosen on, and
+    # the scenes the movies settings (refill_gaps, together_min_seconds) were chosen on, and
     # the faces scenes benchmarks/tune_faces.py held out (it searched seeds 101-104)
     for seed in (101, 102, 103, 104):
         rows.append(one(tmp, SimConfig(domain="movies", seed=seed, frames=600, objects=10),

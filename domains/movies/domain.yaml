@@ -31,8 +31,7 @@ modules:
 constants:
   occlusion_cover: 50  # per cent: an occluder hides at least half the box
   near_factor: 150
-  # at least a second together (6 samples 5 frames apart at 25 fps), not two people passing
-  together_min_samples: 6
+  together_min_seconds: 1  # s: a group walks together longer than strangers pass
   together_speed: 35
   together_min_speed: 15
 tracker:

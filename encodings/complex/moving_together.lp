@@ -1,7 +1,7 @@
 % Complex event: two objects move together (close, with similar velocity) over an interval.
 % Needs co-visibility facts (co_visible/2, sample/2), beliefs/objects, space/orientation.
 
-#const together_min_samples = 3.  % at least this many consecutive sampled frames
+#const together_min_seconds = 1.  % an interval lasts at least this long
 #const together_speed = 35.       % velocities differ by at most this % of box height per second
 #const together_min_speed = 15.   % and both move at least this % of box height per second
 #const together_bridge = 3.       % sampled frames in a row that may fail inside an interval
@@ -67,10 +67,12 @@ T is the last sampled frame of such a run.
 together_start(A,B,T) :- together_at(A,B,T), sample_step(K), not together_at(A,B,T-K).
 together_end(A,B,T)   :- together_at(A,B,T), sample_step(K), not together_at(A,B,T+K).
 %*! together_interval(A,B,T1,T2)
-A maximal interval of sampled frames in which tracks A and B move together.
+A maximal interval of sampled frames in which tracks A and B move together, at least
+together_min_seconds long (two strangers who pass at one speed are together only briefly).
 *%
-together_interval(A,B,T1-K,T2) :- together_start(A,B,T1), sample_step(K),
-    T2 = #min{ E : together_end(A,B,E), E >= T1 }, (T2-T1)/K + 2 >= together_min_samples.
+together_interval(A,B,T1-K,T2) :- together_start(A,B,T1), sample_step(K), frame_rate(R),
+    T2 = #min{ E : together_end(A,B,E), E >= T1 }, T2-T1+K >= together_min_seconds*R.
+#defined frame_rate/1.
 
 %*! moving_together(O1,O2,T1,T2)
 Objects O1 and O2 (O1 < O2) move together between frames T1 and T2.

@@ -36,7 +36,7 @@ def test_effective_constants_are_the_encodings_defaults_under_the_domains(tmp_pa
     d = get_domain("pedestrians")
     c = d.effective_constants()
     assert c["occlusion_cover"] == 50 == d.constants["occlusion_cover"]  # the YAML's
-    assert "fit_share" not in d.constants and c.get("together_min_samples") is None
+    assert "fit_share" not in d.constants and c.get("together_min_seconds") is None
     assert get_domain("faces").effective_constants()["fit_share"] == 80  # belongs_to.lp's default
     mine = copy_domain(tmp_path)
     (mine / "stops.lp").write_text("#const cost_stops = 7.\n#const stop_kind = slow.\n")
