@@ -31,7 +31,7 @@ modules:
 constants:
   occlusion_cover: 50  # per cent: an occluder hides at least half the box
   near_factor: 150
-  together_min_seconds: 1  # s: a group walks together longer than strangers pass
+  together_min_seconds: 3  # s: a group walks together longer than strangers pass (benchmarks/tune_movies.py)
   together_speed: 35
   together_min_speed: 15
 tracker:

@@ -141,3 +141,21 @@ def test_a_pair_that_stops_together_stays_one_pair(fx):
     [m] = fx.assert_optimal(stop_and_go(), count=1)
     got = [a for a in m if a.startswith("moving_together(1,2,")]
     assert got == ["moving_together(1,2,5,200)"], sorted(m)
+
+
+def test_a_pair_is_together_only_for_long_enough():
+    # the two walk side by side for under two seconds (frames 5-50 at 25 frames a second), then
+    # the second leaves the scene: together if a second will do, not if three are needed
+    lines = [SCENE, "sample_step(5). co_visible(1,2).\n",
+             track_facts(1, 1, 200, (100, 300, 180, 500), (100 + 199 * 4, 300, 180 + 199 * 4, 500)),
+             track_facts(2, 1, 50, (190, 300, 270, 500), (190 + 49 * 4, 300, 270 + 49 * 4, 500))]
+    for t in range(5, 201, 5):
+        xa, xb = 100 + (t - 1) * 4, 190 + (t - 1) * 4
+        lines.append(f"sample(1,{t}). box(1,{t},{xa},300,{xa + 80},500). sample_velocity(1,{t},100,0).\n")
+        if t <= 50:
+            lines.append(f"sample(2,{t}). box(2,{t},{xb},300,{xb + 80},500). sample_velocity(2,{t},100,0).\n")
+    facts = "".join(lines)
+    [m] = Fixture.domain("movies", tuned=False, together_min_seconds=1).assert_optimal(facts, count=1)
+    assert [a for a in m if a.startswith("moving_together(")] == ["moving_together(1,2,5,50)"], sorted(m)
+    [m] = Fixture.domain("movies", tuned=False, together_min_seconds=3).assert_optimal(facts, count=1)
+    assert not any(a.startswith("moving_together(") for a in m), sorted(m)
