@@ -290,6 +290,27 @@ def _fit_v(frames: np.ndarray, c: np.ndarray) -> np.ndarray:
     return (f[:, None] * (c - c.mean(0))).sum(0) / d if d > 0 else np.zeros(2)
 
 
+def _window_velocities(frames: np.ndarray, c: np.ndarray, n: int) -> np.ndarray:
+    """``_fit_v`` over every window of ``n`` consecutive rows at once (row e: the window
+    ending there; rows before n - 1: nan), by running sums, frames counted from the first."""
+    f = frames - frames[0]
+    z = np.zeros((1, 1))
+    s1, s2 = (np.cumsum(np.r_[z[0], x]) for x in (f, f * f))
+    sc = np.cumsum(np.r_[np.zeros((1, 2)), c], 0)
+    sfc = np.cumsum(np.r_[np.zeros((1, 2)), f[:, None] * c], 0)
+    out = np.full((len(f), 2), np.nan)
+    if len(f) < n:
+        return out
+    a, b = np.arange(len(f) - n + 1), np.arange(n, len(f) + 1)
+    w1, w2 = s1[b] - s1[a], s2[b] - s2[a]
+    wc, wfc = sc[b] - sc[a], sfc[b] - sfc[a]
+    d = w2 - w1 * w1 / n
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = (wfc - w1[:, None] * wc / n) / d[:, None]
+    out[n - 1:] = np.where((d > 1e-9)[:, None], v, 0.0)
+    return out
+
+
 def _spread(x: list[float]) -> float:
     """The scale of the errors' core: their median absolute value over the normal's (0.6745
     sigma), robust to the heavy tails that ``T_DOF`` models; but at least half of what their
@@ -328,25 +349,34 @@ def estimate_motion(tracks: list[Tracklet], heights: np.ndarray, camera: Camera 
         # the camera at each frame of the track: its offset and velocity
         off = cam.at(fr) if cam else np.zeros((len(t), 2))
         cv = cam.velocity(fr) if cam else np.zeros((len(t), 2))
-        pos = {int(o): q for q, o in enumerate(obs)}
-        for n in range(FIT_FRAMES - 1, len(obs) - 1, 5):  # anchors every 5 observed frames
-            past = obs[n - FIT_FRAMES + 1:n + 1]
-            if fr[past[-1]] - fr[past[0]] > 2 * FIT_FRAMES:
+        where = np.full(len(t), -1, np.int64)  # each observed frame's place among them
+        where[obs] = np.arange(len(obs))
+        # the velocity fitted on the FIT_FRAMES observed frames ending at each observed frame
+        fitted = _window_velocities(fr[obs].astype(float), c[obs], FIT_FRAMES)
+        n = np.arange(FIT_FRAMES - 1, len(obs) - 1, 5)  # anchors every 5 observed frames
+        n = n[fr[obs[n]] - fr[obs[n - FIT_FRAMES + 1]] <= 2 * FIT_FRAMES]
+        if not len(n):
+            continue
+        i = obs[n]
+        own = fitted[n] - cv[i]  # the object's velocity, the camera's taken off
+        speeds.extend(np.hypot(own[:, 0] / h[i], own[:, 1] / h[i]).tolist())
+        for k in LAGS:
+            j = i + k
+            ok = j < len(t)
+            ok[ok] = t.observed[j[ok]]
+            if not ok.any():
                 continue
-            i = past[-1]
-            v = _fit_v(fr[past].astype(float), c[past])
-            own = v - cv[i]  # the object's velocity, the camera's taken off
-            speeds.append(float(np.hypot(*(own / h[i]))))
-            for k in LAGS:
-                j = i + k
-                if j < len(t) and t.observed[j]:
-                    e = (c[i] + own * k + off[j] - off[i] - c[j]) / h[i]
-                    errs[k].append((e[0], e[1], math.log(h[j] / h[i])))
-                    ahead = obs[pos[j]:pos[j] + FIT_FRAMES]
-                    if len(ahead) == FIT_FRAMES and fr[ahead[-1]] - fr[ahead[0]] <= 2 * FIT_FRAMES:
-                        later = _fit_v(fr[ahead].astype(float), c[ahead]) - cv[ahead[-1]]
-                        dv = (later - own) / h[i]
-                        dvs[k].append((dv[0], dv[1]))
+            ik, jk, vk = i[ok], j[ok], own[ok]
+            e = (c[ik] + vk * k + off[jk] - off[ik] - c[jk]) / h[ik][:, None]
+            errs[k].extend(zip(e[:, 0].tolist(), e[:, 1].tolist(), np.log(h[jk] / h[ik]).tolist()))
+            p = where[jk]
+            end = p + FIT_FRAMES - 1
+            full = end < len(obs)
+            full[full] = fr[obs[end[full]]] - fr[obs[p[full]]] <= 2 * FIT_FRAMES
+            if full.any():
+                later = fitted[end[full]] - cv[obs[end[full]]]
+                dv = (later - vk[full]) / h[ik[full]][:, None]
+                dvs[k].extend(zip(dv[:, 0].tolist(), dv[:, 1].tolist()))
     m = Motion()
     got = [k for k in LAGS if len(errs[k]) >= 20]
     if got:
@@ -533,6 +563,13 @@ def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
         model.ends[c] = estimate_priors(tracks, "end", first, last, width, height, band, share,
                                         fresh_e)
     return model
+
+
+def camera_of(tracklets: list[Tracklet], dets, first: int, last: int) -> Camera:
+    """The sequence's camera as ``estimate`` decides it (still unless its motion predicts the
+    tracks better), for what needs no other estimate."""
+    classes = sorted({t.cls for t in tracklets})
+    return _motion_models(tracklets, dets, classes, first, last)[0]
 
 
 def _motion_models(tracklets: list[Tracklet], dets, classes: list[int], first: int,
