@@ -9,6 +9,11 @@ this benchmark uses the ground truth only to check them, on the 14 dev runs:
   one per frame, IoU >= 0.5, as ``bench_oracle``) and the share that match any ground-truth
   row (MOT17's distractors too, which scoring ignores); ``ece``: the mean gap between
   estimate and target share, weighted by the bins' sizes.
+* ``groups``: the same estimate and target share for the detections in the tracker's
+  confirmed tracks and for the rest (tentative tracks, leftovers, detections no track took),
+  and the latent classes' share of detections in real tracks (``share``) beside the share of
+  all detections that match a target: whether the estimate is right overall but wrong in
+  where it puts the real detections.
 * ``tracks``: abduction's tracklets binned by their evidence (``evidence/2``, nats for "a real
   object" over "false detections"): how many, their observed boxes, the share of those boxes
   that match a target, and the share of the tracklets the solve calls noise. Calibrated
@@ -71,6 +76,15 @@ def one(run):
                                "target": round(float(target[s].mean()), 3),
                                "any_gt": round(float(anything[s].mean()), 3)})
     ece = sum(b["n"] * abs(b["estimate"] - b["target"]) for b in detections) / max(len(est), 1)
+    confirmed = np.zeros(len(est), bool)
+    for t in tracked:
+        if t.confirmed and not t.unsure:
+            k = t.det_index[t.observed]
+            confirmed[k[k >= 0]] = True
+    groups = {name: {"n": int(s.sum()), "estimate": round(float(est[s].mean()), 3) if s.any() else None,
+                     "target": round(float(target[s].mean()), 3) if s.any() else None}
+              for name, s in (("all", np.ones(len(est), bool)), ("confirmed", confirmed),
+                              ("other", ~confirmed))}
 
     tracklets, facts = prepare_facts(seq, domain)
     evidence = {int(t): int(w) / 10 for t, w in re.findall(r"\bevidence\((\d+),(-?\d+)\)", facts.text)}
@@ -90,7 +104,8 @@ def one(run):
                            "tracklets": len(s), "boxes": boxes,
                            "target": round(sum(r[2] for r in s) / max(boxes, 1), 3),
                            "noise": round(sum(r[3] for r in s) / len(s), 3)})
-    return run_key(run), {"ece": round(float(ece), 3), "detections": detections, "tracks": tracks}
+    return run_key(run), {"ece": round(float(ece), 3), "detections": detections, "groups": groups,
+                          "tracks": tracks}
 
 
 def main() -> None:
@@ -104,7 +119,8 @@ def main() -> None:
         e = sum(b["n"] * b["estimate"] for b in low) / max(n, 1)
         m = sum(b["n"] * b["target"] for b in low) / max(n, 1)
         print(f"{k:40s} ece {r['ece']:.3f}  P(true) < 0.5: {n:5d} detections, "
-              f"estimate {e:.2f}, targets {m:.2f}")
+              f"estimate {e:.2f}, targets {m:.2f}; outside confirmed tracks: estimate "
+              f"{r['groups']['other']['estimate']}, targets {r['groups']['other']['target']}")
 
 
 if __name__ == "__main__":

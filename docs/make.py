@@ -133,10 +133,12 @@ def calibration() -> list[str]:
            "P(true) is under 0.5, their mean estimate and the share that match a target; and "
            "abduction's tracklets whose evidence is below -3 nats (\"false detections\" more "
            "likely), the share of their boxes that match a target and the share of those "
-           "tracklets called noise.", "",
+           "tracklets called noise; and the mean estimate against the target share for all "
+           "detections, for those in the tracker's confirmed tracks and for the rest.", "",
            "| run | ECE | P(true) < 0.5: detections, estimate, targets "
-           "| evidence < -3 nats: boxes, targets, called noise |",
-           "|---|---|---|---|"]
+           "| evidence < -3 nats: boxes, targets, called noise "
+           "| estimate / targets: all, confirmed, the rest |",
+           "|---|---|---|---|---|"]
     for k, r in cal["runs"].items():
         low = [b for b in r["detections"] if b["p"][1] <= 0.5]
         n = sum(b["n"] for b in low)
@@ -146,8 +148,11 @@ def calibration() -> list[str]:
         boxes = sum(b["boxes"] for b in neg)
         share = sum(b["boxes"] * b["target"] for b in neg) / max(boxes, 1)
         called = sum(b["tracklets"] * b["noise"] for b in neg) / max(sum(b["tracklets"] for b in neg), 1)
+        g = r.get("groups", {})
+        split = ", ".join(f"{g[x]['estimate']:.2f} / {g[x]['target']:.2f}" if g.get(x, {}).get("n")
+                          else "-" for x in ("all", "confirmed", "other"))
         out.append(f"| {k} | {r['ece']:.2f} | {n}, {est:.2f}, {tgt:.2f} | "
-                   f"{boxes}, {share:.2f}, {called:.2f} |")
+                   f"{boxes}, {share:.2f}, {called:.2f} | {split} |")
     return out + [""]
 
 

@@ -23,10 +23,11 @@ from vxp.correction import correct, weave_sightings
 from vxp.cuts import split_tracklets
 from vxp.domains import Domain
 from vxp.errors import VxpError, warn
-from vxp.evidence import EvidenceConfig, SequenceModel, estimate, true_share
+from vxp.evidence import Camera, EvidenceConfig, SequenceModel, camera_of, estimate, true_share
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
+from vxp.smoothing import smooth
 from vxp.tracking import Tracker, TrackerConfig, Tracklet, tracklets_from_ids, tracklets_to_boxes
 from vxp.vocabulary import of_modules
 
@@ -126,14 +127,15 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
     timing["total"] = time.perf_counter() - t0
     info["estimates"] = model.report()
     return _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-                   (tcfg, thresholds))
+                   (tcfg, thresholds), model.camera if tcfg.smooth else None)
 
 
 def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-            thresholds: tuple[TrackerConfig, np.ndarray] | None) -> Run:
+            thresholds: tuple[TrackerConfig, np.ndarray] | None, camera: Camera | None = None) -> Run:
     """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes);
     ``thresholds``: the tracker's settings and the scores its thresholds saw (for the
-    accounting of every detection)."""
+    accounting of every detection); ``camera``: the sequence's, where the corrected boxes are
+    to be smoothed (None: as they are)."""
     t2 = time.perf_counter()
     # the beliefs that shape the corrected tracks, read through the schema's classes
     # Any: clorm's stubs type a field of an instance as its field class, not its value
@@ -143,6 +145,9 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     seen = sorted((a.trk, a.trk1, a.trk2) for a in fb.query(schema.SeenInGap).all())
     woven, hidden = weave_sightings(tracklets, links, seen)
     corrected, objects = correct(tracklets, woven, noise | hidden)
+    if camera is not None:
+        corrected, smoothed = smooth_where_still(corrected, ~corrected.extra["interpolated"], camera)
+        info.setdefault("estimates", {})["box_noise"] = smoothed
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
     tracks = [{"id": t.id, "class": domain.class_ids.get(t.cls, str(t.cls)), "start": t.start,
@@ -282,8 +287,27 @@ def with_tracks(seq: Sequence, domain: Domain, tracks: Boxes,
 
 
 def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
-    """Result rows of the tracker alone (confirmed tracks, observed and bridged frames)."""
-    return tracklets_to_boxes(track_sequence(seq, config), observed_only=not config.write_bridged)
+    """Result rows of the tracker alone (confirmed tracks, observed and bridged frames),
+    smoothed as ``config.smooth`` says."""
+    tracklets = track_sequence(seq, config)
+    rows = tracklets_to_boxes(tracklets, observed_only=not config.write_bridged)
+    if config.smooth and tracklets:
+        measured = np.concatenate([t.observed if config.write_bridged else t.observed[t.observed]
+                                   for t in tracklets])
+        cam = camera_of(tracklets, seq.dets, 1, seq.info.length)
+        rows, _ = smooth_where_still(rows, measured, cam)
+    return rows
+
+
+def smooth_where_still(rows: Boxes, measured: np.ndarray, camera: Camera) -> tuple[Boxes, dict]:
+    """Result rows smoothed (``vxp.smoothing``) where the sequence's camera is still, and
+    what the explanation reports of it."""
+    if not camera.is_still:
+        return rows, {"smoothed": False, "why": "the camera moves"}
+    out, noise = smooth(rows, measured)
+    if noise is None:
+        return rows, {"smoothed": False, "why": "too few runs of detections to estimate the noise"}
+    return out, {"smoothed": True, **noise.report()}
 
 
 def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,
