@@ -178,27 +178,36 @@ def main() -> None:
 
 
 def over_bytetrack(params: dict) -> dict:
-    """vxp solve --tracks over ByteTrack's output (its in-sample point) on every run."""
+    """vxp solve --tracks over ByteTrack's output (its in-sample point) on every run; and
+    ByteTrack's output with its boxes smoothed as vxp smooths its own (``vxp.smoothing``),
+    so that what abduction adds shows apart from what the smoothing does."""
     import logging
 
     logging.disable(logging.WARNING)
-    from vxp.api import solve_sequence, with_tracks
+    from vxp.api import smooth_where_still, solve_sequence, with_tracks
     from vxp.domains import get_domain
+    from vxp.evidence import camera_of
     from vxp.observations import read_sequence
     from vxp.scoring import evaluate_raw
 
     d = get_domain("pedestrians")
-    raws_bt, raws_vxp = {}, {}
+    raws_bt, raws_sm, raws_vxp = {}, {}, {}
     for run in RUNS:
-        raw, res = score(run, track_run(("bytetrack", params, run)))
+        rows = track_run(("bytetrack", params, run))
+        raw, res = score(run, rows)
         raws_bt[run_key(run)] = raw
         seq = read_sequence(DATA / run[0], run[1])
         given_seq, tl = with_tracks(seq, d, res)
+        # score() puts ByteTrack's own rows first, the interpolated ones after
+        measured = np.arange(len(res)) < len(rows)
+        smoothed, _ = smooth_where_still(res, measured, camera_of(tl, seq.dets, 1, seq.info.length))
+        raws_sm[run_key(run)] = evaluate_raw(run_key(run), seq.gt, smoothed, seq.info.length)
         out = solve_sequence(given_seq, d, tracklets=tl)
         raws_vxp[run_key(run)] = evaluate_raw(run_key(run), seq.gt, out.corrected, seq.info.length)
-    return {"bytetrack": summary(raws_bt), "vxp_solve_tracks": summary(raws_vxp),
-            "runs": {k: {"bytetrack": summary({k: raws_bt[k]}), "vxp": summary({k: raws_vxp[k]})}
-                     for k in raws_bt}}
+    return {"bytetrack": summary(raws_bt), "bytetrack_smoothed": summary(raws_sm),
+            "vxp_solve_tracks": summary(raws_vxp),
+            "runs": {k: {"bytetrack": summary({k: raws_bt[k]}), "smoothed": summary({k: raws_sm[k]}),
+                         "vxp": summary({k: raws_vxp[k]})} for k in raws_bt}}
 
 
 if __name__ == "__main__":

@@ -207,7 +207,10 @@ def figures() -> str:
         if "vxp_over_bytetrack" in peers:
             o = peers["vxp_over_bytetrack"]
             out += ["", "`vxp solve --tracks` over ByteTrack's output (its in-sample point):", "",
-                    *HEAD, _row("ByteTrack", o["bytetrack"]), _row("vxp over ByteTrack", o["vxp_solve_tracks"])]
+                    *HEAD, _row("ByteTrack", o["bytetrack"]),
+                    *([_row("ByteTrack, boxes smoothed as vxp's", o["bytetrack_smoothed"])]
+                      if "bytetrack_smoothed" in o else []),
+                    _row("vxp over ByteTrack", o["vxp_solve_tracks"])]
         out.append("")
     sim = _load("sim.json")
     if sim:

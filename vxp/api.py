@@ -131,11 +131,13 @@ def solve_sequence(seq: Sequence, domain: Domain, tracker_overrides: dict | None
 
 
 def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timing, ranks,
-            thresholds: tuple[TrackerConfig, np.ndarray] | None, camera: Camera | None = None) -> Run:
+            thresholds: tuple[TrackerConfig, np.ndarray] | None, camera: Camera | None = None,
+            lag: int | None = None) -> Run:
     """MT_VXP and the explanation from the chosen model's atoms (shared by all solve modes);
     ``thresholds``: the tracker's settings and the scores its thresholds saw (for the
     accounting of every detection); ``camera``: the sequence's, where the corrected boxes are
-    to be smoothed (None: as they are)."""
+    to be smoothed (None: as they are), each from the detections up to ``lag`` frames after
+    it (None: its whole run)."""
     t2 = time.perf_counter()
     # the beliefs that shape the corrected tracks, read through the schema's classes
     # Any: clorm's stubs type a field of an instance as its field class, not its value
@@ -146,7 +148,8 @@ def _finish(seq, domain, tracklets, facts, symbols, others, cost, info, st, timi
     woven, hidden = weave_sightings(tracklets, links, seen)
     corrected, objects = correct(tracklets, woven, noise | hidden)
     if camera is not None:
-        corrected, smoothed = smooth_where_still(corrected, ~corrected.extra["interpolated"], camera)
+        corrected, smoothed = smooth_where_still(corrected, ~corrected.extra["interpolated"], camera,
+                                                 lag)
         info.setdefault("estimates", {})["box_noise"] = smoothed
     timing["correct"] = time.perf_counter() - t2
     timing["total"] = timing.get("total", 0.0) + timing["correct"]
@@ -205,9 +208,12 @@ def solve_online(seq: Sequence, domain: Domain, delay: int | None = None, step: 
             "models_capped": w.capped, "windows": w.windows,
             "stopped_by": [x["stopped_by"] for x in w.windows]}
     timing = {"solve": w.timing["total"], "total": time.perf_counter() - t0}
-    # ranks as the stream had them when each detection arrived; no accounting of the stream
+    # ranks as the stream had them when each detection arrived; no accounting of the stream.
+    # Each box is smoothed from the detections up to the delay after it, after which the
+    # stream's decisions are final anyway; the noise variances are the whole stream's.
+    camera = ox.model.camera if ox.tracker.cfg.smooth and ox.model is not None else None
     return _finish(seq, domain, tracklets, None, w.atoms, [], w.cost, info, w.timing, timing,
-                   np.asarray(ox.ranks), None)
+                   np.asarray(ox.ranks), None, camera, ox.delay)
 
 
 def sequence_model(seq: Sequence, domain: Domain, tracklets: list[Tracklet],
@@ -299,12 +305,13 @@ def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
     return rows
 
 
-def smooth_where_still(rows: Boxes, measured: np.ndarray, camera: Camera) -> tuple[Boxes, dict]:
-    """Result rows smoothed (``vxp.smoothing``) where the sequence's camera is still, and
-    what the explanation reports of it."""
+def smooth_where_still(rows: Boxes, measured: np.ndarray, camera: Camera,
+                       lag: int | None = None) -> tuple[Boxes, dict]:
+    """Result rows smoothed (``vxp.smoothing``, with its ``lag``) where the sequence's camera
+    is still, and what the explanation reports of it."""
     if not camera.is_still:
         return rows, {"smoothed": False, "why": "the camera moves"}
-    out, noise = smooth(rows, measured)
+    out, noise = smooth(rows, measured, lag=lag)
     if noise is None:
         return rows, {"smoothed": False, "why": "too few runs of detections to estimate the noise"}
     return out, {"smoothed": True, **noise.report()}

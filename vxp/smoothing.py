@@ -84,11 +84,12 @@ def estimate_noise(boxes: Boxes, measured: np.ndarray) -> BoxNoise | None:
     return BoxNoise(np.sqrt(r), np.sqrt(s))
 
 
-def smooth(boxes: Boxes, measured: np.ndarray,
-           noise: BoxNoise | None = None) -> tuple[Boxes, BoxNoise | None]:
+def smooth(boxes: Boxes, measured: np.ndarray, noise: BoxNoise | None = None,
+           lag: int | None = None) -> tuple[Boxes, BoxNoise | None]:
     """The boxes with every run of measured frames smoothed (``noise``: estimated from
     ``boxes`` if not given); the rest as they are. For a still camera: where the camera moves,
-    the image's own shake is in every box, and the truth moves with it."""
+    the image's own shake is in every box, and the truth moves with it. ``lag``: each box
+    from the detections up to ``lag`` - 1 frames after it only (a stream's), else the run's."""
     noise = noise if noise is not None else estimate_noise(boxes, measured)
     if noise is None:
         return boxes, None
@@ -97,7 +98,7 @@ def smooth(boxes: Boxes, measured: np.ndarray,
     q = np.maximum(noise.acceleration ** 2, 1e-12)
     runs = _runs(boxes, measured)
     heights = [float(np.median(boxes.box[run, 3])) for run in runs]
-    paths = _rts_batch([_state(boxes.box[run], h) for run, h in zip(runs, heights)], r2, q)
+    paths = _rts_batch([_state(boxes.box[run], h) for run, h in zip(runs, heights)], r2, q, lag)
     for run, h, c in zip(runs, heights, paths):
         c = c * h
         out[run] = np.c_[c[:, 0] - c[:, 2] / 2, c[:, 1] - c[:, 3] / 2, c[:, 2], c[:, 3]]
@@ -105,17 +106,18 @@ def smooth(boxes: Boxes, measured: np.ndarray,
                  dict(boxes.extra)), noise
 
 
-def _rts(z: np.ndarray, r2: np.ndarray, q: np.ndarray) -> np.ndarray:
+def _rts(z: np.ndarray, r2: np.ndarray, q: np.ndarray, lag: int | None = None) -> np.ndarray:
     """Kalman filter and RTS smoother over one run z (n, 4), each coordinate its own
     (position, velocity) model."""
-    return _rts_batch([z], r2, q)[0]
+    return _rts_batch([z], r2, q, lag)[0]
 
 
 #: runs smoothed side by side, sorted by length (so that little is padded)
 BATCH = 64
 
 
-def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray) -> list[np.ndarray]:
+def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray,
+               lag: int | None = None) -> list[np.ndarray]:
     """``_rts`` over many runs at once. Written out rather than filterpy's ``batch_filter``
     and ``rts_smoother`` (which the tests check it against): those step an 8-state filter
     one matrix product at a time, one run after another, and a sequence's runs hold tens of
@@ -127,15 +129,18 @@ def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray) -> list[np.n
         lens = np.array([len(zs[k]) for k in part])
         n = int(lens.max())
         z = np.stack([np.r_[zs[k], np.repeat(zs[k][-1:], n - len(zs[k]), 0)] for k in part])
-        for k, x in zip(part, _smooth_padded(z, lens, r2, q)):
+        for k, x in zip(part, _smooth_padded(z, lens, r2, q, lag)):
             out[k] = x[:len(zs[k])]
     return out
 
 
-def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarray) -> np.ndarray:
+def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarray,
+                   lag: int | None = None) -> np.ndarray:
     """The filter and smoother over runs padded to one length z (b, n, 4), each ``lens``
     long: the padding is no measurement (predicted through, which leaves the smoothed run
-    as it would be alone) and is cut off by the caller."""
+    as it would be alone) and is cut off by the caller. With a ``lag``, the backward pass
+    runs over blocks of half of it, each from at most the other half beyond the block's end,
+    so that no frame's value rests on a detection ``lag`` or more frames later."""
     b, n, _ = z.shape
     q11, q12, q22 = q / 4, q / 2, q  # discrete white-noise acceleration: q [[1/4, 1/2], [1/2, 1]]
     x = np.zeros((n, b, 4, 2))
@@ -159,18 +164,25 @@ def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarra
         a, bb, c = (1 - k0) * a, (1 - k0) * bb, c - k1 * bb
         x[t, ..., 0], x[t, ..., 1] = x0, x1
         p[t, ..., 0], p[t, ..., 1], p[t, ..., 2] = a, bb, c
-    s0, s1 = x[n - 1, ..., 0].copy(), x[n - 1, ..., 1].copy()
     out = np.zeros((b, n, 4))
-    out[:, n - 1] = s0
-    for t in range(n - 2, -1, -1):
-        # gain C = P_t F' Pp_{t+1}^-1, F = [[1, 1], [0, 1]]
-        a, bb, c = p[t, ..., 0], p[t, ..., 1], p[t, ..., 2]
-        m11, m12, m21, m22 = a + bb, bb, bb + c, c  # P_t F'
-        e, f, g = pp[t + 1, ..., 0], pp[t + 1, ..., 1], pp[t + 1, ..., 2]
-        det = np.maximum(e * g - f * f, 1e-300)
-        i11, i12, i22 = g / det, -f / det, e / det
-        d0, d1 = s0 - xp[t + 1, ..., 0], s1 - xp[t + 1, ..., 1]
-        s0 = x[t, ..., 0] + (m11 * i11 + m12 * i12) * d0 + (m11 * i12 + m12 * i22) * d1
-        s1 = x[t, ..., 1] + (m21 * i11 + m22 * i12) * d0 + (m21 * i12 + m22 * i22) * d1
-        out[:, t] = s0
+    block = n if lag is None else max(lag // 2, 1)
+    ahead = n if lag is None else max(lag - block, 1)
+    for lo in range(0, n, block):
+        hi = min(lo + block, n)  # the block's frames [lo, hi), smoothed from frame `last` back
+        last = min(hi - 1 + ahead - 1, n - 1) if lag is not None else n - 1
+        s0, s1 = x[last, ..., 0].copy(), x[last, ..., 1].copy()
+        if last < hi:
+            out[:, last] = s0
+        for t in range(last - 1, lo - 1, -1):
+            # gain C = P_t F' Pp_{t+1}^-1, F = [[1, 1], [0, 1]]
+            a, bb, c = p[t, ..., 0], p[t, ..., 1], p[t, ..., 2]
+            m11, m12, m21, m22 = a + bb, bb, bb + c, c  # P_t F'
+            e, f, g = pp[t + 1, ..., 0], pp[t + 1, ..., 1], pp[t + 1, ..., 2]
+            det = np.maximum(e * g - f * f, 1e-300)
+            i11, i12, i22 = g / det, -f / det, e / det
+            d0, d1 = s0 - xp[t + 1, ..., 0], s1 - xp[t + 1, ..., 1]
+            s0 = x[t, ..., 0] + (m11 * i11 + m12 * i12) * d0 + (m11 * i12 + m12 * i22) * d1
+            s1 = x[t, ..., 1] + (m21 * i11 + m22 * i12) * d0 + (m21 * i12 + m22 * i22) * d1
+            if t < hi:
+                out[:, t] = s0
     return out

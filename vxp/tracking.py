@@ -66,7 +66,7 @@ class TrackerConfig(Settings):
     write_bridged: bool = True  #: results include the gap frames a track bridged (predicted)
     #: the results' boxes smoothed over each run of detected frames, where the camera is
     #: still (``vxp.smoothing``: the detector's jitter, estimated per sequence, taken out);
-    #: offline results only, the tracker's and abduction's corrected tracks alike
+    #: the tracker's results and abduction's corrected tracks alike
     smooth: bool = True
     #: after tracking, detections no track took that overlap a bridged gap's interpolated
     #: boxes by this IoU join the track there (0: off; offline only, a stream cannot look

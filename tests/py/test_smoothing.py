@@ -113,3 +113,17 @@ def test_runs_smoothed_side_by_side_are_smoothed_as_alone():
     for z, x in zip(zs, together):
         assert np.allclose(x, _rts_batch([z], r2, q)[0], atol=1e-12)
     assert [len(x) for x in together] == [len(z) for z in zs]
+
+
+def test_with_a_lag_no_box_rests_on_detections_that_many_frames_later():
+    rng = np.random.default_rng(7)
+    z = np.cumsum(rng.normal(0, 0.05, (120, 4)), 0)
+    r2, q = np.full(4, 4e-3), np.full(4, 1e-8)  # almost no acceleration: a long memory
+    later = z.copy()
+    later[70:] += 5.0  # what the stream shows from frame 70 on
+    for lag in (1, 2, 7, 30):
+        a, b = _rts(z, r2, q, lag), _rts(later, r2, q, lag)
+        assert np.array_equal(a[:70 - lag + 1], b[:70 - lag + 1])
+    # without a lag the whole run speaks, and a filter alone (lag 1) is causal
+    assert not np.allclose(_rts(z, r2, q)[:40], _rts(later, r2, q)[:40])
+    assert np.allclose(_rts(z, r2, q, 10 ** 6), _rts(z, r2, q))
