@@ -7,8 +7,11 @@ smoothed by a Rauch-Tung-Striebel smoother over a constant-velocity model per co
 estimate of the path given the detections. Its two variances, the detector's noise and the
 object's acceleration per frame, are estimated from the sequence's own tracks, by the moments
 of the second differences of their boxes (their variance and autocovariance at lags one and
-two are linear in the two variances): no free parameter. Boxes no detection supports (filled
-gaps, the tracker's bridged frames) are left as the correction drew them.
+two are linear in the two variances): no free parameter. Where a detection lies more than
+``MANEUVER`` spreads from the filter's prediction (a person who stops or turns, which a
+steady walk's small acceleration does not foresee), the run is smoothed as two pieces. Boxes
+no detection supports (filled gaps, the tracker's bridged frames) are left as the correction
+drew them.
 """
 
 from __future__ import annotations
@@ -106,18 +109,22 @@ def smooth(boxes: Boxes, measured: np.ndarray, noise: BoxNoise | None = None,
                  dict(boxes.extra)), noise
 
 
-def _rts(z: np.ndarray, r2: np.ndarray, q: np.ndarray, lag: int | None = None) -> np.ndarray:
+def _rts(z: np.ndarray, r2: np.ndarray, q: np.ndarray, lag: int | None = None,
+         split: bool = True) -> np.ndarray:
     """Kalman filter and RTS smoother over one run z (n, 4), each coordinate its own
-    (position, velocity) model."""
-    return _rts_batch([z], r2, q, lag)[0]
+    (position, velocity) model; ``split``: apart at manoeuvres (``MANEUVER``)."""
+    return _rts_batch([z], r2, q, lag, split)[0]
 
 
+#: a detection this many spreads of the filter's innovation from its prediction is a
+#: manoeuvre (a person who stops or turns), not jitter: the run is smoothed apart there
+MANEUVER = 3.0
 #: runs smoothed side by side, sorted by length (so that little is padded)
 BATCH = 64
 
 
 def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray,
-               lag: int | None = None) -> list[np.ndarray]:
+               lag: int | None = None, split: bool = True) -> list[np.ndarray]:
     """``_rts`` over many runs at once. Written out rather than filterpy's ``batch_filter``
     and ``rts_smoother`` (which the tests check it against): those step an 8-state filter
     one matrix product at a time, one run after another, and a sequence's runs hold tens of
@@ -129,19 +136,29 @@ def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray,
         lens = np.array([len(zs[k]) for k in part])
         n = int(lens.max())
         z = np.stack([np.r_[zs[k], np.repeat(zs[k][-1:], n - len(zs[k]), 0)] for k in part])
-        for k, x in zip(part, _smooth_padded(z, lens, r2, q, lag)):
+        paths, jumps = _smooth_padded(z, lens, r2, q, lag)
+        for k, x, j in zip(part, paths, jumps):
             out[k] = x[:len(zs[k])]
+            at = np.flatnonzero(j[:len(zs[k])])
+            if len(at) and split:
+                # a manoeuvre (a stop, a turn) the model did not expect: the run is smoothed
+                # as pieces either side of it, each its own constant-velocity path
+                pieces = np.split(np.arange(len(zs[k])), at)
+                for piece, x2 in zip(pieces, _rts_batch([zs[k][pc] for pc in pieces], r2, q, lag)):
+                    out[k][piece] = x2
     return out
 
 
 def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarray,
-                   lag: int | None = None) -> np.ndarray:
+                   lag: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The filter and smoother over runs padded to one length z (b, n, 4), each ``lens``
     long: the padding is no measurement (predicted through, which leaves the smoothed run
     as it would be alone) and is cut off by the caller. With a ``lag``, the backward pass
     runs over blocks of half of it, each from at most the other half beyond the block's end,
-    so that no frame's value rests on a detection ``lag`` or more frames later."""
+    so that no frame's value rests on a detection ``lag`` or more frames later. Also returns
+    where (b, n) a detection lay beyond ``MANEUVER`` spreads of its prediction."""
     b, n, _ = z.shape
+    jumps = np.zeros((b, n), bool)
     q11, q12, q22 = q / 4, q / 2, q  # discrete white-noise acceleration: q [[1/4, 1/2], [1/2, 1]]
     x = np.zeros((n, b, 4, 2))
     p = np.zeros((n, b, 4, 3))  # covariances as (p11, p12, p22)
@@ -160,6 +177,7 @@ def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarra
         seen = (t < lens)[:, None]
         k0, k1 = np.where(seen, a / s, 0.0), np.where(seen, bb / s, 0.0)
         y = z[:, t] - x0
+        jumps[:, t] = (np.abs(y) > MANEUVER * np.sqrt(s)).any(1) & (t < lens)
         x0, x1 = x0 + k0 * y, x1 + k1 * y
         a, bb, c = (1 - k0) * a, (1 - k0) * bb, c - k1 * bb
         x[t, ..., 0], x[t, ..., 1] = x0, x1
@@ -185,4 +203,4 @@ def _smooth_padded(z: np.ndarray, lens: np.ndarray, r2: np.ndarray, q: np.ndarra
             s1 = x[t, ..., 1] + (m21 * i11 + m22 * i12) * d0 + (m21 * i12 + m22 * i22) * d1
             if t < hi:
                 out[:, t] = s0
-    return out
+    return out, jumps

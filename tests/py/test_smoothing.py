@@ -40,7 +40,7 @@ def test_the_smoother_agrees_with_filterpys_kalman_filter_and_rts_smoother():
     rng = np.random.default_rng(3)
     z = np.cumsum(rng.normal(0, 0.05, (60, 4)), 0) + rng.normal(0, 0.03, (60, 4))
     r2, q = np.array([9e-4, 4e-4, 1e-3, 2e-3]), np.array([1e-4, 2e-4, 5e-5, 1e-4])
-    ours = _rts(z, r2, q)
+    ours = _rts(z, r2, q, split=False)
     for j in range(4):
         kf = KalmanFilter(dim_x=2, dim_z=1)
         kf.F = np.array([[1.0, 1.0], [0.0, 1.0]])
@@ -121,9 +121,24 @@ def test_with_a_lag_no_box_rests_on_detections_that_many_frames_later():
     r2, q = np.full(4, 4e-3), np.full(4, 1e-8)  # almost no acceleration: a long memory
     later = z.copy()
     later[70:] += 5.0  # what the stream shows from frame 70 on
-    for lag in (1, 2, 7, 30):
-        a, b = _rts(z, r2, q, lag), _rts(later, r2, q, lag)
-        assert np.array_equal(a[:70 - lag + 1], b[:70 - lag + 1])
+    for split in (False, True):
+        for lag in (1, 2, 7, 30):
+            a, b = _rts(z, r2, q, lag, split), _rts(later, r2, q, lag, split)
+            assert np.allclose(a[:70 - lag + 1], b[:70 - lag + 1], rtol=0, atol=1e-12)
     # without a lag the whole run speaks, and a filter alone (lag 1) is causal
-    assert not np.allclose(_rts(z, r2, q)[:40], _rts(later, r2, q)[:40])
+    assert not np.allclose(_rts(z, r2, q, split=False)[:40], _rts(later, r2, q, split=False)[:40])
     assert np.allclose(_rts(z, r2, q, 10 ** 6), _rts(z, r2, q))
+
+
+def test_a_person_who_stops_is_smoothed_apart_before_and_after():
+    # precise detections (1 % of a height) of a walk that stops dead at frame 60: with the
+    # acceleration a steady walk shows (none), one straight line would cut the corner
+    t = np.arange(120.0)
+    truth = np.zeros((120, 4))
+    truth[:, 0] = np.minimum(t, 60) * 0.05
+    truth[:, 2:] = [0.4, 1.0]
+    z = truth + np.random.default_rng(8).normal(0, 0.01, truth.shape)
+    r2, q = np.full(4, 1e-4), np.full(4, 1e-12)
+    kept = np.abs(_rts(z, r2, q) - truth)[:, 0].max()
+    cut = np.abs(_rts(z, r2, q, split=False) - truth)[:, 0].max()
+    assert kept < 0.05 < cut
