@@ -1,7 +1,7 @@
-"""Stage 6b: the corrected tracks' boxes, smoothed (the object's path, not the detector's jitter).
+"""Correction, last step: the results' boxes smoothed (the object's path, not the detector's jitter).
 
-A detector's box jitters around the object from frame to frame (MOT15's detectors by 2-7 % of
-the box height, MOT17's by under 1 %). Each run of frames a track was detected in a row is
+A detector's box jitters around the object from frame to frame (on the dev runs MOT15's
+detectors by 1.4-7.8 % of the box height, MOT17's by 0.2-1.2 %). Each run of frames a track was detected in a row is
 smoothed by a Rauch-Tung-Striebel smoother over a constant-velocity model per coordinate
 (centre x, centre y, width, height, in units of the track's box height): the minimum-variance
 estimate of the path given the detections. Its two variances, the detector's noise and the

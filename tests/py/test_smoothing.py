@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from helpers import EXAMPLE
 from vxp.api import smooth_where_still
 from vxp.evidence import Camera
 from vxp.observations import Boxes
@@ -142,3 +143,21 @@ def test_a_person_who_stops_is_smoothed_apart_before_and_after():
     kept = np.abs(_rts(z, r2, q) - truth)[:, 0].max()
     cut = np.abs(_rts(z, r2, q, split=False) - truth)[:, 0].max()
     assert kept < 0.05 < cut
+
+
+def test_solve_reports_the_smoothing_and_smooths_only_detected_boxes():
+    from vxp.api import solve_sequence
+    from vxp.domains import get_domain
+    from vxp.observations import read_sequence
+
+    seq = read_sequence(EXAMPLE)
+    plain = get_domain("pedestrians")
+    plain.tracker["smooth"] = False
+    raw, smoothed = solve_sequence(seq, plain), solve_sequence(seq, get_domain("pedestrians"))
+    report = smoothed.explanation.estimates["box_noise"]
+    assert report["smoothed"] and all(0 < m < 0.2 for m in report["measurement"])
+    assert "box_noise" not in raw.explanation.estimates
+    a, b = raw.corrected, smoothed.corrected
+    assert np.array_equal(a.frame, b.frame) and np.array_equal(a.ids, b.ids)
+    drawn = a.extra["interpolated"]
+    assert np.array_equal(a.box[drawn], b.box[drawn]) and not np.allclose(a.box[~drawn], b.box[~drawn])
