@@ -130,6 +130,7 @@ def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray,
     one matrix product at a time, one run after another, and a sequence's runs hold tens of
     thousands of boxes; here every coordinate of every run in a batch is one scalar model."""
     out: list[np.ndarray] = [np.zeros((0, 4))] * len(zs)
+    pieces: list[tuple[int, np.ndarray]] = []  # (run, its rows) to smooth again, apart
     order = sorted(range(len(zs)), key=lambda k: len(zs[k]))
     for lo in range(0, len(order), BATCH):
         part = order[lo:lo + BATCH]
@@ -143,9 +144,10 @@ def _rts_batch(zs: list[np.ndarray], r2: np.ndarray, q: np.ndarray,
             if len(at) and split:
                 # a manoeuvre (a stop, a turn) the model did not expect: the run is smoothed
                 # as pieces either side of it, each its own constant-velocity path
-                pieces = np.split(np.arange(len(zs[k])), at)
-                for piece, x2 in zip(pieces, _rts_batch([zs[k][pc] for pc in pieces], r2, q, lag)):
-                    out[k][piece] = x2
+                pieces.extend((k, pc) for pc in np.split(np.arange(len(zs[k])), at))
+    if pieces:  # every run's pieces at once (each strictly shorter: this ends)
+        for (k, pc), x2 in zip(pieces, _rts_batch([zs[k][pc] for k, pc in pieces], r2, q, lag)):
+            out[k][pc] = x2
     return out
 
 
