@@ -184,11 +184,12 @@ def over_bytetrack(params: dict) -> dict:
     import logging
 
     logging.disable(logging.WARNING)
-    from vxp.api import smooth_where_still, solve_sequence, with_tracks
+    from vxp.api import solve_sequence, with_tracks
     from vxp.domains import get_domain
     from vxp.evidence import camera_of
     from vxp.observations import read_sequence
     from vxp.scoring import evaluate_raw
+    from vxp.smoothing import smooth_where_still
 
     d = get_domain("pedestrians")
     raws_bt, raws_sm, raws_vxp = {}, {}, {}

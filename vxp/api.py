@@ -27,7 +27,7 @@ from vxp.evidence import Camera, EvidenceConfig, SequenceModel, camera_of, estim
 from vxp.explanation import Explanation
 from vxp.facts import FactConfig, Facts, fresh_shares, make_facts
 from vxp.observations import Boxes, Sequence
-from vxp.smoothing import smooth
+from vxp.smoothing import smooth_where_still
 from vxp.tracking import Tracker, TrackerConfig, Tracklet, tracklets_from_ids, tracklets_to_boxes
 from vxp.vocabulary import of_modules
 
@@ -304,17 +304,6 @@ def track_only(seq: Sequence, config: TrackerConfig) -> Boxes:
         rows, _ = smooth_where_still(rows, measured, cam)
     return rows
 
-
-def smooth_where_still(rows: Boxes, measured: np.ndarray, camera: Camera,
-                       lag: int | None = None) -> tuple[Boxes, dict]:
-    """Result rows smoothed (``vxp.smoothing``, with its ``lag``) where the sequence's camera
-    is still, and what the explanation reports of it."""
-    if not camera.is_still:
-        return rows, {"smoothed": False, "why": "the camera moves"}
-    out, noise = smooth(rows, measured, lag=lag)
-    if noise is None:
-        return rows, {"smoothed": False, "why": "too few runs of detections to estimate the noise"}
-    return out, {"smoothed": True, **noise.report()}
 
 
 def sequence_from_video(video: str | Path, domain: Domain, cache: str | Path,

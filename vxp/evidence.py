@@ -294,8 +294,7 @@ def _window_velocities(frames: np.ndarray, c: np.ndarray, n: int) -> np.ndarray:
     """``_fit_v`` over every window of ``n`` consecutive rows at once (row e: the window
     ending there; rows before n - 1: nan), by running sums, frames counted from the first."""
     f = frames - frames[0]
-    z = np.zeros((1, 1))
-    s1, s2 = (np.cumsum(np.r_[z[0], x]) for x in (f, f * f))
+    s1, s2 = (np.cumsum(np.r_[0.0, x]) for x in (f, f * f))
     sc = np.cumsum(np.r_[np.zeros((1, 2)), c], 0)
     sfc = np.cumsum(np.r_[np.zeros((1, 2)), f[:, None] * c], 0)
     out = np.full((len(f), 2), np.nan)

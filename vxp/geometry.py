@@ -13,6 +13,18 @@ def interpolate_boxes(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
     return (1 - w) * a + w * b
 
 
+def centre_size(box: np.ndarray) -> np.ndarray:
+    """Boxes (ltwh in the last axis) as (centre x, centre y, width, height)."""
+    return np.concatenate([box[..., :2] + box[..., 2:] / 2, box[..., 2:]], axis=-1)
+
+
+def from_centre_size(z: np.ndarray) -> np.ndarray:
+    """(centre x, centre y, width, height) back to ltwh, no side under one pixel (a filter's
+    state may shrink a box through zero)."""
+    size = np.maximum(z[..., 2:], 1.0)
+    return np.concatenate([z[..., :2] - size / 2, size], axis=-1)
+
+
 def box_intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Intersection areas of boxes ``a`` and ``b`` (ltwh in the last axis), broadcast."""
     iw = np.minimum(a[..., 0] + a[..., 2], b[..., 0] + b[..., 2]) - np.maximum(a[..., 0], b[..., 0])

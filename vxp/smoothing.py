@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vxp.geometry import centre_size, from_centre_size
 from vxp.observations import Boxes
 
 #: the share of second differences left out of the moments as jumps (identity switches, a
@@ -43,10 +44,6 @@ class BoxNoise:
                 "acceleration": [round(float(x), 4) for x in self.acceleration]}
 
 
-def _state(box: np.ndarray, h: float) -> np.ndarray:
-    return np.c_[box[:, 0] + box[:, 2] / 2, box[:, 1] + box[:, 3] / 2, box[:, 2], box[:, 3]] / h
-
-
 def _runs(boxes: Boxes, measured: np.ndarray) -> list[np.ndarray]:
     """Rows of each identity's runs of measured boxes on consecutive frames (two or more)."""
     out = []
@@ -60,18 +57,20 @@ def _runs(boxes: Boxes, measured: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def estimate_noise(boxes: Boxes, measured: np.ndarray) -> BoxNoise | None:
+def estimate_noise(boxes: Boxes, measured: np.ndarray,
+                   runs: list[np.ndarray] | None = None) -> BoxNoise | None:
     """The two variances from the runs' second differences d: for a constant-velocity path
     with white acceleration (variance s) seen with white noise (variance r), Var d = s/2 + 6r,
     Cov(d_t, d_t+1) = s/4 - 4r and Cov(d_t, d_t+2) = r, solved by non-negative least squares
-    per coordinate. None where the sequence has too few runs to tell."""
+    per coordinate (``runs``: ``_runs``' of the boxes, if found already). None where the
+    sequence has too few runs to tell."""
     from scipy.optimize import nnls
 
     lag0, lag1, lag2 = [], [], []
-    for run in _runs(boxes, measured):
+    for run in _runs(boxes, measured) if runs is None else runs:
         if len(run) < 5:
             continue
-        z = _state(boxes.box[run], float(np.median(boxes.box[run, 3])))
+        z = centre_size(boxes.box[run]) / float(np.median(boxes.box[run, 3]))
         d = z[2:] - 2 * z[1:-1] + z[:-2]
         lag0.append(d[:-2])
         lag1.append(d[:-2] * d[1:-1])
@@ -93,20 +92,31 @@ def smooth(boxes: Boxes, measured: np.ndarray, noise: BoxNoise | None = None,
     ``boxes`` if not given); the rest as they are. For a still camera: where the camera moves,
     the image's own shake is in every box, and the truth moves with it. ``lag``: each box
     from the detections up to ``lag`` - 1 frames after it only (a stream's), else the run's."""
-    noise = noise if noise is not None else estimate_noise(boxes, measured)
+    runs = _runs(boxes, measured)
+    noise = noise if noise is not None else estimate_noise(boxes, measured, runs)
     if noise is None:
         return boxes, None
     out = boxes.box.astype(float).copy()
     r2 = np.maximum(noise.measurement ** 2, 1e-12)
     q = np.maximum(noise.acceleration ** 2, 1e-12)
-    runs = _runs(boxes, measured)
     heights = [float(np.median(boxes.box[run, 3])) for run in runs]
-    paths = _rts_batch([_state(boxes.box[run], h) for run, h in zip(runs, heights)], r2, q, lag)
+    paths = _rts_batch([centre_size(boxes.box[run]) / h for run, h in zip(runs, heights)], r2, q, lag)
     for run, h, c in zip(runs, heights, paths):
-        c = c * h
-        out[run] = np.c_[c[:, 0] - c[:, 2] / 2, c[:, 1] - c[:, 3] / 2, c[:, 2], c[:, 3]]
+        out[run] = from_centre_size(c * h)
     return Boxes(boxes.frame, boxes.ids, out, boxes.conf, boxes.cls, boxes.line, boxes.path,
                  dict(boxes.extra)), noise
+
+
+def smooth_where_still(rows: Boxes, measured: np.ndarray, camera,
+                       lag: int | None = None) -> tuple[Boxes, dict]:
+    """``smooth`` where the sequence's camera (``vxp.evidence.Camera``) is still, and what the
+    explanation reports of it."""
+    if not camera.is_still:
+        return rows, {"smoothed": False, "why": "the camera moves"}
+    out, noise = smooth(rows, measured, lag=lag)
+    if noise is None:
+        return rows, {"smoothed": False, "why": "too few runs of detections to estimate the noise"}
+    return out, {"smoothed": True, **noise.report()}
 
 
 def _rts(z: np.ndarray, r2: np.ndarray, q: np.ndarray, lag: int | None = None,

@@ -27,7 +27,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from vxp.confidence import detections_scale
-from vxp.geometry import box_iou, centre_cost, interpolate_boxes, iou_matrix
+from vxp.geometry import box_iou, centre_cost, centre_size, from_centre_size, interpolate_boxes, iou_matrix
 from vxp.observations import Boxes
 from vxp.settings import Settings
 
@@ -226,13 +226,7 @@ class _Track:
 _DIAG4, _DIAG8 = np.arange(4), np.arange(4, 8)
 
 
-def _to_z(box: np.ndarray) -> np.ndarray:
-    return np.array([box[0] + box[2] / 2, box[1] + box[3] / 2, box[2], box[3]])
-
-
-def _to_box(z: np.ndarray) -> np.ndarray:
-    w, h = max(z[2], 1.0), max(z[3], 1.0)
-    return np.array([z[0] - w / 2, z[1] - h / 2, w, h])
+_to_z, _to_box = centre_size, from_centre_size  # the filter's measurement and back
 
 
 def _match(cost: np.ndarray, gate: float) -> list[tuple[int, int]]:

@@ -4,10 +4,9 @@ import numpy as np
 import pytest
 
 from helpers import EXAMPLE
-from vxp.api import smooth_where_still
 from vxp.evidence import Camera
 from vxp.observations import Boxes
-from vxp.smoothing import BoxNoise, _rts, estimate_noise, smooth
+from vxp.smoothing import BoxNoise, _rts, estimate_noise, smooth, smooth_where_still
 
 
 def _paths(rng, tracks=40, frames=120, r=0.03, q=0.01, h=100.0):
