@@ -254,6 +254,14 @@ def figures() -> str:
                         f"detection, tracking, abduction): {e2e['seconds']} s, "
                         f"{e2e['frames_per_s']} frames/s; against the PETS09-S2L1 ground truth "
                         f"MOTA {e2e['MOTA']:.1f}, IDF1 {e2e['IDF1']:.1f}, HOTA {e2e['HOTA']:.1f}.", ""]
+        pyr = det.get("pyramid")
+        if pyr:
+            out += ["HOG's pyramid step (`HogPeople.scale`) against the PETS09-S2L1 ground truth "
+                    f"on every 5th frame ({next(iter(pyr.values()))['frames']} frames):", "",
+                    "| step | recall | precision | s / frame |", "|---|---|---|---|"]
+            out += [f"| {k} | {v['recall']:.3f} | {v['precision']:.3f} | {v['seconds_per_frame']:.3f} |"
+                    for k, v in pyr.items()]
+            out += [""]
     out += machine()
     return "\n".join(out)
 

@@ -59,12 +59,14 @@ class HogPeople:
     smallest), and no larger an image than that needs (the pyramid's cost grows with its
     area). HOG boxes carry padding around the person: ``shrink_w`` / ``shrink_h`` keep that
     fraction of the box width and height (centred horizontally, ``top_offset`` of the height
-    cut from the top).
+    cut from the top). ``scale`` is the pyramid's step: the largest that loses at most one
+    point of recall against OpenCV's usual 1.05 (``benchmarks/bench_detect.py``, ``pyramid``),
+    since the pyramid's cost grows as 1 / (1 - 1 / scale^2).
     """
 
     upscale: float = 1.75
     win_stride: int = 8
-    scale: float = 1.05
+    scale: float = 1.07
     # median ratios of ground-truth to HOG boxes on PETS09-S2L1 frames 1-150
     # (benchmarks/bench_video.py recomputes them)
     shrink_w: float = 0.50
