@@ -239,31 +239,39 @@ def figures() -> str:
                 f"{hard['mean']['track']['IDF1']:.1f}.", ""]
     out += domain_sims()
     out += online()
-    det = _load("detect.json")
-    if det:
-        r = det["runs"]
-        out += ["## Detection speed (`benchmarks/bench_detect.py`)", "",
-                f"HOG people (grey, upscale {det.get('upscale', 2):g}) on the first "
-                f"{det['frames']} frames of {det['video']} "
-                f"(768x576), {det['cpus']} cores: one process {r['1']['frames_per_s']} frames/s, "
-                f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
-                f"{'yes' if det['identical'] else 'no'}.", ""]
-        e2e = det.get("end_to_end")
-        if e2e:
-            out += [f"`vxp solve --video vtest.avi --jobs 2` end to end ({e2e['frames']} frames: "
-                        f"detection, tracking, abduction): {e2e['seconds']} s, "
-                        f"{e2e['frames_per_s']} frames/s; against the PETS09-S2L1 ground truth "
-                        f"MOTA {e2e['MOTA']:.1f}, IDF1 {e2e['IDF1']:.1f}, HOTA {e2e['HOTA']:.1f}.", ""]
-        pyr = det.get("pyramid")
-        if pyr:
-            out += ["HOG's pyramid step (`HogPeople.scale`) against the PETS09-S2L1 ground truth "
-                    f"on every 5th frame ({next(iter(pyr.values()))['frames']} frames):", "",
-                    "| step | recall | precision | s / frame |", "|---|---|---|---|"]
-            out += [f"| {k} | {v['recall']:.3f} | {v['precision']:.3f} | {v['seconds_per_frame']:.3f} |"
-                    for k, v in pyr.items()]
-            out += [""]
+    out += detection()
     out += machine()
     return "\n".join(out)
+
+
+def detection() -> list[str]:
+    """HOG's speed, ``vxp solve --video`` end to end and the pyramid step."""
+    out: list[str] = []
+    det = _load("detect.json")
+    if not det:
+        return out
+    r = det["runs"]
+    out += ["## Detection speed (`benchmarks/bench_detect.py`)", "",
+            f"HOG people (grey, upscale {det.get('upscale', 2):g}) on the first "
+            f"{det['frames']} frames of {det['video']} "
+            f"(768x576), {det['cpus']} cores: one process {r['1']['frames_per_s']} frames/s, "
+            f"`--jobs 2` {r['2']['frames_per_s']} frames/s; detections identical: "
+            f"{'yes' if det['identical'] else 'no'}.", ""]
+    e2e = det.get("end_to_end")
+    if e2e:
+        out += [f"`vxp solve --video vtest.avi --jobs 2` end to end ({e2e['frames']} frames: "
+                    f"detection, tracking, abduction): {e2e['seconds']} s, "
+                    f"{e2e['frames_per_s']} frames/s; against the PETS09-S2L1 ground truth "
+                    f"MOTA {e2e['MOTA']:.1f}, IDF1 {e2e['IDF1']:.1f}, HOTA {e2e['HOTA']:.1f}.", ""]
+    pyr = det.get("pyramid")
+    if pyr:
+        out += ["HOG's pyramid step (`HogPeople.scale`) against the PETS09-S2L1 ground truth "
+                f"on every 5th frame ({next(iter(pyr.values()))['frames']} frames):", "",
+                "| step | recall | precision | s / frame |", "|---|---|---|---|"]
+        out += [f"| {k} | {v['recall']:.3f} | {v['precision']:.3f} | {v['seconds_per_frame']:.3f} |"
+                for k, v in pyr.items()]
+        out += [""]
+    return out
 
 
 def machine() -> list[str]:
