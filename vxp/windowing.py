@@ -11,6 +11,9 @@ decided again by the next window, which sees more of the video.
 
 A fresh ``Control`` per window keeps grounding and memory bounded by the window, not the
 video. One window covering the video is exactly the global program (plus the trace ``#show``s).
+With more than one window (and online), each window's search stops at its first optimal model,
+the one it commits: the other optimal models of a window are no alternative explanations of
+the video, so they are not enumerated, and the explanation says "1 optimal model (capped)".
 
 Merging relies on the interface convention of ``encodings/README.md``: a hypothesis term is
 spelled like the atom the module shows for it (``enters(left,3,17)``), so the explanation is
@@ -23,7 +26,7 @@ from __future__ import annotations
 
 import bisect
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import clingo
@@ -269,6 +272,8 @@ def solve_windowed(tracklets: list[Tracklet], info: SeqInfo, modules, constants:
 
         warn(f"window overlap {wcfg.overlap} is shorter than the longest link (max_gap, "
              f"occluded_max_gap: {fcfg.longest_gap}): links across window ends may be missed")
+    if len(spans) > 1:
+        scfg = replace(scfg, max_models=1)
     c = Committer(info, modules, constants, fcfg, scfg, conf_rank, class_names, clingo_args, prior,
                   first, model)
     t0 = time.perf_counter()
@@ -311,7 +316,7 @@ class OnlineExplainer:
         self.fcfg = FactConfig.from_dict(domain.facts)
         self.wcfg = WindowConfig.from_dict(domain.window)
         self.delay = max(delay if delay is not None else self.wcfg.overlap, tcfg.max_lost + 1)
-        self.scfg = SolverConfig.from_dict(domain.solver)
+        self.scfg = replace(SolverConfig.from_dict(domain.solver), max_models=1)
         self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
         self.next_id = 1
         #: (frame, x, y, w, h, conf, cls, line, the tracker's score, P(true | score) when it

@@ -57,6 +57,37 @@ def test_small_windows_keep_identities_consistent_and_scores_close():
     assert abs(per[0]["MOTA"] - per[1]["MOTA"]) <= 3 and abs(per[0]["IDF1"] - per[1]["IDF1"]) <= 5
 
 
+def test_windows_commit_their_first_optimal_model_without_enumerating_the_rest(monkeypatch):
+    import vxp.windowing as windowing
+
+    d = get_domain("pedestrians")
+    d.facts["max_gap"] = 20
+    seq = read_sequence(EXAMPLE)
+    caps = []
+    real = windowing.solve
+
+    def spy(modules, facts, constants, cfg, clingo_args):
+        caps.append(cfg.max_models)
+        return real(modules, facts, constants, cfg, clingo_args)
+
+    monkeypatch.setattr(windowing, "solve", spy)
+    w = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20})
+    assert len(w.explanation.windows) > 2 and set(caps) == {1}
+    assert w.explanation.optimal_models == 1 and w.explanation.proven_optimal
+    # the same search enumerating every optimal model commits the same first one
+    caps.clear()
+
+    def spy_all(modules, facts, constants, cfg, clingo_args):
+        from dataclasses import replace
+        caps.append(0)
+        return real(modules, facts, constants, replace(cfg, max_models=0), clingo_args)
+
+    monkeypatch.setattr(windowing, "solve", spy_all)
+    every = solve_sequence(seq, d, window_overrides={"length": 30, "overlap": 20})
+    assert caps and np.array_equal(every.corrected.box, w.corrected.box)
+    assert sorted(every.explanation.atoms) == sorted(w.explanation.atoms)
+
+
 def test_online_mode_commits_within_the_delay_and_stays_close():
     from vxp.api import solve_online, tracker_config
     from vxp.windowing import OnlineExplainer
