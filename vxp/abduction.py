@@ -35,7 +35,9 @@ class SolverConfig(Settings):
     input gives the same explanation on an idle and on a busy machine; the wall-clock limit
     is only a guard, and when it fires the result says so (``SolveResult.stopped_by``)."""
 
-    max_models: int = 20  #: cap on enumerated optimal models (0: all)
+    #: cap on enumerated optimal models (0: all) of a video solved in one window; a window of
+    #: a longer one stops at its first (``vxp.windowing``)
+    max_models: int = 20
     #: conflicts of plain core-guided search (clasp ``usc``); unfinished, it goes on
     #: stratified (``usc,stratify``: cores of the heaviest costs first), which is dearer on
     #: easy problems and faster on a window full of leftovers (Venice-2's first window:

@@ -584,7 +584,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--time-limit", type=_positive_float, metavar="SECONDS",
                    help="wall-clock guard on each solve (results then depend on the machine: "
                    "the explanation says so)")
-    s.add_argument("--max-models", type=int, help="cap on enumerated optimal models (0: all)")
+    s.add_argument("--max-models", type=int,
+                   help="cap on enumerated optimal models (0: all) of a video solved in one "
+                   "window; windows of a longer one each commit their first")
     s.add_argument("--const", action="append", default=[], metavar="NAME=INT",
                    help="override an encoding constant (repeatable)")
     s.add_argument("--window", type=int, metavar="FRAMES",
