@@ -8,10 +8,13 @@ global, batch speed-up. Run on an otherwise idle machine.
 4. Simulated scenes with 10, 20, 40, 80, 160 objects (600 frames): total and per-window solve.
 5. Windowed against global abduction on the five MOT15 sequences: MOTA and IDF1.
 6. vxp batch over the five sequences with --jobs 1 and --jobs 2.
+7. A crowd: a simulated 1000-frame scene of 80 objects, end to end against `vxp track` on it
+   (best of 3 each), and whether every window is proven optimal.
 
     python benchmarks/bench_scaling.py   # writes benchmarks/results/scaling.json and scaling.png
     python benchmarks/bench_scaling.py batch   # only these parts (venice, frames, objects,
-                                               # windowed, batch); the others kept from the file
+                                               # windowed, batch, crowd); the others kept from
+                                               # the file
 """
 
 from __future__ import annotations
@@ -73,7 +76,7 @@ def tiled(n: int, dst: Path, block: int = 1000, same: bool = False) -> Path:
     return write_scene({"det": rows, "gt": [], "fp": [], "faces": [], "events": []}, cfg, dst)
 
 
-PARTS = ("venice", "frames", "objects", "windowed", "batch")
+PARTS = ("venice", "frames", "objects", "windowed", "batch", "crowd")
 
 
 def main(parts: list[str]) -> None:
@@ -99,6 +102,8 @@ def main(parts: list[str]) -> None:
         windowed(d, out)
     if "batch" in parts:
         batch_part(tmp, out)
+    if "crowd" in parts:
+        crowd(d, tmp, out)
     finish(out, frames, objects, tmp)
 
 
@@ -143,6 +148,28 @@ def objects_part(d, tmp: Path, out: dict) -> list:
         print(objects[-1], file=sys.stderr)
     out["objects"] = objects
     return objects
+
+
+def crowd(d, tmp: Path, out: dict, objects: int = 80, frames: int = 1000) -> None:
+    from vxp.api import track_only, tracker_config
+
+    cfg = SimConfig(seed=8, frames=frames, objects=objects)
+    p = write_scene(simulate(cfg), cfg, tmp / "crowd")
+    t_solve, r = end_to_end(p, d)
+    t_track = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        seq = read_sequence(p)
+        rows = track_only(seq, tracker_config(d))
+        with tempfile.TemporaryDirectory() as dd:
+            write_results(Path(dd) / "r.txt", rows)
+        t_track = min(t_track, time.perf_counter() - t0)
+    ws = r.explanation.windows
+    out["crowd"] = {"objects": objects, "frames": frames, "solve_s": t_solve, "track_s": t_track,
+                    "ratio": t_solve / t_track, "windows": len(ws),
+                    "windows_proven_optimal": sum(1 for w in ws if w["proven_optimal"]),
+                    "max_window_solve_s": max(w["solve"] for w in ws) if ws else r.timing["solve"]}
+    print(out["crowd"], file=sys.stderr)
 
 
 def windowed(d, out: dict) -> None:

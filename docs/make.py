@@ -289,6 +289,12 @@ def machine() -> list[str]:
                 f"scenes equally crowded at every length, ms per frame: {fr}. Simulated 600-frame "
                 f"scenes by crowd: {ob}; every window proven optimal: "
                 f"{'yes' if all(r['proven_optimal'] for r in sc['objects']) else 'no'}.", ""]
+        cr = sc.get("crowd")
+        if cr:
+            out += [f"A crowd: a simulated {cr['frames']}-frame scene of {cr['objects']} objects "
+                    f"end to end {cr['solve_s']:.1f} s against `vxp track` {cr['track_s']:.2f} s "
+                    f"({cr['ratio']:.1f}x); windows proven optimal: {cr['windows_proven_optimal']} "
+                    f"of {cr['windows']} (slowest solve {cr['max_window_solve_s']:.1f} s).", ""]
     dd = _load("detectors.json")
     if dd:
         out += ["## Detectors on hand-checked boxes (`benchmarks/bench_detectors.py`)", "",
