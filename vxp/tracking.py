@@ -269,10 +269,12 @@ class Tracker:
                 rest = _not_duplicates(dets, np.setdiff1d(idx, used[used >= 0]), used[used >= 0])
                 again = Tracker(replace(self.cfg, min_conf=0.0, low_conf=None,
                                         keep_tentative=True, leftovers=False))
-                tl, next_id = again._run_class(dets, rest, score, int(c), next_id)
-                for t in tl:
+                tl2, next_id = again._run_class(dets, rest, score, int(c), next_id)
+                for t in tl2:
                     t.unsure = True
-                out.extend(tl)
+                joined = extend_ends([t for t in tl if t.confirmed], tl2, self._cost,
+                                     self.cfg.low_gate, self.cfg.max_lost)
+                out.extend(t for t in tl2 if id(t) not in joined)
         out.sort(key=lambda t: t.id)
         for n, t in enumerate(out, 1):  # ids 1..n: dropped tentative tracks leave no holes
             t.id = n
@@ -290,6 +292,58 @@ class Tracker:
         for chunk in np.split(idx, bounds) if len(idx) else []:
             next_id = state.step(int(dets.frame[chunk[0]]), chunk, dets, score, next_id)
         return state.tracklets(), next_id
+
+
+def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: float,
+                max_gap: int) -> set[int]:
+    """Join to each confirmed track the leftover tracklet that ends at most ``max_gap``
+    frames before it starts (then one that starts after it ends) and whose nearest box
+    passes the tracker's gate for uncertain detections against the track's (``cost``,
+    ``gate``: the second round's), the closest first, each leftover once; the gap between
+    is bridged as the tracker bridges one. A track is only born at a confident detection, so
+    the weak detections of the same object just before it (and those after it was lost,
+    which round 2 does not give a lost track) are left over, to be judged alone as noise;
+    joined, abduction judges them with the track. Returns the ``id()`` of the leftovers
+    joined; the tracks are changed in place."""
+    joined: set[int] = set()
+    grew = True
+    while grew:  # until no leftover joins: a chain of them is joined piece by piece
+        grew = False
+        for before in (True, False):
+            grew |= _extend(tracks, leftovers, cost, gate, max_gap, before, joined)
+    return joined
+
+
+def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: float, max_gap: int,
+            before: bool, joined: set[int]) -> bool:
+    """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined."""
+    grew = False
+    for t in sorted(tracks, key=lambda x: (x.start, x.id)):
+        ti = np.flatnonzero(t.observed)
+        near = ti[0] if before else ti[-1]
+        best, best_cost = None, gate
+        for u in leftovers:
+            if id(u) in joined or u.cls != t.cls:
+                continue
+            gap = t.start - u.end if before else u.start - t.end
+            if not 1 <= gap <= max_gap:
+                continue
+            ui = np.flatnonzero(u.observed)
+            c = float(cost(u.boxes[ui[-1] if before else ui[0]][None], t.boxes[near][None])[0, 0])
+            if c <= best_cost:
+                best, best_cost = u, c
+        if best is not None:
+            joined.add(id(best))
+            grew = True
+            a, b = (best, t) if before else (t, best)
+            k = b.start - a.end - 1
+            t.boxes = np.r_[a.boxes, interpolate_boxes(a.boxes[-1], b.boxes[0], k).reshape(-1, 4),
+                            b.boxes]
+            t.frames = np.arange(a.start, b.end + 1)
+            t.conf = np.r_[a.conf, np.zeros(k), b.conf]
+            t.observed = np.r_[a.observed, np.zeros(k, bool), b.observed]
+            t.det_index = np.r_[a.det_index, np.full(k, -1, np.int64), b.det_index]
+    return grew
 
 
 def refill_gaps(tracklets: list[Tracklet], dets: Boxes, idx: np.ndarray, min_iou: float) -> int:

@@ -105,6 +105,29 @@ def test_leftover_detections_become_unsure_tracklets_without_changing_the_tracks
     assert np.allclose(low.boxes[:, 1], 300)
 
 
+def test_weak_detections_just_before_and_after_a_track_join_it_as_leftovers():
+    # a walker detected weakly in frames 1-6 (a track is only born at a confident one) and,
+    # after a miss at 27, weakly from 28 on (a lost track takes no weak detection); a weak
+    # stranger far away
+    rows = [(*r[:5], 0.2 if r[0] <= 6 or r[0] >= 28 else 0.9)
+            for r in walker(10, 5, range(1, 36), skip=[27])]
+    rows += walker(500, -5, range(3, 12), y=300, conf=0.2)
+    dets = boxes(sorted(rows))
+    byte = {**CFG.__dict__, "low_conf": 0.0, "max_lost": 5}
+    [plain] = Tracker(TrackerConfig(**byte)).run(dets)
+    assert (plain.start, plain.end) == (7, 26)  # vxp track's own track is unchanged
+    cfg = TrackerConfig(**{**byte, "leftovers": True, "keep_tentative": True})
+    tl = Tracker(cfg).run(dets)
+    [t] = [t for t in tl if not t.unsure]
+    assert (t.start, t.end) == (1, 35) and not t.observed[t.frames == 27].any()
+    assert t.observed[t.frames != 27].all()
+    assert np.allclose(t.boxes[t.frames == 27, 0], 10 + 5 * 26)  # the gap bridged linearly
+    assert sorted(dets.box[t.det_index[t.observed], 0]) == sorted(
+        x for f, x, *_ in rows if x < 400)  # every row of the walker, each once
+    [stranger] = [t for t in tl if t.unsure]
+    assert (stranger.start, stranger.end) == (3, 11) and np.allclose(stranger.boxes[:, 1], 300)
+
+
 def test_uncertain_detections_continue_only_a_track_seen_the_frame_before():
     # the walker is detected only with low confidence in frames 12..16 after a miss at 11
     rows = [r if not 12 <= r[0] <= 16 else (*r[:5], 0.2) for r in walker(10, 5, range(1, 31), skip=[11])]
