@@ -270,9 +270,17 @@ def _start_worker(detectors: list[Detector], nms_iou: float) -> None:
     _WORKER.update(detectors=detectors, nms_iou=nms_iou)
 
 
+def _order(d: Detection) -> tuple:
+    return (d[5], -d[4], d[0], d[1], d[2], d[3])
+
+
 def detect_frame(detectors: list[Detector], nms_iou: float, i: int, frame: np.ndarray) -> list[Detection]:
-    """Every detector's boxes on one frame (``i``, 1-based), with per-class NMS."""
-    return nms([d for det in detectors for d in det.detect(frame, i)], nms_iou)
+    """Every detector's boxes on one frame (``i``, 1-based), with per-class NMS, in a fixed
+    order (class, confidence, position): OpenCV's threads return HOG's boxes in the order
+    they finish, which would make the file, and NMS among equal scores, depend on the
+    machine's load and on ``--jobs``."""
+    found = sorted((d for det in detectors for d in det.detect(frame, i)), key=_order)
+    return sorted(nms(found, nms_iou), key=_order)
 
 
 def _detect_in_worker(i: int, frame: np.ndarray) -> tuple[int, list[Detection]]:

@@ -67,3 +67,25 @@ def test_the_hand_checked_truth_of_the_bundled_faces_scene_is_well_formed():
         for name, (x1, y1, x2, y2) in fr["faces"].items():
             px1, py1, px2, py2 = fr["persons"][name]
             assert px1 <= x1 and x2 <= px2 + 10 and py1 <= y1 + 10  # the face is its person's
+
+
+def test_a_frames_detections_come_in_one_order_whatever_order_the_detector_gives():
+    # OpenCV's threads hand HOG's boxes back in the order they finish
+    from vxp.detection import detect_frame
+
+    boxes = [(10.0, 10.0, 40.0, 90.0, 0.5, 1), (200.0, 20.0, 40.0, 90.0, 0.5, 1),
+             (100.0, 15.0, 40.0, 90.0, 0.9, 1), (300.0, 5.0, 30.0, 30.0, 0.7, 2)]
+
+    class Fixed:
+        def __init__(self, order):
+            self.order = order
+
+        def detect(self, frame, i):
+            return [boxes[k] for k in self.order]
+
+    frame = np.zeros((100, 400, 3), np.uint8)
+    runs = {tuple(detect_frame([Fixed(o)], 0.4, 1, frame))
+            for o in ([0, 1, 2, 3], [3, 2, 1, 0], [1, 3, 0, 2])}
+    assert len(runs) == 1
+    [got] = runs
+    assert [b[4] for b in got] == [0.9, 0.5, 0.5, 0.7] and got[1][0] < got[2][0]
