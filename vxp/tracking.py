@@ -306,34 +306,40 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
     joined, abduction judges them with the track. Returns the ``id()`` of the leftovers
     joined; the tracks are changed in place."""
     joined: set[int] = set()
+    free = np.ones(len(leftovers), bool)  # not joined yet
+    starts = np.array([u.start for u in leftovers], np.int64)
+    ends = np.array([u.end for u in leftovers], np.int64)
+    classes = np.array([u.cls for u in leftovers], np.int64)
     grew = True
     while grew:  # until no leftover joins: a chain of them is joined piece by piece
         grew = False
         for before in (True, False):
-            grew |= _extend(tracks, leftovers, cost, gate, max_gap, before, joined)
+            grew |= _extend(tracks, leftovers, (starts, ends, classes, free), cost, gate,
+                            max_gap, before, joined)
     return joined
 
 
-def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: float, max_gap: int,
-            before: bool, joined: set[int]) -> bool:
-    """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined."""
+def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate: float,
+            max_gap: int, before: bool, joined: set[int]) -> bool:
+    """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined.
+    ``index``: the leftovers' starts, ends, classes and which are still free, as arrays, so
+    that a track's candidates are found without a Python loop over every leftover."""
+    starts, ends, classes, free = index
     grew = False
     for t in sorted(tracks, key=lambda x: (x.start, x.id)):
         ti = np.flatnonzero(t.observed)
         near = ti[0] if before else ti[-1]
-        best, best_cost = None, gate
-        for u in leftovers:
-            if id(u) in joined or u.cls != t.cls:
-                continue
-            gap = t.start - u.end if before else u.start - t.end
-            if not 1 <= gap <= max_gap:
-                continue
+        best, best_k, best_cost = None, -1, gate
+        gap = t.start - ends if before else starts - t.end
+        for j in np.flatnonzero(free & (classes == t.cls) & (gap >= 1) & (gap <= max_gap)):
+            u = leftovers[int(j)]
             ui = np.flatnonzero(u.observed)
             c = float(cost(u.boxes[ui[-1] if before else ui[0]][None], t.boxes[near][None])[0, 0])
             if c <= best_cost:
-                best, best_cost = u, c
+                best, best_k, best_cost = u, int(j), c
         if best is not None:
             joined.add(id(best))
+            free[best_k] = False
             grew = True
             a, b = (best, t) if before else (t, best)
             k = b.start - a.end - 1
