@@ -266,10 +266,8 @@ class Tracker:
             out.extend(tl)
             if self.cfg.leftovers:
                 used = np.concatenate([t.det_index for t in tl] + [np.zeros(0, np.int64)])
-                rest = _not_duplicates(dets, np.setdiff1d(idx, used[used >= 0]), used[used >= 0])
-                again = Tracker(replace(self.cfg, min_conf=0.0, low_conf=None,
-                                        keep_tentative=True, leftovers=False))
-                tl2, next_id = again._run_class(dets, rest, score, int(c), next_id)
+                rest = not_duplicates(dets, np.setdiff1d(idx, used[used >= 0]), used[used >= 0])
+                tl2, next_id = self.for_leftovers()._run_class(dets, rest, score, int(c), next_id)
                 for t in tl2:
                     t.unsure = True
                 joined = extend_ends([t for t in tl if t.confirmed], tl2, self._cost,
@@ -279,6 +277,12 @@ class Tracker:
         for n, t in enumerate(out, 1):  # ids 1..n: dropped tentative tracks leave no holes
             t.id = n
         return out
+
+    def for_leftovers(self) -> "Tracker":
+        """The tracker of the detections this one left (``TrackerConfig.leftovers``): any
+        score may start a track, every track is kept."""
+        return Tracker(replace(self.cfg, min_conf=0.0, low_conf=None, keep_tentative=True,
+                               leftovers=False))
 
     def lowest_score(self) -> float:
         """The lowest score a detection may have to take part at all."""
@@ -295,7 +299,8 @@ class Tracker:
 
 
 def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: float,
-                max_gap: int) -> set[int]:
+                max_gap: int, no_after: set[int] | None = None,
+                record: list | None = None) -> set[int]:
     """Join to each confirmed track the leftover tracklet that ends at most ``max_gap``
     frames before it starts (then one that starts after it ends) and whose nearest box
     passes the tracker's gate for uncertain detections against the track's (``cost``,
@@ -304,7 +309,11 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
     the weak detections of the same object just before it (and those after it was lost,
     which round 2 does not give a lost track) are left over, to be judged alone as noise;
     joined, abduction judges them with the track. Returns the ``id()`` of the leftovers
-    joined; the tracks are changed in place."""
+    joined; the tracks are changed in place. Nothing joins after the tracks and leftovers
+    whose ``id()`` is in ``no_after``, nor do such leftovers join before a track (a
+    stream's: those that may still go on, or whose end is final already; a track that
+    joins such a leftover is one then). ``record`` gets
+    ``(track, leftover, before)`` of each join, in order."""
     joined: set[int] = set()
     free = np.ones(len(leftovers), bool)  # not joined yet
     starts = np.array([u.start for u in leftovers], np.int64)
@@ -315,24 +324,29 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
         grew = False
         for before in (True, False):
             grew |= _extend(tracks, leftovers, (starts, ends, classes, free), cost, gate,
-                            max_gap, before, joined)
+                            max_gap, before, joined, no_after, record)
     return joined
 
 
 def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate: float,
-            max_gap: int, before: bool, joined: set[int]) -> bool:
+            max_gap: int, before: bool, joined: set[int], no_after: set[int] | None = None,
+            record: list | None = None) -> bool:
     """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined.
     ``index``: the leftovers' starts, ends, classes and which are still free, as arrays, so
     that a track's candidates are found without a Python loop over every leftover."""
     starts, ends, classes, free = index
     grew = False
     for t in sorted(tracks, key=lambda x: (x.start, x.id)):
+        if not before and no_after is not None and id(t) in no_after:
+            continue
         ti = np.flatnonzero(t.observed)
         near = ti[0] if before else ti[-1]
         best, best_k, best_cost = None, -1, gate
         gap = t.start - ends if before else starts - t.end
         for j in np.flatnonzero(free & (classes == t.cls) & (gap >= 1) & (gap <= max_gap)):
             u = leftovers[int(j)]
+            if before and no_after is not None and id(u) in no_after:
+                continue  # it may go on yet, into the track
             ui = np.flatnonzero(u.observed)
             c = float(cost(u.boxes[ui[-1] if before else ui[0]][None], t.boxes[near][None])[0, 0])
             if c <= best_cost:
@@ -341,15 +355,23 @@ def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate
             joined.add(id(best))
             free[best_k] = False
             grew = True
-            a, b = (best, t) if before else (t, best)
-            k = b.start - a.end - 1
-            t.boxes = np.r_[a.boxes, interpolate_boxes(a.boxes[-1], b.boxes[0], k).reshape(-1, 4),
-                            b.boxes]
-            t.frames = np.arange(a.start, b.end + 1)
-            t.conf = np.r_[a.conf, np.zeros(k), b.conf]
-            t.observed = np.r_[a.observed, np.zeros(k, bool), b.observed]
-            t.det_index = np.r_[a.det_index, np.full(k, -1, np.int64), b.det_index]
+            if record is not None:
+                record.append((t, best, before))
+            if no_after is not None and not before and id(best) in no_after:
+                no_after.add(id(t))
+            join_into(t, *((best, t) if before else (t, best)))
     return grew
+
+
+def join_into(t: Tracklet, a: Tracklet, b: Tracklet) -> None:
+    """Make ``t`` tracklet ``a`` followed by ``b`` (which starts after ``a`` ends), the gap
+    between bridged as the tracker bridges one."""
+    k = b.start - a.end - 1
+    t.boxes = np.r_[a.boxes, interpolate_boxes(a.boxes[-1], b.boxes[0], k).reshape(-1, 4), b.boxes]
+    t.frames = np.arange(a.start, b.end + 1)
+    t.conf = np.r_[a.conf, np.zeros(k), b.conf]
+    t.observed = np.r_[a.observed, np.zeros(k, bool), b.observed]
+    t.det_index = np.r_[a.det_index, np.full(k, -1, np.int64), b.det_index]
 
 
 def refill_gaps(tracklets: list[Tracklet], dets: Boxes, idx: np.ndarray, min_iou: float) -> int:
@@ -400,7 +422,7 @@ def refill_gaps(tracklets: list[Tracklet], dets: Boxes, idx: np.ndarray, min_iou
     return len(taken)
 
 
-def _not_duplicates(dets: Boxes, rest: np.ndarray, used: np.ndarray, max_iou: float = 0.3) -> np.ndarray:
+def not_duplicates(dets: Boxes, rest: np.ndarray, used: np.ndarray, max_iou: float = 0.3) -> np.ndarray:
     """The rows of ``rest`` that overlap no used detection of their frame by more than
     ``max_iou``: a second response to a tracked object is not a leftover worth tracking."""
     if len(rest) == 0 or len(used) == 0:
@@ -499,6 +521,10 @@ class ClassState:
             out = [t for t in out if t.end >= since]
         out.sort(key=lambda t: t.id)
         return out if self.cfg.keep_tentative else [t for t in out if t.confirmed]
+
+    def used_in(self, frame: int) -> list[int]:
+        """The detection rows the live tracks took in ``frame`` (the latest stepped)."""
+        return [t.det[-1] for t in self.live if t.frames[-1] == frame]
 
     def count(self) -> int:
         """How many tracks (finished or live) there are so far."""

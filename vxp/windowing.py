@@ -318,6 +318,16 @@ class OnlineExplainer:
         self.delay = max(delay if delay is not None else self.wcfg.overlap, tcfg.max_lost + 1)
         self.scfg = replace(SolverConfig.from_dict(domain.solver), max_models=1)
         self.states = {c: ClassState(self.tracker, c) for c in domain.class_ids}
+        # the detections the tracks leave, tracked among themselves frame by frame, as the
+        # offline tracker does after its pass (TrackerConfig.leftovers)
+        self.left = ({c: ClassState(self.tracker.for_leftovers(), c) for c in domain.class_ids}
+                     if tcfg.leftovers else {})
+        #: leftover tracks joined to a confirmed track (extend_ends, as offline): track id ->
+        #: the ids of it and of the leftovers joined, in time order
+        self.chains: dict[int, list[int]] = {}
+        self.in_chain: set[int] = set()
+        self.retired: dict[int, list[int]] = {}  # chains the windows reach no more
+        self.members: dict[int, Tracklet] = {}  # each chain's tracks, as last seen
         self.next_id = 1
         #: (frame, x, y, w, h, conf, cls, line, the tracker's score, P(true | score) when it
         #: arrived) of each detection so far
@@ -414,14 +424,22 @@ class OnlineExplainer:
                               self._score(k_cls, c, 0.5, "mixture")))
         self.frame = frame
         if len(self.rows) > start:
+            from vxp.tracking import not_duplicates
+
             table = self._boxes()
             score = self.scores
             low = self.tracker.lowest_score()  # the tracker's own rule
             for c, st in self.states.items():
-                idx = np.arange(start, len(self.rows))
-                idx = idx[(table.cls[idx] == c) & (score[idx] >= low)]
+                mine = np.arange(start, len(self.rows))
+                mine = mine[table.cls[mine] == c]
+                idx = mine[score[mine] >= low]
                 if len(idx):
                     self.next_id = st.step(frame, idx, table, score, self.next_id)
+                if c in self.left:
+                    used = np.array(st.used_in(frame), np.int64)
+                    rest = not_duplicates(table, np.setdiff1d(mine, used), used)
+                    if len(rest):
+                        self.next_id = self.left[c].step(frame, rest, table, score, self.next_id)
         if frame % self.step == 0:
             return self._explain(final=False)
         return []
@@ -433,8 +451,7 @@ class OnlineExplainer:
         from vxp.cuts import split_tracklets
 
         def tracks(since=None):
-            return sorted((t for st in self.states.values() for t in st.tracklets(since)),
-                          key=lambda t: t.id)
+            return sorted(self._tracks(since), key=lambda t: t.id)
 
         if whole:
             tl = tracks()
@@ -444,9 +461,90 @@ class OnlineExplainer:
             # step does not grow with the stream
             recent = tracks(self.boundary - self.fcfg.longest_gap)
             tl = tracks(min((t.start for t in recent), default=self.frame))
+        tl = self._join_ends(tl, whole)
         tl, self.committer.prior = split_tracklets(tl, **self.fcfg.cuts, stable_ids=True,
                                                    until=None if self.done else self.frame)
         return tl
+
+    def _join_ends(self, tl: list[Tracklet], whole: bool = False) -> list[Tracklet]:
+        """Join leftover tracks to the confirmed tracks they lead into or follow on from, as
+        the offline tracker does (``vxp.tracking.extend_ends``), once and for good: only
+        leftovers none of whose frames is final yet, never after a track that may still go
+        on or whose end is final. A joined chain is one tracklet from then on, with the id
+        of its first member: no final hypothesis names the ids that go (a track whose start
+        is not final yet, a leftover with no final frame), and those of the pieces that
+        stay do not change (a chain only grows at its start by leftovers that are over).
+        Chains the window no longer reaches are set aside (``whole``: every chain), so that
+        the work per step does not grow with the stream."""
+        from vxp.tracking import extend_ends
+
+        if not self.left:
+            return tl
+        cfg = self.tracker.cfg
+        by_id = {t.id: t for t in tl}
+        if not whole:
+            for key in [k for k, ids in self.chains.items() if not any(i in by_id for i in ids)]:
+                self.retired[key] = self.chains.pop(key)
+        for ids in self.chains.values():
+            for i in ids:
+                if i in by_id:
+                    self.members[i] = by_id[i]
+        # tracks that may still go on (one not stepped since it was lost too long is over)
+        live = {t.id for st in (*self.states.values(), *self.left.values()) for t in st.live
+                if self.frame - t.frames[-1] <= cfg.max_lost}
+        chains = {**self.retired, **self.chains} if whole else dict(self.chains)
+        for t in tl:
+            if not t.unsure and t.confirmed and t.id not in self.in_chain:
+                chains[t.id] = [t.id]
+        tracks, key_of, no_after = self._chained(chains, by_id, live)
+        free = [t for t in tl if t.unsure and t.id not in self.in_chain and t.start >= self.boundary]
+        no_after |= {id(u) for u in free if u.id in live}
+        record: list = []
+        extend_ends(tracks, free, self.tracker._cost, cfg.low_gate, cfg.max_lost, no_after, record)
+        for t, u, before in record:
+            key = key_of[id(t)]
+            ids = self.chains.setdefault(key, self.retired.pop(key, []) or list(chains[key]))
+            if before:
+                ids.insert(0, u.id)
+            else:
+                ids.append(u.id)
+            self.in_chain.update(ids)
+            self.members.update({i: by_id[i] for i in ids if i in by_id})
+        out = [t for t in tl if t.id not in self.in_chain]
+        for t in tracks:
+            ids = self.chains.get(key_of[id(t)]) or self.retired.get(key_of[id(t)], [])
+            if ids:  # (a track joined to nothing is in out as it is)
+                out.append(replace(t, id=ids[0], unsure=False, confirmed=True))
+        return sorted(out, key=lambda t: t.id)
+
+    def _chained(self, chains: dict[int, list[int]], by_id: dict[int, Tracklet], live: set[int]):
+        """Each chain the window reaches as one tracklet (a copy); the chain each is of (by
+        ``id()``), and those nothing may join after (``extend_ends``' ``no_after``)."""
+        from vxp.tracking import join_into
+
+        tracks, key_of, no_after = [], {}, set()
+        for key, ids in chains.items():
+            if not any(i in by_id for i in ids):
+                continue
+            parts = [self.members[i] if i in self.members else by_id[i] for i in ids]
+            t = replace(parts[0])
+            for u in parts[1:]:
+                join_into(t, t, u)
+            tracks.append(t)
+            key_of[id(t)] = key
+            if ids[-1] in live or t.end < self.boundary:
+                no_after.add(id(t))
+        return tracks, key_of, no_after
+
+    def _tracks(self, since: int | None = None) -> list[Tracklet]:
+        """The tracks of every class so far (``since``: those ending then or later), those
+        of the detections the tracks left marked ``unsure``."""
+        out = [t for st in self.states.values() for t in st.tracklets(since)]
+        for st in self.left.values():
+            for t in st.tracklets(since):
+                t.unsure = True
+                out.append(t)
+        return out
 
     def _estimate(self) -> None:
         """The sequence's estimates (vxp.evidence) from the last ``ESTIMATE_FRAMES`` of the
@@ -467,7 +565,7 @@ class OnlineExplainer:
             return
         n = self.frame
         lo = max(n - ESTIMATE_FRAMES + 1, 1)
-        tl = [t for st in self.states.values() for t in st.tracklets(lo)]
+        tl = self._tracks(lo)
         boxes = self._boxes()
         k0 = int(np.searchsorted(boxes.frame, lo))  # rows arrive in frame order
         recent = boxes.subset(slice(k0, None))

@@ -226,3 +226,38 @@ def test_query_answers_over_the_windows_solve_uses(tmp_path):
                                                           "not noise(T).").rows}
     noise = {r["trk"] for r in run.explanation.beliefs if r["type"] == "noise"}
     assert kept and not kept & noise
+
+
+def test_online_joins_weak_detections_before_and_after_a_track_as_the_offline_tracker():
+    # a walker detected weakly in frames 1-6 (a track is only born at a confident one), then
+    # confidently, missed at 27 and weakly from 28 on (a lost track takes no weak one); a
+    # weak stranger far away: online, as offline (vxp.tracking.extend_ends), the walker's
+    # weak detections join its track, once they can no longer go on and none is final yet
+    from vxp.observations import Boxes, SeqInfo
+    from vxp.windowing import OnlineExplainer
+
+    rows = [(f, 10 + 5 * (f - 1), 100, 40, 100, 0.2 if f <= 6 or f >= 28 else 0.9)
+            for f in range(1, 36) if f != 27]
+    rows += [(f, 500 - 5 * (f - 1), 300, 40, 100, 0.2) for f in range(3, 12)]
+    a = np.array(sorted(rows), float)
+    dets = Boxes(a[:, 0].astype(int), np.full(len(a), -1), a[:, 1:5], a[:, 5],
+                 np.ones(len(a), int), np.arange(1, len(a) + 1))
+    d = get_domain("pedestrians")
+    d.tracker.update(confidence="raw", min_conf=0.5, low_conf=0.0, hits_to_confirm=2, max_lost=5)
+    assert d.abduction_tracker["leftovers"]
+    ox = OnlineExplainer(d, SeqInfo("walk", 800, 600, 60), delay=20, step=5)
+    for f in range(1, 61):
+        ox.push(f, dets.subset(dets.frame == f))
+    tl, _ = ox.finish()
+    walker = [t for t in tl if t.boxes[0, 1] < 200]
+    assert all(not t.unsure for t in walker)
+    assert min(t.start for t in walker) == 1 and max(t.end for t in walker) == 35
+    # one track cut at its gap by the cuts (facts.split_gaps) at most: the pieces' ids are
+    # those of one track
+    from vxp.cuts import PIECES
+
+    assert len({t.id // PIECES for t in walker}) == 1
+    seen = sorted(int(r) for t in walker for r in t.det_index[t.observed])
+    assert seen == sorted(int(k) for k in np.flatnonzero(a[:, 2] == 100))  # every row once
+    [stranger] = [t for t in tl if t.boxes[0, 1] >= 200]
+    assert stranger.unsure and (stranger.start, stranger.end) == (3, 11)
