@@ -53,5 +53,5 @@ facts:
 solver:
   max_models: 20
 window:
-  length: 300
+  length: 450
   overlap: 150

@@ -64,5 +64,5 @@ facts:
 solver:
   max_models: 20
 window:
-  length: 300
+  length: 450
   overlap: 150

@@ -148,7 +148,7 @@ def test_complex_events_over_committed_hypotheses_survive_later_windows(tmp_path
 
     _, glob = complex_events({"length": 0})
     assert any(k == "passing_behind" for k, _, _ in glob)
-    n, windowed = complex_events(None)  # the domain's windows
+    n, windowed = complex_events({"length": 300, "overlap": 150})  # three windows
     assert n > 2 and windowed == glob
 
 
