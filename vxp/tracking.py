@@ -319,12 +319,14 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
     starts = np.array([u.start for u in leftovers], np.int64)
     ends = np.array([u.end for u in leftovers], np.int64)
     classes = np.array([u.cls for u in leftovers], np.int64)
+    by_end, by_start = np.argsort(ends, kind="stable"), np.argsort(starts, kind="stable")
+    index = (classes, free, (by_end, ends[by_end]), (by_start, starts[by_start]))
     grew = True
     while grew:  # until no leftover joins: a chain of them is joined piece by piece
         grew = False
         for before in (True, False):
-            grew |= _extend(tracks, leftovers, (starts, ends, classes, free), cost, gate,
-                            max_gap, before, joined, no_after, record)
+            grew |= _extend(tracks, leftovers, index, cost, gate, max_gap, before, joined,
+                            no_after, record)
     return joined
 
 
@@ -332,9 +334,10 @@ def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate
             max_gap: int, before: bool, joined: set[int], no_after: set[int] | None = None,
             record: list | None = None) -> bool:
     """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined.
-    ``index``: the leftovers' starts, ends, classes and which are still free, as arrays, so
-    that a track's candidates are found without a Python loop over every leftover."""
-    starts, ends, classes, free = index
+    ``index``: the leftovers' classes, which are still free, and their order by end and by
+    start with those frames sorted, so that a track's candidates are found by bisection, not
+    by looking at every leftover (a long video has many)."""
+    classes, free, (by_end, end_sorted), (by_start, start_sorted) = index
     grew = False
     for t in sorted(tracks, key=lambda x: (x.start, x.id)):
         if not before and no_after is not None and id(t) in no_after:
@@ -342,8 +345,14 @@ def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate
         ti = np.flatnonzero(t.observed)
         near = ti[0] if before else ti[-1]
         best, best_k, best_cost = None, -1, gate
-        gap = t.start - ends if before else starts - t.end
-        for j in np.flatnonzero(free & (classes == t.cls) & (gap >= 1) & (gap <= max_gap)):
+        if before:  # those ending 1..max_gap frames before the track starts
+            order, lo, hi = by_end, t.start - max_gap, t.start - 1
+            frames = end_sorted
+        else:  # those starting 1..max_gap frames after it ends
+            order, lo, hi = by_start, t.end + 1, t.end + max_gap
+            frames = start_sorted
+        near_j = np.sort(order[np.searchsorted(frames, lo):np.searchsorted(frames, hi, side="right")])
+        for j in near_j[free[near_j] & (classes[near_j] == t.cls)]:
             u = leftovers[int(j)]
             if before and no_after is not None and id(u) in no_after:
                 continue  # it may go on yet, into the track

@@ -53,7 +53,10 @@ _TRACED = ("happens(", "explains(", "links(")
 
 @dataclass
 class WindowConfig(Settings):
-    """Window sizes (domain YAML ``window:``), in frames; length 0 means one global window."""
+    """Window sizes (domain YAML ``window:``), in frames; length 0 means one global window.
+    A window builds facts over its length and three longest gaps more (the lookahead and
+    the partners of both ends) and commits ``length - overlap`` frames: a longer window
+    repeats less work, a shorter one keeps each problem smaller."""
 
     length: int = 300
     overlap: int = 100
