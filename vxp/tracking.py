@@ -300,7 +300,7 @@ class Tracker:
 
 def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: float,
                 max_gap: int, no_after: set[int] | None = None,
-                record: list | None = None) -> set[int]:
+                record: list | None = None, no_before: set[int] | None = None) -> set[int]:
     """Join to each confirmed track the leftover tracklet that ends at most ``max_gap``
     frames before it starts (then one that starts after it ends) and whose nearest box
     passes the tracker's gate for uncertain detections against the track's (``cost``,
@@ -312,8 +312,8 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
     joined; the tracks are changed in place. Nothing joins after the tracks and leftovers
     whose ``id()`` is in ``no_after``, nor do such leftovers join before a track (a
     stream's: those that may still go on, or whose end is final already; a track that
-    joins such a leftover is one then). ``record`` gets
-    ``(track, leftover, before)`` of each join, in order."""
+    joins such a leftover is one then), and nothing before the tracks in ``no_before``.
+    ``record`` gets ``(track, leftover, before)`` of each join, in order."""
     joined: set[int] = set()
     free = np.ones(len(leftovers), bool)  # not joined yet
     starts = np.array([u.start for u in leftovers], np.int64)
@@ -326,13 +326,13 @@ def extend_ends(tracks: list[Tracklet], leftovers: list[Tracklet], cost, gate: f
         grew = False
         for before in (True, False):
             grew |= _extend(tracks, leftovers, index, cost, gate, max_gap, before, joined,
-                            no_after, record)
+                            no_after, record, no_before)
     return joined
 
 
 def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate: float,
             max_gap: int, before: bool, joined: set[int], no_after: set[int] | None = None,
-            record: list | None = None) -> bool:
+            record: list | None = None, no_before: set[int] | None = None) -> bool:
     """One pass of ``extend_ends`` on one side of the tracks; whether any leftover joined.
     ``index``: the leftovers' classes, which are still free, and their order by end and by
     start with those frames sorted, so that a track's candidates are found by bisection, not
@@ -341,6 +341,8 @@ def _extend(tracks: list[Tracklet], leftovers: list[Tracklet], index, cost, gate
     grew = False
     for t in sorted(tracks, key=lambda x: (x.start, x.id)):
         if not before and no_after is not None and id(t) in no_after:
+            continue
+        if before and no_before is not None and id(t) in no_before:
             continue
         ti = np.flatnonzero(t.observed)
         near = ti[0] if before else ti[-1]

@@ -330,6 +330,7 @@ class OnlineExplainer:
         self.chains: dict[int, list[int]] = {}
         self.in_chain: set[int] = set()
         self.retired: dict[int, list[int]] = {}  # chains the windows reach no more
+        self.final_tracks: set[int] = set()  # tracks a final hypothesis explains or links
         self.members: dict[int, Tracklet] = {}  # each chain's tracks, as last seen
         self.next_id = 1
         #: (frame, x, y, w, h, conf, cls, line, the tracker's score, P(true | score) when it
@@ -500,10 +501,15 @@ class OnlineExplainer:
             if not t.unsure and t.confirmed and t.id not in self.in_chain:
                 chains[t.id] = [t.id]
         tracks, key_of, no_after = self._chained(chains, by_id, live)
-        free = [t for t in tl if t.unsure and t.id not in self.in_chain and t.start >= self.boundary]
+        free = [t for t in tl if t.unsure and t.id not in self.in_chain and t.start >= self.boundary
+                and t.id not in self.final_tracks]
+        # nothing joins before a track whose pieces a final hypothesis names (their ids would
+        # change), nor before a leftover that may go on
+        no_before = {id(t) for t in tracks if chains[key_of[id(t)]][0] in self.final_tracks}
         no_after |= {id(u) for u in free if u.id in live}
         record: list = []
-        extend_ends(tracks, free, self.tracker._cost, cfg.low_gate, cfg.max_lost, no_after, record)
+        extend_ends(tracks, free, self.tracker._cost, cfg.low_gate, cfg.max_lost, no_after, record,
+                    no_before)
         for t, u, before in record:
             key = key_of[id(t)]
             ids = self.chains.setdefault(key, self.retired.pop(key, []) or list(chains[key]))
@@ -598,6 +604,12 @@ class OnlineExplainer:
         nxt = last + 1 if final else max(last - self.delay + 1, a)
         new = self.committer.window(tl, a, last, last, nxt, {t.id: t for t in tl})
         self.boundary = nxt
+        from vxp.cuts import PIECES
+
+        # the tracks a final hypothesis explains or links: a join must leave their pieces be
+        # (a link whose gap straddles the boundary is final with its older side)
+        self.final_tracks.update(x // PIECES for h in new
+                                 for x in [t for _, t in h.explains] + [y for ab in h.links for y in ab])
         return new
 
     def finish(self) -> tuple[list[Tracklet], WindowedResult]:
