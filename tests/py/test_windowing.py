@@ -261,3 +261,13 @@ def test_online_joins_weak_detections_before_and_after_a_track_as_the_offline_tr
     assert seen == sorted(int(k) for k in np.flatnonzero(a[:, 2] == 100))  # every row once
     [stranger] = [t for t in tl if t.boxes[0, 1] >= 200]
     assert stranger.unsure and (stranger.start, stranger.end) == (3, 11)
+    # a track a final hypothesis names already keeps its pieces: nothing joins before it
+    # (the walker's confident track is the third made, after its weak start and the stranger)
+    ox = OnlineExplainer(d, SeqInfo("walk", 800, 600, 60), delay=20, step=5)
+    ox.final_tracks.add(3)
+    for f in range(1, 61):
+        ox.push(f, dets.subset(dets.frame == f))
+    tl, _ = ox.finish()
+    walker = [t for t in tl if t.boxes[0, 1] < 200]
+    assert [(t.start, t.unsure) for t in walker if t.start < 7] == [(1, True)]
+    assert max(t.end for t in walker if not t.unsure) == 35  # joined after it, as before
