@@ -452,21 +452,22 @@ def estimate_rates(tracks: list[Tracklet]) -> Rates:
                  occlusion_length=float(np.clip(length(occ_runs, d.occlusion_length), 1.05, 500)))
 
 
+BORDERS = ("left", "right", "top", "bottom")
+
+
+def _border_flags(boxes: np.ndarray, w: int, h: int, band: tuple[int, int]) -> np.ndarray:
+    """(n, 4) for (n, 4) boxes: whether each box's interior meets the strip of each border
+    (``BORDERS``), as space/borders.lp decides it on the integer box the facts give
+    (``facts._ibox``: rounded half to even, as Python's ``round``)."""
+    x1, y1 = np.round(boxes[:, 0]), np.round(boxes[:, 1])
+    x2 = np.maximum(np.round(boxes[:, 0] + boxes[:, 2]), x1 + 1)
+    y2 = np.maximum(np.round(boxes[:, 1] + boxes[:, 3]), y1 + 1)
+    return np.stack([x1 < band[0], x2 > w - band[0], y1 < band[1], y2 > h - band[1]], 1)
+
+
 def _at_border(box: np.ndarray, w: int, h: int, band: tuple[int, int]) -> list[str]:
-    """The borders whose strip the box's interior meets, as space/borders.lp decides it on
-    the integer box the facts give (``facts._ibox``)."""
-    x1, y1 = int(round(box[0])), int(round(box[1]))
-    x2, y2 = max(int(round(box[0] + box[2])), x1 + 1), max(int(round(box[1] + box[3])), y1 + 1)
-    out = []
-    if x1 < band[0]:
-        out.append("left")
-    if x2 > w - band[0]:
-        out.append("right")
-    if y1 < band[1]:
-        out.append("top")
-    if y2 > h - band[1]:
-        out.append("bottom")
-    return out
+    """The borders whose strip the box's interior meets."""
+    return [b for b, f in zip(BORDERS, _border_flags(box[None], w, h, band)[0]) if f]
 
 
 #: a velocity (px/frame) pointing out through each border is positive along this axis
@@ -502,7 +503,7 @@ def estimate_priors(tracks: list[Tracklet], side: str, first: int, last: int, w:
     dets_band = dets_mid = 0
     for t in tracks:
         obs = np.flatnonzero(t.observed)
-        at = sum(bool(_at_border(t.boxes[i], w, h, band)) for i in obs)
+        at = int(_border_flags(t.boxes[obs], w, h, band).any(1).sum())
         dets_band += at
         dets_mid += len(obs) - at
         f = t.start if side == "start" else t.end
@@ -550,8 +551,7 @@ def estimate(tracklets: list[Tracklet], dets, first: int, last: int,
             model.where[c] = Density.of(boxes[:, :2] + boxes[:, 2:] / 2, heights, width, height)
         model.rates[c] = estimate_rates(tracks)
         if len(boxes):
-            touching = [bool(_at_border(b, width, height, band)) for b in boxes]
-            share = float(np.mean(touching))
+            share = float(_border_flags(boxes, width, height, band).any(1).mean())
         else:
             share = 0.1
         fresh_s = fresh_e = 0.3
