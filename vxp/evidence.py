@@ -108,8 +108,11 @@ class Motion:
     log_height: tuple[float, float] = (4.5, 0.5)  #: median and spread of log box heights
 
     def sigma(self, k, what: str) -> np.ndarray:
-        lags = np.log(np.asarray(self.lags, float))
-        vals = np.log(np.asarray(getattr(self, what), float))
+        # the logs of the table, made once (a link's motion asks for five spreads)
+        logs = self.__dict__.setdefault("_logs", {})
+        if what not in logs:
+            logs[what] = (np.log(np.asarray(self.lags, float)), np.log(np.asarray(getattr(self, what), float)))
+        lags, vals = logs[what]
         lk = np.log(np.maximum(np.asarray(k, float), 1.0))
         out = np.exp(np.interp(lk, lags, vals))
         beyond = lk > lags[-1]
