@@ -38,7 +38,7 @@ from vxp.facts import FactConfig, make_facts
 from vxp.observations import SeqInfo
 from vxp.schema import signatures_used
 from vxp.settings import Settings
-from vxp.tracking import Tracklet
+from vxp.tracking import Tracklet, not_duplicates
 
 TRACE = """
 #show happens/1.
@@ -428,8 +428,6 @@ class OnlineExplainer:
                               self._score(k_cls, c, 0.5, "mixture")))
         self.frame = frame
         if len(self.rows) > start:
-            from vxp.tracking import not_duplicates
-
             table = self._boxes()
             score = self.scores
             low = self.tracker.lowest_score()  # the tracker's own rule
